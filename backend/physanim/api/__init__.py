@@ -1,0 +1,1 @@
+"""HTTP: the FastAPI app, thin routes, and the mapping from domain errors to HTTP."""

@@ -1,0 +1,42 @@
+"""The FastAPI app factory: store, engine and routes wired once; the page served at /."""
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI
+from fastapi.staticfiles import StaticFiles
+
+from physanim import __version__
+from physanim.api.errors import install_error_handlers
+from physanim.api.routes import health, jobs
+from physanim.jobs.embedded import EmbeddedEngine
+from physanim.jobs.store import JobStore
+from physanim.settings import Settings, get_settings
+from physanim.tasks import SOLVERS
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    settings = settings or get_settings()
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        store = JobStore(settings.database_url or "")
+        store.create_schema()
+        engine = EmbeddedEngine(store, settings)
+        engine.start()
+        app.state.store, app.state.engine = store, engine
+        try:
+            yield
+        finally:
+            engine.stop()
+            store.close()
+
+    app = FastAPI(title="physanim", version=__version__, lifespan=lifespan,
+                  description="Control of physically-based animation: submit a task as JSON, follow the job, "
+                              "fetch the Motion.")
+    install_error_handlers(app, sorted(SOLVERS))
+    app.include_router(health.router, prefix="/api")
+    app.include_router(jobs.router, prefix="/api")
+    if settings.frontend_dir.is_dir():
+        app.mount("/", StaticFiles(directory=settings.frontend_dir, html=True), name="studio")
+    return app

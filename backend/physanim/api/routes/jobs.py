@@ -1,0 +1,87 @@
+"""/api/jobs: submit, list, read, follow (server-sent events), cancel, result."""
+
+import asyncio
+import json
+from collections.abc import AsyncIterator
+
+from fastapi import APIRouter, Body, Header, Query, Request
+from fastapi.concurrency import run_in_threadpool
+from fastapi.responses import Response, StreamingResponse
+
+from physanim.api import services
+from physanim.api.deps import EngineDep, StoreDep
+from physanim.api.schemas import ErrorPublic, JobPublic, JobsPublic, ValidationErrorPublic
+from physanim.motion import Motion
+from physanim.tasks import TaskSpec
+
+router = APIRouter(prefix="/jobs", tags=["jobs"])
+NOT_FOUND = {404: {"model": ErrorPublic, "description": "no such job"}}
+POLL_S = 0.1
+KEEPALIVE_S = 15.0
+
+
+@router.post("", status_code=202, response_model=JobPublic, operation_id="jobs-create",
+             responses={422: {"model": ValidationErrorPublic, "description": "the spec is invalid"}})
+def create_job(store: StoreDep, engine: EngineDep, spec: TaskSpec = Body(...)) -> JobPublic:  # noqa: B008
+    """Queue a task; its spec's `kind` says which."""
+    return JobPublic.of(services.submit_job(store, engine, spec))
+
+
+@router.get("", response_model=JobsPublic, operation_id="jobs-list")
+def list_jobs(store: StoreDep, offset: int = Query(0, ge=0), limit: int = Query(20, ge=1, le=100)) -> JobsPublic:
+    """Jobs, newest first."""
+    jobs, count = store.page(offset=offset, limit=limit)
+    return JobsPublic(data=[JobPublic.of(j) for j in jobs], count=count)
+
+
+@router.get("/{job_id}", response_model=JobPublic, operation_id="jobs-get", responses=NOT_FOUND)
+def get_job(store: StoreDep, job_id: str) -> JobPublic:
+    return JobPublic.of(services.get_job(store, job_id))
+
+
+@router.post("/{job_id}/cancel", response_model=JobPublic, operation_id="jobs-cancel",
+             responses={**NOT_FOUND, 409: {"model": ErrorPublic, "description": "already finished"}})
+def cancel_job(store: StoreDep, engine: EngineDep, job_id: str) -> JobPublic:
+    """Cancel a queued job at once, or stop a running one (stop flag, then kill after a grace period)."""
+    return JobPublic.of(services.cancel_job(store, engine, job_id))
+
+
+@router.get("/{job_id}/result", operation_id="jobs-result",
+            responses={200: {"model": Motion, "description": "the Motion"}, **NOT_FOUND,
+                       409: {"model": ErrorPublic, "description": "not finished yet"}})
+def job_result(store: StoreDep, job_id: str) -> Response:
+    """The Motion of a finished job (also of an infeasible one: its last iterate)."""
+    return Response(services.job_result(store, job_id), media_type="application/json")
+
+
+@router.get("/{job_id}/events", operation_id="jobs-events", responses={
+    200: {"content": {"text/event-stream": {}}, "description": "`progress` events, then one `status` event"},
+    **NOT_FOUND})
+async def job_events(request: Request, store: StoreDep, job_id: str,
+                     last_event_id: str | None = Header(None)) -> StreamingResponse:
+    """Server-sent events: one `progress` per solver iteration, then `status` with the final job."""
+    await run_in_threadpool(services.get_job, store, job_id)
+    after = int(last_event_id) if last_event_id and last_event_id.isdigit() else 0
+    return StreamingResponse(_event_stream(request, store, job_id, after), media_type="text/event-stream",
+                             headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})
+
+
+async def _event_stream(request: Request, store: StoreDep, job_id: str, after: int) -> AsyncIterator[str]:
+    quiet = 0.0
+    while True:
+        job = await run_in_threadpool(services.get_job, store, job_id)  # read before the events: none missed
+        events = await run_in_threadpool(store.events_after, job_id, after)
+        for event_id, kind, data in events:
+            after = event_id
+            if kind == "progress":
+                yield f"id: {event_id}\nevent: progress\ndata: {json.dumps(data)}\n\n"
+        if job.finished and len(events) < 500:
+            yield f"id: {after}\nevent: status\ndata: {JobPublic.of(job).model_dump_json()}\n\n"
+            return
+        if await request.is_disconnected():
+            return
+        quiet = 0.0 if events else quiet + POLL_S
+        if quiet >= KEEPALIVE_S:
+            quiet = 0.0
+            yield ": keepalive\n\n"
+        await asyncio.sleep(POLL_S)

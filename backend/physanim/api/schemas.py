@@ -1,0 +1,69 @@
+"""Public schemas of the API (JobPublic, JobsPublic, ...), apart from the store's rows."""
+
+from datetime import datetime
+from typing import Any, Literal
+
+from pydantic import BaseModel, Field
+
+from physanim.jobs.store import Job
+
+JobStatus = Literal["queued", "running", "succeeded", "infeasible", "failed", "cancelled"]
+
+
+class ProgressPublic(BaseModel):
+    iteration: int
+    objective: float | None = None
+    constraint_violation: float | None = None
+    message: str = ""
+
+
+class JobError(BaseModel):
+    code: str = Field(description="e.g. infeasible, iteration_limit, exception, process_died, interrupted, cancelled")
+    message: str
+    details: dict[str, Any] | None = None
+
+
+class JobPublic(BaseModel):
+    id: str
+    kind: str
+    status: JobStatus
+    created_at: datetime
+    started_at: datetime | None = None
+    finished_at: datetime | None = None
+    progress: ProgressPublic | None = None
+    error: JobError | None = None
+    spec: dict[str, Any]
+
+    @classmethod
+    def of(cls, job: Job) -> "JobPublic":
+        return cls(id=job.id, kind=job.kind, status=job.status, created_at=job.created_at,  # type: ignore[arg-type]
+                   started_at=job.started_at, finished_at=job.finished_at, progress=job.progress,
+                   error=job.error, spec=job.spec)
+
+
+class JobsPublic(BaseModel):
+    data: list[JobPublic]
+    count: int = Field(description="number of jobs in the store")
+
+
+class HealthPublic(BaseModel):
+    status: Literal["ok"]
+    version: str
+    engine: str
+    running_jobs: int
+
+
+class FieldError(BaseModel):
+    loc: list[str | int]
+    field: str = Field(description="dotted path of the field in the request body ('' for the body itself)")
+    msg: str = Field(description="what is wrong, in words")
+    type: str
+
+
+class ValidationErrorPublic(BaseModel):
+    message: str = Field(description="all problems, one sentence each")
+    detail: list[FieldError]
+
+
+class ErrorPublic(BaseModel):
+    detail: str

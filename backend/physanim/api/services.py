@@ -1,0 +1,47 @@
+"""What the routes call: submitting, reading, cancelling jobs. No HTTP here, only domain errors."""
+
+from typing import Any, Protocol
+
+from physanim.api.errors import Conflict, NotFound
+from physanim.jobs.store import Job, JobStore
+
+
+class Engine(Protocol):
+    name: str
+
+    def submit(self, job_id: str) -> None: ...
+    def cancel(self, job_id: str) -> bool: ...
+    def running_count(self) -> int: ...
+
+
+def submit_job(store: JobStore, engine: Engine, spec: Any) -> Job:
+    job = store.create(spec.kind, spec.model_dump(mode="json"))
+    engine.submit(job.id)
+    return job
+
+
+def get_job(store: JobStore, job_id: str) -> Job:
+    job = store.get(job_id)
+    if job is None:
+        raise NotFound(f"no job with id {job_id!r}")
+    return job
+
+
+def cancel_job(store: JobStore, engine: Engine, job_id: str) -> Job:
+    job = get_job(store, job_id)
+    if job.finished:
+        raise Conflict(f"job {job_id} has already finished ({job.status}); there is nothing to cancel")
+    engine.cancel(job_id)
+    return get_job(store, job_id)
+
+
+def job_result(store: JobStore, job_id: str) -> str:
+    """The Motion of a finished job, as stored JSON text."""
+    job = get_job(store, job_id)
+    if not job.finished:
+        raise Conflict(f"job {job_id} is {job.status}; its result exists once it has finished")
+    motion = store.result_json(job_id)
+    if motion is None:
+        reason = job.error["message"] if job.error else job.status
+        raise NotFound(f"job {job_id} finished as {job.status} without a result: {reason}")
+    return motion

@@ -1,0 +1,212 @@
+"""The job store: jobs, their progress events and their results, through SQLAlchemy.
+
+SQLite in WAL mode for the embedded engine (several processes write: the server and each job's
+process); the same code runs on PostgreSQL. Every state change is one UPDATE guarded by the
+expected current status, so two writers never both win a transition.
+"""
+
+import json
+import uuid
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import (
+    JSON, Boolean, DateTime, ForeignKey, Integer, String, Text, create_engine, event, func, select, update,
+)
+from sqlalchemy.engine import Engine
+from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column, sessionmaker
+
+FINISHED = ("succeeded", "infeasible", "failed", "cancelled")
+WITH_RESULT = ("succeeded", "infeasible", "failed", "cancelled")
+
+
+def utcnow() -> datetime:
+    return datetime.now(UTC)
+
+
+class Base(DeclarativeBase):
+    pass
+
+
+class JobRow(Base):
+    __tablename__ = "jobs"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    kind: Mapped[str] = mapped_column(String(64), index=True)
+    status: Mapped[str] = mapped_column(String(16), index=True)
+    spec: Mapped[dict[str, Any]] = mapped_column(JSON)
+    progress: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
+    error: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
+    cancel_requested: Mapped[bool] = mapped_column(Boolean, default=False)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), index=True)
+    started_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
+    finished_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
+    worker: Mapped[str | None] = mapped_column(String(128), nullable=True)
+
+
+class EventRow(Base):
+    __tablename__ = "job_events"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    job_id: Mapped[str] = mapped_column(ForeignKey("jobs.id", ondelete="CASCADE"), index=True)
+    type: Mapped[str] = mapped_column(String(16))
+    data: Mapped[dict[str, Any]] = mapped_column(JSON)
+
+
+class ResultRow(Base):
+    __tablename__ = "results"
+
+    job_id: Mapped[str] = mapped_column(ForeignKey("jobs.id", ondelete="CASCADE"), primary_key=True)
+    motion: Mapped[str] = mapped_column(Text)  # the Motion as JSON text, served as it is
+
+
+@dataclass(frozen=True)
+class Job:
+    """A plain snapshot of a job row; nothing here talks to the database."""
+
+    id: str
+    kind: str
+    status: str
+    spec: dict[str, Any]
+    progress: dict[str, Any] | None
+    error: dict[str, Any] | None
+    cancel_requested: bool
+    created_at: datetime
+    started_at: datetime | None
+    finished_at: datetime | None
+    worker: str | None
+
+    @property
+    def finished(self) -> bool:
+        return self.status in FINISHED
+
+
+def _snapshot(row: JobRow) -> Job:
+    def aware(value: datetime | None) -> datetime | None:  # SQLite drops the zone; we store UTC
+        return value if value is None or value.tzinfo else value.replace(tzinfo=UTC)
+
+    return Job(id=row.id, kind=row.kind, status=row.status, spec=row.spec, progress=row.progress, error=row.error,
+               cancel_requested=row.cancel_requested, created_at=aware(row.created_at),
+               started_at=aware(row.started_at), finished_at=aware(row.finished_at), worker=row.worker)
+
+
+def make_engine(url: str) -> Engine:
+    if url.startswith("sqlite"):
+        path = url.split("///", 1)[-1]
+        if path and path != ":memory:":
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+        engine = create_engine(url, connect_args={"timeout": 30, "check_same_thread": False})
+
+        @event.listens_for(engine, "connect")
+        def _pragmas(dbapi_connection: Any, _record: Any) -> None:
+            cursor = dbapi_connection.cursor()
+            cursor.execute("PRAGMA journal_mode=WAL")
+            cursor.execute("PRAGMA synchronous=NORMAL")
+            cursor.execute("PRAGMA busy_timeout=30000")
+            cursor.execute("PRAGMA foreign_keys=ON")
+            cursor.close()
+
+        return engine
+    return create_engine(url, pool_pre_ping=True)
+
+
+class JobStore:
+    """All reads and writes of jobs. Safe to use from several processes at once."""
+
+    def __init__(self, url: str):
+        self.url = url
+        self.engine = make_engine(url)
+        self._session = sessionmaker(self.engine, expire_on_commit=False)
+
+    def create_schema(self) -> None:
+        Base.metadata.create_all(self.engine)
+
+    def close(self) -> None:
+        self.engine.dispose()
+
+    # -- creating and reading
+    def create(self, kind: str, spec: dict[str, Any]) -> Job:
+        row = JobRow(id=uuid.uuid4().hex, kind=kind, status="queued", spec=spec, created_at=utcnow(),
+                     cancel_requested=False)
+        with self._session.begin() as s:
+            s.add(row)
+        return _snapshot(row)
+
+    def get(self, job_id: str) -> Job | None:
+        with self._session() as s:
+            row = s.get(JobRow, job_id)
+            return None if row is None else _snapshot(row)
+
+    def page(self, *, offset: int = 0, limit: int = 20) -> tuple[list[Job], int]:
+        with self._session() as s:
+            rows = s.scalars(select(JobRow).order_by(JobRow.created_at.desc(), JobRow.id.desc())
+                             .offset(offset).limit(limit)).all()
+            count = s.scalar(select(func.count()).select_from(JobRow)) or 0
+            return [_snapshot(r) for r in rows], int(count)
+
+    def ids_with_status(self, status: str, *, limit: int = 100) -> list[str]:
+        with self._session() as s:
+            return list(s.scalars(select(JobRow.id).where(JobRow.status == status)
+                                  .order_by(JobRow.created_at).limit(limit)).all())
+
+    # -- transitions (each returns whether it happened)
+    def _transition(self, job_id: str, expected: tuple[str, ...], **values: Any) -> bool:
+        with self._session.begin() as s:
+            done = s.execute(update(JobRow).where(JobRow.id == job_id, JobRow.status.in_(expected)).values(**values))
+            return done.rowcount == 1
+
+    def claim(self, job_id: str, worker: str) -> bool:
+        """queued -> running, for exactly one claimant."""
+        return self._transition(job_id, ("queued",), status="running", started_at=utcnow(), worker=worker)
+
+    def cancel_queued(self, job_id: str) -> bool:
+        return self._transition(job_id, ("queued",), status="cancelled", finished_at=utcnow(),
+                                error={"code": "cancelled", "message": "cancelled before it started", "details": None})
+
+    def request_cancel(self, job_id: str) -> bool:
+        return self._transition(job_id, ("running",), cancel_requested=True)
+
+    def finish(self, job_id: str, status: str, *, error: dict[str, Any] | None = None,
+               motion_json: str | None = None) -> bool:
+        """running -> a final status, with the result written in the same transaction."""
+        with self._session.begin() as s:
+            done = s.execute(update(JobRow).where(JobRow.id == job_id, JobRow.status == "running")
+                             .values(status=status, error=error, finished_at=utcnow()))
+            if done.rowcount != 1:
+                return False
+            if motion_json is not None:
+                s.merge(ResultRow(job_id=job_id, motion=motion_json))
+            s.add(EventRow(job_id=job_id, type="status", data={"status": status}))
+            return True
+
+    def fail_running(self, job_id: str, code: str, message: str) -> bool:
+        return self.finish(job_id, "failed", error={"code": code, "message": message, "details": None})
+
+    def requeue(self, job_id: str) -> bool:
+        return self._transition(job_id, ("running",), status="queued", started_at=None, worker=None,
+                                cancel_requested=False)
+
+    # -- progress and results
+    def add_progress(self, job_id: str, progress: dict[str, Any]) -> None:
+        with self._session.begin() as s:
+            s.execute(update(JobRow).where(JobRow.id == job_id).values(progress=progress))
+            s.add(EventRow(job_id=job_id, type="progress", data=progress))
+
+    def events_after(self, job_id: str, after_id: int, *, limit: int = 500) -> list[tuple[int, str, dict[str, Any]]]:
+        with self._session() as s:
+            rows = s.execute(select(EventRow.id, EventRow.type, EventRow.data)
+                             .where(EventRow.job_id == job_id, EventRow.id > after_id)
+                             .order_by(EventRow.id).limit(limit)).all()
+            return [(int(r[0]), str(r[1]), r[2]) for r in rows]
+
+    def result_json(self, job_id: str) -> str | None:
+        with self._session() as s:
+            row = s.get(ResultRow, job_id)
+            return None if row is None else row.motion
+
+
+def dumps(data: Any) -> str:
+    """JSON with no NaN or infinity (they are not JSON)."""
+    return json.dumps(data, allow_nan=False, separators=(",", ":"))

@@ -1,0 +1,1 @@
+"""Model schema (bodies, joints, actuators, contact points, display geometry) and built-ins."""

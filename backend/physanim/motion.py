@@ -1,0 +1,68 @@
+"""The Motion document: what every task returns and what the page plays.
+
+A player needs nothing else: sample times, generalized coordinates and forces for the plots,
+world poses of bodies with their display geometry for the viewport, the solver's own report,
+validity figures, and handles (scene points bound to spec fields, which the page lets a person
+drag to edit the task and solve again).
+"""
+
+from typing import Literal
+
+from pydantic import BaseModel, Field
+
+from physanim.models.geometry import DisplayModel
+
+SolverStatus = Literal["succeeded", "infeasible", "iteration_limit", "cancelled", "failed"]
+
+
+class BodyTrack(BaseModel):
+    """World poses of one body, one row per sample (y up)."""
+
+    position: list[list[float]] = Field(description="[[x, y, z], ...] in metres")
+    quaternion: list[list[float]] = Field(description="[[w, x, y, z], ...]")
+
+
+class SolverReport(BaseModel):
+    """What the solver itself said. `status` comes from its return status."""
+
+    name: str = Field(description="solver used, e.g. 'ipopt' or 'seed-sqp'")
+    status: SolverStatus
+    return_status: str = Field(description="the solver's own words, e.g. IPOPT's 'Solve_Succeeded'")
+    iterations: int
+    objective: float | None = None
+    constraint_violation: float | None = Field(default=None, description="max |c| over equality constraints and bounds")
+    wall_time_s: float
+
+
+class Handle(BaseModel):
+    """A point in the scene bound to spec fields: dragging it edits the spec."""
+
+    name: str
+    label: str = ""
+    position: list[float] = Field(description="[x, y, z] in metres, world frame")
+    bind: dict[Literal["x", "y", "z"], str] = Field(
+        description="world axis -> JSON path of the spec field it sets, e.g. {'x': 'end'} or {'x': 'target.x'}"
+    )
+
+
+class ViolatedConstraint(BaseModel):
+    """A constraint that the returned iterate does not satisfy."""
+
+    name: str
+    time: float | None = Field(default=None, description="s; None for a constraint not tied to a time")
+    size: float = Field(description="amount of violation, in the constraint's units")
+
+
+class Motion(BaseModel):
+    """The result of every task."""
+
+    kind: str = Field(description="the task kind that produced it")
+    times: list[float] = Field(description="sample times (s)")
+    coordinates: dict[str, list[float]] = Field(description="generalized coordinates, one value per sample")
+    forces: dict[str, list[float]] = Field(description="applied generalized forces/torques, one value per sample")
+    bodies: dict[str, BodyTrack]
+    model: DisplayModel
+    solver: SolverReport
+    validity: dict[str, float] = Field(default_factory=dict, description="physical-consistency figures")
+    handles: list[Handle] = Field(default_factory=list)
+    violated_constraints: list[ViolatedConstraint] = Field(default_factory=list)

@@ -1,0 +1,38 @@
+"""One validated Settings, read once from the environment (PHYSANIM_*)."""
+
+import os
+from functools import lru_cache
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, model_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="PHYSANIM_", extra="ignore")
+
+    engine: Literal["embedded"] = Field(default="embedded", description="job engine")
+    data_dir: Path = Field(default=REPO_ROOT / "var", description="where the embedded store lives")
+    database_url: str | None = Field(default=None, description="SQLAlchemy URL; default SQLite under data_dir")
+    frontend_dir: Path = Field(default=REPO_ROOT / "frontend")
+    max_parallel_jobs: int = Field(
+        default_factory=lambda: max(1, (os.cpu_count() or 2) - 1), ge=1, description="embedded engine: jobs at once"
+    )
+    cancel_grace_s: float = Field(default=2.0, ge=0, description="seconds between the stop flag and the kill")
+    # Task limits, enforced at validation so a request never starts a job it cannot finish.
+    max_steps: int = Field(default=200_000, ge=3, description="time samples per task")
+    max_duration_s: float = Field(default=600.0, gt=0, description="simulated seconds per task")
+
+    @model_validator(mode="after")
+    def _default_database(self) -> "Settings":
+        if self.database_url is None:
+            self.database_url = f"sqlite:///{self.data_dir / 'physanim.sqlite3'}"
+        return self
+
+
+@lru_cache
+def get_settings() -> Settings:
+    return Settings()

@@ -1,0 +1,1 @@
+"""Spacetime constraints: problems over a whole time interval, their transcriptions, and solvers."""

@@ -1,0 +1,89 @@
+// The server's REST + SSE API, and nothing else. Errors come back as ApiError carrying the
+// HTTP status and the server's body, so the spec editor can show 422 details by field.
+
+export class ApiError extends Error {
+  constructor(status, body, fallback) {
+    super(describe(status, body, fallback));
+    this.status = status;
+    this.body = body;
+  }
+}
+
+// The server's own sentence when it gave one, otherwise a plain one.
+function describe(status, body, fallback) {
+  if (body && typeof body.message === 'string') return body.message;
+  if (body && typeof body.detail === 'string') return body.detail;
+  if (body && Array.isArray(body.detail)) return body.detail.map((d) => `${d.field ?? (d.loc ?? []).join('.')}: ${d.msg}`).join('; ');
+  return `${fallback} (HTTP ${status})`;
+}
+
+async function request(method, url, body) {
+  let res;
+  try {
+    res = await fetch(url, {
+      method,
+      headers: body === undefined ? {} : { 'Content-Type': 'application/json' },
+      body: body === undefined ? undefined : JSON.stringify(body),
+    });
+  } catch (err) {
+    throw new ApiError(0, null, `cannot reach the server at ${url}: ${err.message}`);
+  }
+  const text = await res.text();
+  let data = null;
+  try { data = text ? JSON.parse(text) : null; } catch { data = { message: text }; }
+  if (!res.ok) throw new ApiError(res.status, data, `${method} ${url} failed`);
+  return data;
+}
+
+export const api = {
+  health: () => request('GET', '/api/health'),
+  submit: (spec) => request('POST', '/api/jobs', spec),
+  job: (id) => request('GET', `/api/jobs/${encodeURIComponent(id)}`),
+  jobs: (offset = 0, limit = 20) => request('GET', `/api/jobs?offset=${offset}&limit=${limit}`),
+  result: (id) => request('GET', `/api/jobs/${encodeURIComponent(id)}/result`),
+  cancel: (id) => request('POST', `/api/jobs/${encodeURIComponent(id)}/cancel`),
+
+  // Follows a job's events: onProgress(progress) per `progress` event, onJob(job) for a
+  // status event of a job still going, then onStatus(job) once it has finished. If the stream breaks before the status event, falls back to polling the job so a
+  // proxy that drops SSE does not leave the page waiting. Returns stop().
+  follow(id, { onProgress, onStatus, onJob = () => {} }) {
+    let stopped = false;
+    let timer = null;
+    const source = new EventSource(`/api/jobs/${encodeURIComponent(id)}/events`);
+    const finish = (job) => {
+      if (stopped) return;
+      stop();
+      onStatus(job);
+    };
+    const poll = async () => {
+      if (stopped) return;
+      try {
+        const job = await api.job(id);
+        if (isFinished(job.status)) return finish(job);
+        onJob(job);
+      } catch { /* keep polling: the server may be restarting */ }
+      timer = setTimeout(poll, 500);
+    };
+    source.addEventListener('progress', (e) => { if (!stopped) onProgress(JSON.parse(e.data)); });
+    source.addEventListener('status', (e) => {
+      const job = JSON.parse(e.data);
+      if (isFinished(job.status)) finish(job); else if (!stopped) onJob(job);
+    });
+    source.onerror = () => {
+      // EventSource would reconnect by itself and replay; polling is simpler to reason about.
+      source.close();
+      if (!stopped && timer === null) poll();
+    };
+    function stop() {
+      stopped = true;
+      source.close();
+      if (timer !== null) clearTimeout(timer);
+    }
+    return stop;
+  },
+};
+
+export const FINISHED = ['succeeded', 'infeasible', 'failed', 'cancelled'];
+export const isFinished = (status) => FINISHED.includes(status);
+// Statuses whose result is a playable Motion (infeasible returns its last iterate).
+export const hasResult = (status) => status === 'succeeded' || status === 'infeasible';

@@ -1,0 +1,26 @@
+// One event bus for the whole page: areas of the screen never call each other directly,
+// so a new area (a second plot, a pose slider) plugs in by listening, not by editing others.
+//
+// Events in use (name: payload):
+//   spec-changed: {spec, reason}        the current spec was replaced (edit, undo, load)
+//   solve-requested: {spec}             someone wants the current spec solved
+//   job: job                            the current job changed (submitted, progress, finished)
+//   spec-errors: {message, detail}      the server (or JSON parsing) rejected the spec
+//   motion: motion                      a new Motion to play
+//   time: t                             the playhead moved (seconds)
+//   playing: bool                       play / pause
+//   handle-drag: {name, position}       a handle is being dragged (not yet committed)
+
+export function createBus() {
+  const listeners = new Map();
+  return {
+    on(name, fn) {
+      if (!listeners.has(name)) listeners.set(name, new Set());
+      listeners.get(name).add(fn);
+      return () => listeners.get(name).delete(fn);
+    },
+    emit(name, payload) {
+      for (const fn of listeners.get(name) ?? []) fn(payload);
+    },
+  };
+}
