@@ -6,7 +6,7 @@
 //   solve-requested: {spec}             someone wants the current spec solved
 //   job: job                            the current job changed (submitted, progress, finished)
 //   spec-errors: {message, detail}      the server (or JSON parsing) rejected the spec
-//   motion: motion                      a new Motion to play
+//   motion: {motion, job}               a new Motion to play, and the job it came from
 //   time: t                             the playhead moved (seconds)
 //   playing: bool                       play / pause
 //   handle-drag: {name, position}       a handle is being dragged (not yet committed)

@@ -67,7 +67,7 @@ export function createPlots(el, { bus, onSeek }) {
   const forces = createChart(el.querySelector('[data-plot=forces]'), 'Forces / torques', { onSeek });
   const coords = createChart(el.querySelector('[data-plot=coordinates]'), 'Coordinates', { onSeek });
 
-  bus.on('motion', (m) => {
+  bus.on('motion', ({ motion: m }) => {
     forces.setSeries(m.times, m.forces ?? {});
     coords.setSeries(m.times, m.coordinates ?? {});
   });

@@ -102,6 +102,7 @@ export function createViewport(container) {
   // --- the current Motion -----------------------------------------------------------------
   let bodies = null;
   let modelKey = null;
+  let characterKey = null;
   let player = null;
   let sceneRadius = 1;
   let framed = false;
@@ -160,8 +161,11 @@ export function createViewport(container) {
       bodies = buildBodies(motion.model);
       scene.add(bodies);
       modelKey = key;
-      framed = false; // a new character deserves a new view
     }
+    // A new character deserves a new view; an edit of the same one keeps the camera still
+    // (its shapes may change size with the spec, as the particle's radius does).
+    const character = JSON.stringify([motion.model?.name, (motion.model?.bodies ?? []).map((b) => b.name)]);
+    if (character !== characterKey) { characterKey = character; framed = false; }
     player?.dispose();
     player = createPlayer(bodies, motionToClip(motion));
     const box = motionBounds(motion);

@@ -1,0 +1,88 @@
+"""physanim serve | solve SPEC.json [-o MOTION.json] | openapi [-o openapi.yaml]"""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from pydantic import ValidationError
+
+
+def _serve(args: argparse.Namespace) -> int:
+    import uvicorn
+
+    uvicorn.run("physanim.api.app:create_app", factory=True, host=args.host, port=args.port, log_level="info")
+    return 0
+
+
+def _solve(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from physanim import tasks
+    from physanim.jobs.outcome import job_outcome
+    from physanim.progress import Progress
+
+    try:
+        data = json.loads(Path(args.spec).read_text())
+        spec = tasks.parse_spec(data)
+    except (OSError, json.JSONDecodeError) as err:
+        print(f"physanim: cannot read {args.spec}: {err}", file=sys.stderr)
+        return 2
+    except ValidationError as err:
+        for e in err.errors():
+            path = ".".join(str(p) for p in e["loc"]) or "spec"
+            print(f"physanim: {args.spec}: {path}: {e['msg']}", file=sys.stderr)
+        return 2
+    bar = tqdm(desc=f"{spec.kind}", unit="it", file=sys.stderr)
+
+    def report(progress: Progress) -> None:
+        bar.update(1)
+        bar.set_postfix(objective=progress.objective, violation=progress.constraint_violation, refresh=False)
+
+    motion = tasks.solve(spec, report=report)
+    bar.close()
+    status, error = job_outcome(motion)
+    text = motion.model_dump_json()
+    if args.output:
+        Path(args.output).write_text(text)
+    else:
+        sys.stdout.write(text + "\n")
+    s = motion.solver
+    print(f"physanim: {status} ({s.return_status}) in {s.iterations} iterations, objective {s.objective:.6g}, "
+          f"constraint violation {s.constraint_violation:.2e}, {s.wall_time_s * 1000:.1f} ms", file=sys.stderr)
+    if error:
+        print(f"physanim: {error['message']}", file=sys.stderr)
+    return 0 if status == "succeeded" else 1
+
+
+def _openapi(args: argparse.Namespace) -> int:
+    from physanim.api.openapi import openapi_yaml
+
+    text = openapi_yaml()
+    if args.output:
+        Path(args.output).write_text(text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="physanim", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    serve = sub.add_parser("serve", help="run the API and the studio page")
+    serve.add_argument("--host", default="127.0.0.1")
+    serve.add_argument("--port", type=int, default=8000)
+    serve.set_defaults(run=_serve)
+    solve = sub.add_parser("solve", help="solve a task spec without the server")
+    solve.add_argument("spec", help="task spec (JSON file)")
+    solve.add_argument("-o", "--output", help="write the Motion here (default: standard output)")
+    solve.set_defaults(run=_solve)
+    openapi = sub.add_parser("openapi", help="print the OpenAPI contract as YAML")
+    openapi.add_argument("-o", "--output")
+    openapi.set_defaults(run=_openapi)
+    args = parser.parse_args(argv)
+    return args.run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,135 @@
+"""The seed's particle: exact answers from an independent KKT solve, and the continuous optimum."""
+
+import numpy as np
+import pytest
+
+from physanim.tasks.particle import ParticleSpec, solve, solve_particle
+
+
+def spec(**fields: object) -> ParticleSpec:
+    base = {"kind": "particle", "mass": 3.0, "start": 0.5, "end": 2.5, "duration": 2.0, "steps": 60}
+    return ParticleSpec(**{**base, **fields})
+
+
+def kkt_reference(s: ParticleSpec) -> tuple[np.ndarray, np.ndarray]:
+    """The same quadratic problem written out by hand in numpy and solved as one dense KKT system.
+
+    Variables z = (x_0 .. x_{n+1}, f_1 .. f_n); minimize sum f^2 subject to the seed's constraints.
+    """
+    n, m, g = s.steps, s.mass, s.gravity
+    h = s.duration / (n - 1)
+    nx = n + 2
+    rows, rhs = [], []
+
+    def row() -> np.ndarray:
+        return np.zeros(nx + n)
+
+    r = row(); r[1] = 1; rows.append(r); rhs.append(s.start)          # c_a: x_1 = a
+    r = row(); r[n] = 1; rows.append(r); rhs.append(s.end)            # c_b: x_n = b
+    for i in range(1, n + 1):                                          # c_i: m acc_i - f_i = m g
+        r = row()
+        r[i - 1] += m / h**2; r[i] -= 2 * m / h**2; r[i + 1] += m / h**2
+        r[nx + i - 1] = -1
+        rows.append(r); rhs.append(m * g)
+    if s.rest_at_ends:
+        r = row(); r[1], r[0] = 1 / h, -1 / h; rows.append(r); rhs.append(0.0)
+        r = row(); r[n + 1], r[n] = 1 / h, -1 / h; rows.append(r); rhs.append(0.0)
+    A, b = np.array(rows), np.array(rhs)
+    Q = np.zeros((nx + n, nx + n)); Q[nx:, nx:] = 2 * np.eye(n)
+    K = np.block([[Q, A.T], [A, np.zeros((len(b), len(b)))]])
+    z = np.linalg.solve(K, np.concatenate([np.zeros(nx + n), b]))[: nx + n]
+    return z[1:n + 1], z[nx:]
+
+
+@pytest.mark.parametrize("solver", ["ipopt", "seed-sqp"])
+@pytest.mark.parametrize("rest", [True, False])
+@pytest.mark.parametrize("gravity", [0.0, -9.81])
+def test_discrete_solution_is_the_kkt_solution(solver: str, rest: bool, gravity: float) -> None:
+    s = spec(solver=solver, rest_at_ends=rest, gravity=gravity)
+    motion = solve(s)
+    x_ref, f_ref = kkt_reference(s)
+    assert motion.solver.status == "succeeded"
+    np.testing.assert_allclose(motion.coordinates["x"], x_ref, atol=1e-8, rtol=0)
+    np.testing.assert_allclose(motion.forces["f"], f_ref, atol=1e-8, rtol=0)
+
+
+def test_converges_to_the_continuous_optimum() -> None:
+    """x = a + D (3 s^2 - 2 s^3), f = m D (6 - 12 s) / T^2, R h -> 12 m^2 D^2 / T^3, first order in h."""
+    m, a, D, T = 3.0, 0.5, 2.0, 2.0
+    errors = []
+    for n in (50, 200, 800):
+        motion = solve(spec(steps=n))
+        t = np.array(motion.times)
+        s = t / T
+        x_err = np.max(np.abs(np.array(motion.coordinates["x"]) - (a + D * (3 * s**2 - 2 * s**3))))
+        f_err = np.max(np.abs(np.array(motion.forces["f"]) - m * D * (6 - 12 * s) / T**2))
+        R_h = motion.solver.objective * T / (n - 1)
+        errors.append((x_err, f_err, abs(R_h / (12 * m**2 * D**2 / T**3) - 1)))
+    for coarse, fine in zip(errors, errors[1:], strict=False):
+        for e_coarse, e_fine in zip(coarse, fine, strict=True):
+            assert e_fine < e_coarse / 3.5  # first order: 4x finer grid, about 4x smaller error
+    x_err, f_err, R_err = errors[-1]
+    assert x_err < 1e-3 * D and f_err < 2e-2 * m * D / T**2 * 6 and R_err < 5e-3
+
+
+def test_gravity_adds_the_constant_force_m_g() -> None:
+    m, g = 3.0, -9.81
+    f0 = np.array(solve(spec(gravity=0.0)).forces["f"])
+    fg = np.array(solve(spec(gravity=g)).forces["f"])
+    np.testing.assert_allclose(fg - f0, np.full_like(f0, -m * g), atol=1e-8)
+
+
+@pytest.mark.parametrize("gravity", [0.0, -9.81])
+def test_positions_only_is_ballistic(gravity: float) -> None:
+    motion = solve(spec(rest_at_ends=False, gravity=gravity))
+    np.testing.assert_allclose(motion.forces["f"], 0.0, atol=1e-8)
+    x, t = np.array(motion.coordinates["x"]), np.array(motion.times)
+    acceleration = np.diff(x, 2) / (t[1] - t[0]) ** 2
+    np.testing.assert_allclose(acceleration, gravity, atol=1e-6)
+    assert x[0] == pytest.approx(0.5, abs=1e-10) and x[-1] == pytest.approx(2.5, abs=1e-10)
+
+
+def test_seed_sqp_agrees_with_ipopt_in_one_iteration() -> None:
+    ipopt = solve(spec(steps=300, gravity=-9.81, solver="ipopt"))
+    sqp = solve(spec(steps=300, gravity=-9.81, solver="seed-sqp"))
+    assert sqp.solver.iterations == 1 and sqp.solver.status == "succeeded"
+    np.testing.assert_allclose(sqp.coordinates["x"], ipopt.coordinates["x"], atol=1e-8, rtol=0)
+    np.testing.assert_allclose(sqp.forces["f"], ipopt.forces["f"], atol=1e-8, rtol=0)
+    assert sqp.solver.objective == pytest.approx(ipopt.solver.objective, rel=1e-10)
+
+
+def test_force_bound_is_respected_or_reported_infeasible() -> None:
+    """Rest to rest over D in T needs at least the bang-bang force 4 m D / T^2 = 6 N here."""
+    bound = 6.6
+    free = solve(spec(steps=200))
+    bounded = solve(spec(steps=200, max_force=bound))
+    assert bounded.solver.status == "succeeded"
+    assert np.max(np.abs(bounded.forces["f"])) <= bound * (1 + 1e-7)
+    assert np.max(np.abs(free.forces["f"])) > bound  # so the bound is really active
+    assert bounded.solver.objective > free.solver.objective
+    too_weak = solve(spec(steps=200, max_force=5.4))
+    assert too_weak.solver.status == "infeasible"
+    assert too_weak.violated_constraints and too_weak.violated_constraints[0].size > 1e-3
+    assert {v.name for v in too_weak.violated_constraints} <= {"start", "end", "dynamics", "rest_start", "rest_end"}
+
+
+def test_validity_resimulation_converges() -> None:
+    coarse = solve(spec(steps=50)).validity
+    fine = solve(spec(steps=400)).validity
+    assert fine["resimulated_end_error_m"] < coarse["resimulated_end_error_m"] / 10
+    assert fine["dynamics_residual_N"] < 1e-8
+
+
+@pytest.mark.parametrize("solver", ["ipopt", "seed-sqp"])
+def test_stop_flag_cancels_the_solve(solver: str) -> None:
+    result, _, _ = solve_particle(spec(solver=solver, max_force=None), should_stop=lambda: True)
+    assert result.status == "cancelled"
+    assert result.return_status == "User_Requested_Stop"
+
+
+def test_progress_is_reported_per_iteration() -> None:
+    seen = []
+    solve(spec(max_force=6.6, steps=100), report=seen.append)
+    assert len(seen) > 3
+    assert [p.iteration for p in seen] == list(range(len(seen)))
+    assert seen[-1].constraint_violation < 1e-6
