@@ -20,7 +20,7 @@ export const DEFAULT_SPEC = {
 };
 
 const bus = createBus();
-const settings = { timeScale: 1, loop: true, shadows: true, grid: true };
+const settings = { timeScale: 1, loop: true, shadows: true, grid: true, trails: true };
 const commands = createCommandStack();
 
 const state = {
@@ -67,6 +67,7 @@ createGui(document.getElementById('gui'), {
     frame: () => viewport.reframe(),
     setShadows: (on) => viewport.setShadows(on),
     setGrid: (on) => viewport.setGrid(on),
+    setTrails: (on) => viewport.setTrails(on),
     undo: () => commands.undo(),
     redo: () => commands.redo(),
   },
@@ -74,7 +75,10 @@ createGui(document.getElementById('gui'), {
 
 function solve(spec) {
   state.lastSubmittedSpec = spec;
-  return jobs.solve(spec);
+  return jobs.solve(spec).then((job) => {
+    if (!job && !state.motion) viewport.setHint('No motion: the spec was not accepted (see the side panel).');
+    return job;
+  });
 }
 
 // Solve: text typed into the editor becomes one command (so it can be undone), which
@@ -94,7 +98,11 @@ bus.on('spec-changed', ({ spec, reason }) => {
   if (reason !== 'load job') solve(spec);
 });
 bus.on('spec-errors', (e) => editor.showErrors(e && { ...e, title: 'The server refused this spec' }));
-bus.on('job', (job) => { state.job = job; state.jobId = job.id; });
+bus.on('job', (job) => {
+  state.job = job;
+  state.jobId = job.id;
+  if (!state.motion && ['failed', 'cancelled'].includes(job.status)) viewport.setHint(`No motion: the job ${job.status}.`);
+});
 bus.on('motion', ({ motion, job }) => {
   try {
     viewport.setMotion(motion);
@@ -103,6 +111,7 @@ bus.on('motion', ({ motion, job }) => {
     jobs.showError({ code: 'motion', message: `cannot play this motion: ${err.message}` });
     return;
   }
+  viewport.setHint('');
   state.motion = motion;
   state.motionJobId = job.id;
   handles.setHandles(motion.handles ?? []);
@@ -132,14 +141,16 @@ api.health()
 editor.setSpec(state.spec);
 // On load the default spec is solved once, so the page opens on a motion; ?autosolve=0 waits for Solve.
 if (new URLSearchParams(location.search).get('autosolve') !== '0') {
+  viewport.setHint('Solving the default particle spec (the page does this once on load)…');
   solve(state.spec);
 } else {
+  viewport.setHint('No motion yet: press Solve.');
   jobs.setStatus('idle', 'Press Solve to run the spec.');
 }
 
 // A small hook for tests and the console. Screen points are CSS pixels in page coordinates.
 window.physanim = {
-  state, bus, commands, settings,
+  state, bus, commands, settings, viewport,
   project: (xyz) => viewport.project(xyz),
   gizmoArrow: (axis = 'X') => { const w = handles.gizmoArrowWorld(axis); return w && viewport.project(w); },
   handlePositions: () => handles.positions(),

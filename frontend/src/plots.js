@@ -10,12 +10,13 @@ const AXIS = { stroke: '#9aa4b2', grid: { stroke: '#262b33', width: 1 }, ticks: 
 function createChart(el, title, { onSeek }) {
   el.innerHTML = `<div class="plot-title">${title}</div><div class="plot-body"></div>`;
   const body = el.querySelector('.plot-body');
+  el.classList.add('empty');
   let chart = null;
   let hovering = false;
   let pressed = false;
   let time = 0;
 
-  const size = () => ({ width: Math.max(body.clientWidth, 100), height: Math.max(el.clientHeight - 64, 80) });
+  const size = () => ({ width: Math.max(body.clientWidth, 100), height: Math.max(el.clientHeight - 52, 80) });
 
   function showTime(t) {
     time = t;
@@ -41,7 +42,7 @@ function createChart(el, title, { onSeek }) {
       cursor: { drag: { x: false, y: false }, y: false, points: { size: 7 } },
       legend: { live: true },
       scales: { x: { time: false } },
-      axes: [{ ...AXIS, label: 't (s)', labelSize: 18 }, { ...AXIS, size: 56 }],
+      axes: [{ ...AXIS, label: 't (s)', labelSize: 16, size: 36 }, { ...AXIS, size: 56, space: 20 }],
       series: [
         { label: 't', value: (u, v) => (v == null ? '–' : v.toFixed(3)) },
         ...names.map((n, i) => ({ label: n, stroke: PALETTE[i % PALETTE.length], width: 2, value: (u, v) => (v == null ? '–' : v.toPrecision(4)) })),

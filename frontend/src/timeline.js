@@ -4,14 +4,22 @@
 
 import { sampleIndex, sampleSeries, timeRange } from './playback.js';
 
+// Inline SVG: icon glyphs are missing from many system fonts (and from headless Chromium's).
+const ICON = {
+  back: '<svg viewBox="0 0 16 16"><path d="M3 2h2v12H3zM14 2v12L6 8z"/></svg>',
+  fwd: '<svg viewBox="0 0 16 16"><path d="M11 2h2v12h-2zM2 2v12l8-6z"/></svg>',
+  play: '<svg viewBox="0 0 16 16"><path d="M4 2v12l10-6z"/></svg>',
+  pause: '<svg viewBox="0 0 16 16"><path d="M3 2h4v12H3zM9 2h4v12H9z"/></svg>',
+};
+
 const fmt = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(2) : v.toFixed(3)) : '–');
 
 export function createTimeline(el, { bus, viewport, settings }) {
   el.innerHTML = `
     <div class="timeline-row">
-      <button class="icon" data-act="back" title="previous sample (,)">⏮</button>
-      <button class="icon play" data-act="play" title="play / pause (space)">▶</button>
-      <button class="icon" data-act="fwd" title="next sample (.)">⏭</button>
+      <button class="icon" data-act="back" title="previous sample (,)" aria-label="previous sample">${ICON.back}</button>
+      <button class="icon play" data-act="play" title="play / pause (space)" aria-label="play">${ICON.play}</button>
+      <button class="icon" data-act="fwd" title="next sample (.)" aria-label="next sample">${ICON.fwd}</button>
       <input class="scrub" type="range" min="0" max="1" step="any" value="0" aria-label="time" disabled>
       <span class="time-readout">t = – s</span>
     </div>
@@ -57,7 +65,8 @@ export function createTimeline(el, { bus, viewport, settings }) {
     if (time >= range.end) setTime(range.start);
     playing = true;
     stopAnimator = viewport.addAnimator(advance);
-    playBtn.textContent = '⏸';
+    playBtn.innerHTML = ICON.pause;
+    playBtn.setAttribute('aria-label', 'pause');
     bus.emit('playing', true);
   }
 
@@ -66,7 +75,8 @@ export function createTimeline(el, { bus, viewport, settings }) {
     playing = false;
     stopAnimator?.();
     stopAnimator = null;
-    playBtn.textContent = '▶';
+    playBtn.innerHTML = ICON.play;
+    playBtn.setAttribute('aria-label', 'play');
     bus.emit('playing', false);
   }
 

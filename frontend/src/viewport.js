@@ -10,14 +10,46 @@ import { createPlayer, motionToClip } from './playback.js';
 
 const BACKGROUND = 0x14171c;
 
+// A lit, shadow-receiving floor with 10 cm and 1 m grid lines, anti-aliased with screen-space
+// derivatives and faded out where the cells get smaller than a few pixels.
+function gridFloorMaterial(uniforms) {
+  const material = new THREE.MeshStandardMaterial({ color: 0x1a1d23, roughness: 0.95 });
+  material.onBeforeCompile = (shader) => {
+    Object.assign(shader.uniforms, uniforms);
+    shader.vertexShader = shader.vertexShader
+      .replace('#include <common>', '#include <common>\nvarying vec3 vGridPos;')
+      .replace('#include <begin_vertex>', '#include <begin_vertex>\nvGridPos = (modelMatrix * vec4(transformed, 1.0)).xyz;');
+    shader.fragmentShader = shader.fragmentShader
+      .replace('#include <common>', `#include <common>
+        varying vec3 vGridPos;
+        uniform float uGridOpacity;
+        uniform vec3 uGridMinor;
+        uniform vec3 uGridMajor;
+        float gridLine(vec2 p, float spacing) {
+          vec2 q = p / spacing;
+          vec2 w = fwidth(q);
+          vec2 g = abs(fract(q - 0.5) - 0.5) / max(w, vec2(1e-4));
+          return (1.0 - min(min(g.x, g.y), 1.0)) * (1.0 - smoothstep(0.12, 0.4, max(w.x, w.y)));
+        }`)
+      .replace('#include <color_fragment>', `#include <color_fragment>
+        diffuseColor.rgb = mix(diffuseColor.rgb, uGridMinor, uGridOpacity * gridLine(vGridPos.xz, 0.1));
+        diffuseColor.rgb = mix(diffuseColor.rgb, uGridMajor, uGridOpacity * gridLine(vGridPos.xz, 1.0));`);
+  };
+  return material;
+}
+
 export function createViewport(container) {
   // preserveDrawingBuffer lets a test (or a "save image" button) read the canvas back.
   const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
   renderer.shadowMap.enabled = true;
-  renderer.shadowMap.type = THREE.PCFSoftShadowMap;
+  renderer.shadowMap.type = THREE.PCFShadowMap;
   renderer.domElement.className = 'viewport-canvas';
   container.append(renderer.domElement);
+
+  const hint = document.createElement('div');
+  hint.className = 'viewport-hint';
+  container.append(hint);
 
   const labels = new CSS2DRenderer();
   labels.domElement.className = 'viewport-labels';
@@ -37,23 +69,19 @@ export function createViewport(container) {
   sun.shadow.bias = -0.0005;
   scene.add(sun, sun.target);
 
-  const floor = new THREE.Mesh(
-    new THREE.PlaneGeometry(200, 200),
-    new THREE.MeshStandardMaterial({ color: 0x1d2128, roughness: 0.95 }),
-  );
+  // The grid is drawn by the floor's own shader rather than with GridHelper lines: lines that
+  // pass behind the camera vanish in some software renderers (SwiftShader), triangles do not.
+  const gridUniforms = {
+    uGridOpacity: { value: 1 },
+    uGridMinor: { value: new THREE.Color(0x2f3540) },
+    uGridMajor: { value: new THREE.Color(0x4a5362) },
+  };
+  const floor = new THREE.Mesh(new THREE.PlaneGeometry(400, 400), gridFloorMaterial(gridUniforms));
   floor.rotation.x = -Math.PI / 2;
   floor.receiveShadow = true;
-  const grid = new THREE.GridHelper(20, 200, 0x3a4250, 0x262b33);
-  grid.material.transparent = true;
-  grid.material.opacity = 0.8;
   const ground = new THREE.Group();
-  ground.add(floor, grid);
-  grid.position.y = 0.0005; // above the floor, so the lines do not flicker through it
+  ground.add(floor);
   scene.add(ground);
-
-  const axes = new THREE.AxesHelper(0.25); // x red, y green, z blue: which way the bind axes go
-  axes.position.y = 0.001;
-  ground.add(axes);
 
   const orbit = new OrbitControls(camera, renderer.domElement);
   orbit.addEventListener('change', () => requestRender());
@@ -134,7 +162,9 @@ export function createViewport(container) {
     const dist = (sceneRadius * 1.35) / Math.sin(fov / 2) / Math.min(camera.aspect, 1.6);
     camera.position.copy(center).add(new THREE.Vector3(0.15, 0.45, 1).normalize().multiplyScalar(dist));
     camera.near = dist / 100;
-    camera.far = dist * 20;
+    camera.far = dist * 40;
+    scene.fog.near = dist * 3;
+    scene.fog.far = dist * 15;
     camera.updateProjectionMatrix();
     orbit.target.copy(center);
     orbit.update();
@@ -153,6 +183,8 @@ export function createViewport(container) {
     cam.updateProjectionMatrix();
   }
 
+  frameBounds(new THREE.Box3(new THREE.Vector3(-0.5, 0, -0.3), new THREE.Vector3(1.5, 0.5, 0.3))); // until a motion comes
+
   function setMotion(motion) {
     current = motion;
     const key = JSON.stringify(motion.model ?? null);
@@ -168,12 +200,29 @@ export function createViewport(container) {
     if (character !== characterKey) { characterKey = character; framed = false; }
     player?.dispose();
     player = createPlayer(bodies, motionToClip(motion));
+    setTrails(motion);
     const box = motionBounds(motion);
     // The floor stays at y = 0 unless something goes below it.
     ground.position.y = Math.min(0, box.min.y);
     if (!framed) { frameBounds(box); framed = true; }
     placeLights(box);
     requestRender();
+  }
+
+  // The path of every body over the whole motion, faint, so a still frame shows where it goes.
+  const trails = new THREE.Group();
+  trails.name = 'trails';
+  scene.add(trails);
+  function setTrails(motion) {
+    for (const line of trails.children) { line.geometry.dispose(); line.material.dispose(); }
+    trails.clear();
+    const colors = new Map((motion.model?.bodies ?? []).map((b) => [b.name, b.geometry?.[0]?.color ?? '#8aa4c8']));
+    for (const [name, track] of Object.entries(motion.bodies ?? {})) {
+      if (track.position.length < 2) continue;
+      const geometry = new THREE.BufferGeometry().setAttribute('position', new THREE.Float32BufferAttribute(track.position.flat(), 3));
+      const material = new THREE.LineBasicMaterial({ color: colors.get(name), transparent: true, opacity: 0.45 });
+      trails.add(new THREE.Line(geometry, material));
+    }
   }
 
   function seek(t) {
@@ -195,6 +244,9 @@ export function createViewport(container) {
     get sceneRadius() { return sceneRadius; },
     get bodies() { return bodies; },
     setShadows(on) { renderer.shadowMap.enabled = on; scene.traverse((o) => { if (o.material) o.material.needsUpdate = true; }); requestRender(); },
-    setGrid(on) { grid.visible = on; axes.visible = on; requestRender(); },
+    setGrid(on) { gridUniforms.uGridOpacity.value = on ? 1 : 0; requestRender(); },
+    setTrails(on) { trails.visible = on; requestRender(); },
+    // A sentence over the view (e.g. "Solving…" before the first motion); '' hides it.
+    setHint(text) { hint.textContent = text; hint.hidden = !text; },
   };
 }

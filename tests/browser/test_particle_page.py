@@ -97,14 +97,15 @@ def test_particle_page_solves_plays_and_resolves_after_a_drag(page: Page, physan
         f"no pixel of the sphere's colour at the particle: {stats['around']}"
     page.locator(".app").screenshot(path=str(artifacts / "particle-solved.png"))
 
-    # Frames advance while playing, and the particle moves on screen ...
+    # Frames advance while playing, and the particle moves on screen (counted, not timed:
+    # software WebGL on a busy machine may draw only a few frames a second) ...
     page.evaluate("physanim.play()")
     f0, t0 = state(page, "framesRendered"), state(page, "time")
     x0 = page.evaluate("physanim.project(physanim.bodyPosition('particle')).x")
-    page.wait_for_timeout(400)
-    f1, t1 = state(page, "framesRendered"), state(page, "time")
+    page.wait_for_function("f0 => physanim.state.framesRendered >= f0 + 5", arg=f0, timeout=20_000)
+    t1 = state(page, "time")
     x1 = page.evaluate("physanim.project(physanim.bodyPosition('particle')).x")
-    assert f1 - f0 >= 5, (f0, f1)
+    assert state(page, "playing")
     assert t1 != t0 and x1 != x0
     # ... and stop when nothing moves (render on demand, no busy loop).
     page.evaluate("physanim.pause()")

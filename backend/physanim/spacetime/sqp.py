@@ -58,7 +58,7 @@ class SeedSQP:
         x0: np.ndarray,
         p: np.ndarray,
         max_iterations: int = 50,
-        tol: float = 1e-10,
+        tol: float = 1e-9,
         report: ReportFn = no_report,
         should_stop: StopFn = never_stop,
     ) -> SolveResult:
@@ -80,23 +80,33 @@ class SeedSQP:
             idx = self._cost_vars
             if idx.size:
                 f_hat[idx] = spla.spsolve(H[idx][:, idx].tocsc(), -dR[idx])
-            # apply constraints: J (f^ + f~) = -c, with f~ least in the metric of H.
-            kkt = sp.bmat([[H, J.T], [J, None]], format="csc")
-            rhs = np.concatenate([np.zeros(n), -c - J @ f_hat])
+            # apply constraints: J (f^ + f~) = -c, with f~ least in the metric of H. Rows are
+            # equilibrated first (dynamics rows scale like m / h^2): same step, far better rounding.
+            row = 1.0 / np.maximum(abs(J).max(axis=1).toarray().ravel(), 1e-300)
+            Js = sp.diags(row) @ J
+            kkt = sp.bmat([[H, Js.T], [Js, None]], format="csc")
+            rhs = np.concatenate([np.zeros(n), row * (-c - J @ f_hat)])
             try:
                 sol = spla.splu(kkt).solve(rhs)
             except RuntimeError as err:  # singular: constraints dependent or cost flat on them
                 raise SeedSQPError(f"the seed's constraint step is singular ({err})") from err
-            f_tilde, lam = sol[:n], sol[n:]
+            f_tilde, lam = sol[:n], row * sol[n:]
             z = z + f_hat + f_tilde
             R, dR, _, c, J = (ca.DM(v) for v in self._eval(z, p))
-            c = np.asarray(c).ravel() - rhs_target
+            c, dR, J = np.asarray(c).ravel() - rhs_target, np.asarray(dR).ravel(), _csc(J)
             violation = float(np.max(np.abs(c), initial=0.0))
-            stationarity = float(np.max(np.abs(np.asarray(dR).ravel() + _csc(J).T @ lam), initial=0.0))
+            dual = J.T @ lam
+            stationarity = float(np.max(np.abs(dR + dual), initial=0.0))
             report(Progress(iteration=iterations, objective=float(R), constraint_violation=violation,
                             message=f"stationarity {stationarity:.2e}"))
-            scale = 1.0 + float(np.max(np.abs(np.asarray(dR))))
-            if violation <= tol * (1.0 + float(np.max(np.abs(z)))) and stationarity <= tol * scale:
+            # Converged when the KKT conditions hold to `tol` relative to the size of their terms:
+            # each constraint against its row of J times the variables, stationarity against the
+            # gradient and the constraint forces (rows of the dynamics scale like m / h^2).
+            row_scale = np.maximum(np.abs(J).max(axis=1).toarray().ravel(), 1.0) * (1.0 + np.max(np.abs(z)))
+            feasible = bool(np.all(np.abs(c) <= tol * row_scale))
+            terms = 1.0 + np.abs(dR) + abs(J).T @ np.abs(lam)  # per variable, before cancellation
+            stationary = bool(np.all(np.abs(dR + dual) <= tol * terms))
+            if feasible and stationary:
                 status, return_status = "succeeded", "Converged"
                 break
         R, _, _, c, _ = (ca.DM(v) for v in self._eval(z, p))

@@ -1,0 +1,79 @@
+"""Compile hot casadi.Functions to C with the system compiler, cached on disk by the code's hash.
+
+The key is the SHA-256 of the generated C source plus compiler and flags: the same expression
+always finds its shared library again, in any process, and a changed model or algorithm gets a
+new one. Without a compiler (or with PHYSANIM_NO_COMPILE=1) the Function is returned as is and
+runs in CasADi's virtual machine: slower, same numbers.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+
+log = logging.getLogger(__name__)
+
+CACHE_ENV = "PHYSANIM_CACHE_DIR"
+NO_COMPILE_ENV = "PHYSANIM_NO_COMPILE"
+DEFAULT_FLAGS = ("-O2", "-fno-math-errno")  # errno-free sqrt/sin keep the code vectorizable and short
+_loaded: dict[str, ca.Function] = {}
+
+
+def cache_dir() -> Path:
+    """Where compiled functions live: $PHYSANIM_CACHE_DIR, else $XDG_CACHE_HOME/physanim, else ~/.cache/physanim."""
+    if os.environ.get(CACHE_ENV):
+        return Path(os.environ[CACHE_ENV])
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return base / "physanim" / "casadi"
+
+
+def compiler() -> str | None:
+    """Path of the C compiler ($CC, gcc or cc), or None when there is none or compilation is switched off."""
+    if os.environ.get(NO_COMPILE_ENV, "") not in ("", "0"):
+        return None
+    for name in (os.environ.get("CC"), "gcc", "cc"):
+        if name and (path := shutil.which(name)):
+            return path
+    return None
+
+
+def compile_function(f: ca.Function, *, flags: tuple[str, ...] = DEFAULT_FLAGS, directory: Path | None = None) -> ca.Function:
+    """f as compiled C (an external Function with the same inputs and outputs), or f itself without a compiler."""
+    cc = compiler()
+    if cc is None:
+        return f
+    name = f.name()
+    generator = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+    generator.add(f)
+    source = generator.dump()
+    key = hashlib.sha256("\0".join([source, cc, *flags, ca.__version__]).encode()).hexdigest()[:24]
+    library = (directory or cache_dir()) / f"{name}_{key}.so"
+    if str(library) in _loaded:
+        return _loaded[str(library)]
+    if not library.exists():
+        try:
+            _build(cc, flags, source, library)
+        except (OSError, subprocess.CalledProcessError) as error:
+            detail = getattr(error, "stderr", "") or error
+            log.warning("compiling %s failed, using the interpreter: %s", name, detail)
+            return f
+    compiled = ca.external(name, str(library))
+    _loaded[str(library)] = compiled
+    return compiled
+
+
+def _build(cc: str, flags: tuple[str, ...], source: str, library: Path) -> None:
+    library.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=library.parent) as tmp:
+        c_file, so_file = Path(tmp) / "f.c", Path(tmp) / library.name
+        c_file.write_text(source)
+        subprocess.run([cc, *flags, "-shared", "-fPIC", "-o", str(so_file), str(c_file), "-lm"],
+                       check=True, capture_output=True, text=True, timeout=600)
+        os.replace(so_file, library)  # atomic: a concurrent job sees no library or a whole one

@@ -1,0 +1,110 @@
+"""The embedded engine and the store, without HTTP: crashes, kills, interrupted jobs, claims."""
+
+import os
+import signal
+import time
+from pathlib import Path
+
+import pytest
+
+from physanim.jobs.embedded import EmbeddedEngine
+from physanim.jobs.store import JobStore
+from physanim.settings import Settings
+
+SLOW = {"kind": "particle", "steps": 200_000, "duration": 2.0, "end": 2.0, "max_force": 2.05,
+        "mass": 1.0, "start": 0.0, "rest_at_ends": True, "gravity": 0.0, "solver": "ipopt"}
+QUICK = {**SLOW, "steps": 50, "max_force": None}
+
+
+@pytest.fixture
+def store(tmp_path: Path) -> JobStore:
+    store = JobStore(f"sqlite:///{tmp_path / 'jobs.sqlite3'}")
+    store.create_schema()
+    yield store
+    store.close()
+
+
+def wait_status(store: JobStore, job_id: str, statuses: tuple[str, ...], timeout: float = 60):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        job = store.get(job_id)
+        if job.status in statuses:
+            return job
+        time.sleep(0.05)
+    raise AssertionError(f"{job_id} stayed {store.get(job_id).status}")
+
+
+def test_a_killed_job_process_is_marked_failed_with_the_reason(store: JobStore, tmp_path: Path) -> None:
+    engine = EmbeddedEngine(store, Settings(data_dir=tmp_path, max_parallel_jobs=1))
+    engine.start()
+    try:
+        job = store.create("particle", SLOW)
+        engine.submit(job.id)
+        wait_status(store, job.id, ("running",))
+        deadline = time.monotonic() + 30
+        while job.id not in engine._running and time.monotonic() < deadline:
+            time.sleep(0.01)
+        os.kill(engine._running[job.id].process.pid, signal.SIGKILL)
+        failed = wait_status(store, job.id, ("failed",))
+        assert failed.error["code"] == "process_died"
+        assert "signal 9" in failed.error["message"]
+        # the engine goes on with the next job
+        nxt = store.create("particle", QUICK)
+        engine.submit(nxt.id)
+        assert wait_status(store, nxt.id, ("succeeded",)).status == "succeeded"
+    finally:
+        engine.stop()
+
+
+def test_a_job_that_ignores_its_stop_flag_is_killed_after_the_grace_period(store: JobStore, tmp_path: Path) -> None:
+    engine = EmbeddedEngine(store, Settings(data_dir=tmp_path, max_parallel_jobs=1, cancel_grace_s=0.5))
+    engine.start()
+    try:
+        job = store.create("particle", SLOW)
+        engine.submit(job.id)
+        wait_status(store, job.id, ("running",))
+        time.sleep(0.5)
+        # SIGSTOP: the process can no longer read its flag, as a solver stuck inside one long factorization
+        os.kill(engine._running[job.id].process.pid, signal.SIGSTOP)
+        started = time.monotonic()
+        assert engine.cancel(job.id)
+        cancelled = wait_status(store, job.id, ("cancelled", "failed"))
+        assert cancelled.status == "cancelled" and "grace period" in cancelled.error["message"]
+        assert time.monotonic() - started < 5
+    finally:
+        engine.stop()
+
+
+def test_jobs_left_running_by_a_dead_server_are_marked_interrupted(store: JobStore, tmp_path: Path) -> None:
+    job = store.create("particle", QUICK)
+    assert store.claim(job.id, "embedded:elsewhere:1")
+    queued = store.create("particle", QUICK)
+    engine = EmbeddedEngine(store, Settings(data_dir=tmp_path))
+    engine.start()
+    try:
+        interrupted = store.get(job.id)
+        assert interrupted.status == "failed" and interrupted.error["code"] == "interrupted"
+        assert wait_status(store, queued.id, ("succeeded",)).status == "succeeded"  # queued work is not lost
+    finally:
+        engine.stop()
+
+
+def test_a_job_is_claimed_once(store: JobStore) -> None:
+    job = store.create("particle", QUICK)
+    assert store.claim(job.id, "a")
+    assert not store.claim(job.id, "b")
+    assert store.get(job.id).worker == "a"
+    assert store.finish(job.id, "succeeded", motion_json="{}")
+    assert not store.finish(job.id, "failed")  # a final status is final
+
+
+def test_an_exception_in_a_task_fails_the_job_with_its_reason(store: JobStore, tmp_path: Path) -> None:
+    engine = EmbeddedEngine(store, Settings(data_dir=tmp_path))
+    engine.start()
+    try:
+        job = store.create("particle", {"kind": "particle", "mass": -1})  # invalid: stored behind the API's back
+        engine.submit(job.id)
+        failed = wait_status(store, job.id, ("failed",))
+        assert failed.error["code"] == "exception" and "mass" in failed.error["message"]
+    finally:
+        engine.stop()
