@@ -37,6 +37,7 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
 
   let current = null;     // the current job (latest known JSON)
   let stopFollow = null;
+  let submissions = 0;    // a later Solve supersedes an earlier one still being submitted
 
   function setStatus(status, words) {
     badge.dataset.status = status;
@@ -113,10 +114,12 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
     showError(null);
     showProgress(null);
     setStatus('submitting');
+    const submission = ++submissions;
     let job;
     try {
       job = await api.submit(spec);
     } catch (err) {
+      if (submission !== submissions) return null;
       if (err instanceof ApiError && err.status === 422) {
         setStatus('rejected');
         bus.emit('spec-errors', { message: err.message, detail: err.body?.detail });
@@ -124,6 +127,11 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
         setStatus('failed', `Could not submit: ${err.message}`);
       }
       return null;
+    }
+    if (submission !== submissions) {
+      // Solve was pressed again while this one was on its way: it is not wanted any more.
+      if (!isFinished(job.status)) api.cancel(job.id).catch(() => {});
+      return job;
     }
     update(job);
     if (isFinished(job.status)) { finished(job); return job; }

@@ -22,6 +22,7 @@ export const DEFAULT_SPEC = {
 const bus = createBus();
 const settings = { timeScale: 1, loop: true, shadows: true, grid: true, trails: true };
 const commands = createCommandStack();
+let loadingJob = false; // true while a job from the history list replaces the spec
 
 const state = {
   spec: DEFAULT_SPEC,
@@ -55,7 +56,9 @@ const jobs = createJobsPanel(document.getElementById('jobs'), {
   bus,
   onSolve: solveFromEditor,
   onLoadJob: (job, motion) => {
+    loadingJob = true; // its motion is at hand: no need to solve it again (undo and redo do)
     commands.execute(replaceSpec(store, job.spec, 'load job'));
+    loadingJob = false;
     bus.emit('motion', { motion, job });
   },
 });
@@ -91,11 +94,11 @@ function solveFromEditor() {
   return null;
 }
 
-bus.on('spec-changed', ({ spec, reason }) => {
+bus.on('spec-changed', ({ spec }) => {
   editor.setSpec(spec);
   handles.syncToSpec(spec);
-  // A loaded job already has its motion; every other edit (drag, text, undo, redo) re-solves.
-  if (reason !== 'load job') solve(spec);
+  // Every edit (drag, text, undo, redo) re-solves, except loading a job that has its motion.
+  if (!loadingJob) solve(spec);
 });
 bus.on('spec-errors', (e) => editor.showErrors(e && { ...e, title: 'The server refused this spec' }));
 bus.on('job', (job) => {
@@ -123,6 +126,7 @@ bus.on('playing', (p) => { state.playing = p; });
 
 document.addEventListener('keydown', (e) => {
   if (e.target.closest?.('textarea, input, select')) return; // typing keeps its own keys
+  if (e.key === ' ' && e.target.closest?.('button, summary')) return; // space presses a focused button
   const mod = e.ctrlKey || e.metaKey;
   const key = e.key.toLowerCase();
   if (mod && key === 'z' && !handles.dragging) { e.preventDefault(); if (e.shiftKey) commands.redo(); else commands.undo(); }
