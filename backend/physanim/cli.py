@@ -1,4 +1,4 @@
-"""physanim serve | solve SPEC.json [-o MOTION.json] | openapi [-o openapi.yaml]"""
+"""physanim serve | solve SPEC.json [-o MOTION.json] | worker | migrate | openapi [-o openapi.yaml]"""
 
 import argparse
 import json
@@ -55,6 +55,24 @@ def _solve(args: argparse.Namespace) -> int:
     return 0 if status == "succeeded" else 1
 
 
+def _worker(args: argparse.Namespace) -> int:
+    from physanim.jobs.rq_worker import run_worker
+
+    run_worker(burst=args.burst, name=args.name)
+    return 0
+
+
+def _migrate(args: argparse.Namespace) -> int:
+    from physanim.jobs.store import JobStore
+    from physanim.settings import get_settings
+
+    store = JobStore(get_settings().database_url or "")
+    store.migrate()
+    store.close()
+    print("physanim: the job store is at the newest migration", file=sys.stderr)
+    return 0
+
+
 def _openapi(args: argparse.Namespace) -> int:
     from physanim.api.openapi import openapi_yaml
 
@@ -77,6 +95,12 @@ def main(argv: list[str] | None = None) -> int:
     solve.add_argument("spec", help="task spec (JSON file)")
     solve.add_argument("-o", "--output", help="write the Motion here (default: standard output)")
     solve.set_defaults(run=_solve)
+    worker = sub.add_parser("worker", help="run an RQ worker (engine rq; PHYSANIM_REDIS_URL, PHYSANIM_DATABASE_URL)")
+    worker.add_argument("--burst", action="store_true", help="stop when the queue is empty")
+    worker.add_argument("--name", help="worker name (default: physanim-HOST-PID)")
+    worker.set_defaults(run=_worker)
+    migrate = sub.add_parser("migrate", help="apply the job store's migrations")
+    migrate.set_defaults(run=_migrate)
     openapi = sub.add_parser("openapi", help="print the OpenAPI contract as YAML")
     openapi.add_argument("-o", "--output")
     openapi.set_defaults(run=_openapi)

@@ -14,7 +14,11 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="PHYSANIM_", extra="ignore")
 
-    engine: Literal["embedded"] = Field(default="embedded", description="job engine")
+    engine: Literal["embedded", "rq"] = Field(default="embedded", description="job engine")
+    redis_url: str = Field(default="redis://127.0.0.1:6379/0", description="rq engine: the queue's Redis")
+    queue_name: str = Field(default="physanim", description="rq engine: the RQ queue jobs go to")
+    heartbeat_s: float = Field(default=5.0, gt=0, description="rq engine: a worker silent for 3 heartbeats is dead")
+    job_timeout_s: float = Field(default=3600.0, gt=0, description="a job running longer fails as timed out")
     data_dir: Path = Field(default=REPO_ROOT / "var", description="where the embedded store lives")
     database_url: str | None = Field(default=None, description="SQLAlchemy URL; default SQLite under data_dir")
     frontend_dir: Path = Field(default=REPO_ROOT / "frontend")

@@ -169,7 +169,14 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
   $('[data-act=solve]').addEventListener('click', () => onSolve());
   cancelBtn.addEventListener('click', async () => {
     if (!current) return;
-    try { update(await api.cancel(current.id)); } catch (err) { showError({ code: 'cancel', message: err.message }); }
+    const id = current.id;
+    try {
+      const job = await api.cancel(id);
+      // The job may have finished (and its status event arrived) while the cancel was on its way.
+      if (current?.id === id && !isFinished(current.status)) update(job);
+    } catch (err) {
+      showError({ code: 'cancel', message: err.message });
+    }
   });
   bus.on('motion', ({ motion }) => showReport(motion));
   refreshHistory();

@@ -14,7 +14,7 @@ import { createSpecEditor } from './spec.js';
 import { createGui } from './gui.js';
 
 // The seed's spacetime example: a particle from 0 to 1 m in 1 s with the least force.
-export const DEFAULT_SPEC = {
+const DEFAULT_SPEC = {
   kind: 'particle', mass: 1.0, start: 0.0, end: 1.0, duration: 1.0, steps: 60,
   rest_at_ends: true, gravity: 0.0, solver: 'ipopt',
 };

@@ -54,9 +54,10 @@ function createChart(el, title, { onSeek }) {
     over.addEventListener('mouseleave', () => { hovering = false; pressed = false; setTimeout(() => showTime(time)); });
     over.addEventListener('pointerdown', (e) => { pressed = true; seekAt(e); });
     over.addEventListener('pointermove', (e) => { if (pressed) seekAt(e); });
-    window.addEventListener('pointerup', () => { pressed = false; });
     showTime(time);
   }
+
+  window.addEventListener('pointerup', () => { pressed = false; });
 
   new ResizeObserver(() => { if (chart) { chart.setSize(size()); showTime(time); } }).observe(el);
 

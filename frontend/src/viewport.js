@@ -65,7 +65,7 @@ export function createViewport(container) {
   scene.add(new THREE.HemisphereLight(0xbfd4ff, 0x20242b, 1.1));
   const sun = new THREE.DirectionalLight(0xffffff, 2.2);
   sun.castShadow = true;
-  sun.shadow.mapSize.set(2048, 2048);
+  sun.shadow.mapSize.set(1024, 1024); // enough for a figure-sized scene; software WebGL pays per texel
   sun.shadow.bias = -0.0005;
   scene.add(sun, sun.target);
 
@@ -100,7 +100,7 @@ export function createViewport(container) {
 
   function frame(now) {
     scheduled = false;
-    const dt = lastNow === null ? 0 : Math.min((now - lastNow) / 1000, 0.1);
+    const dt = lastNow === null ? 0 : Math.min((now - lastNow) / 1000, 0.25); // no leap after a hidden tab
     for (const step of [...animators]) step(dt);
     renderer.render(scene, camera);
     labels.render(scene, camera);

@@ -19,7 +19,7 @@ QUICK = {**SLOW, "steps": 50, "max_force": None}
 @pytest.fixture
 def store(tmp_path: Path) -> JobStore:
     store = JobStore(f"sqlite:///{tmp_path / 'jobs.sqlite3'}")
-    store.create_schema()
+    store.migrate()
     yield store
     store.close()
 

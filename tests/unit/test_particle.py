@@ -21,21 +21,23 @@ def kkt_reference(s: ParticleSpec) -> tuple[np.ndarray, np.ndarray]:
     nx = n + 2
     rows, rhs = [], []
 
-    def row() -> np.ndarray:
-        return np.zeros(nx + n)
+    def constraint(coefficients: dict[int, float], value: float) -> None:
+        r = np.zeros(nx + n)
+        for column, coefficient in coefficients.items():
+            r[column] += coefficient
+        rows.append(r)
+        rhs.append(value)
 
-    r = row(); r[1] = 1; rows.append(r); rhs.append(s.start)          # c_a: x_1 = a
-    r = row(); r[n] = 1; rows.append(r); rhs.append(s.end)            # c_b: x_n = b
-    for i in range(1, n + 1):                                          # c_i: m acc_i - f_i = m g
-        r = row()
-        r[i - 1] += m / h**2; r[i] -= 2 * m / h**2; r[i + 1] += m / h**2
-        r[nx + i - 1] = -1
-        rows.append(r); rhs.append(m * g)
+    constraint({1: 1.0}, s.start)  # c_a: x_1 = a
+    constraint({n: 1.0}, s.end)  # c_b: x_n = b
+    for i in range(1, n + 1):  # c_i: m (x_{i+1} - 2 x_i + x_{i-1}) / h^2 - f_i = m g
+        constraint({i - 1: m / h**2, i: -2 * m / h**2, i + 1: m / h**2, nx + i - 1: -1.0}, m * g)
     if s.rest_at_ends:
-        r = row(); r[1], r[0] = 1 / h, -1 / h; rows.append(r); rhs.append(0.0)
-        r = row(); r[n + 1], r[n] = 1 / h, -1 / h; rows.append(r); rhs.append(0.0)
+        constraint({1: 1 / h, 0: -1 / h}, 0.0)
+        constraint({n + 1: 1 / h, n: -1 / h}, 0.0)
     A, b = np.array(rows), np.array(rhs)
-    Q = np.zeros((nx + n, nx + n)); Q[nx:, nx:] = 2 * np.eye(n)
+    Q = np.zeros((nx + n, nx + n))
+    Q[nx:, nx:] = 2 * np.eye(n)
     K = np.block([[Q, A.T], [A, np.zeros((len(b), len(b)))]])
     z = np.linalg.solve(K, np.concatenate([np.zeros(nx + n), b]))[: nx + n]
     return z[1:n + 1], z[nx:]

@@ -9,7 +9,7 @@ from fastapi.staticfiles import StaticFiles
 from physanim import __version__
 from physanim.api.errors import install_error_handlers
 from physanim.api.routes import health, jobs
-from physanim.jobs.embedded import EmbeddedEngine
+from physanim.jobs.engines import make_job_engine
 from physanim.jobs.store import JobStore
 from physanim.settings import Settings, get_settings
 from physanim.tasks import SOLVERS
@@ -21,8 +21,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         store = JobStore(settings.database_url or "")
-        store.create_schema()
-        engine = EmbeddedEngine(store, settings)
+        store.migrate()
+        engine = make_job_engine(store, settings)
         engine.start()
         app.state.store, app.state.engine = store, engine
         try:

@@ -41,7 +41,7 @@ def _sentence(error: dict[str, Any], kinds: list[str], field: str) -> str:
         where = error.get("ctx", {}).get("error", "")
         at = error.get("loc", ())[-1] if error.get("loc") else None
         at_text = f" at character {at}" if isinstance(at, int) else ""
-        return f"the request body is not valid JSON{at_text}: {where}" if where else "the request body is not valid JSON"
+        return f"the request body is not valid JSON{at_text}" + (f": {where}" if where else "")
     text = msg.removeprefix("Value error, ").replace("Input should be", "must be")
     if isinstance(value, int | float | str | bool) and kind not in ("value_error",):
         text += f" (got {value!r})"

@@ -33,12 +33,14 @@ class JobPublic(BaseModel):
     progress: ProgressPublic | None = None
     error: JobError | None = None
     spec: dict[str, Any]
+    worker: str | None = Field(default=None, description="who runs or ran it, e.g. embedded:HOST:PID or rq:NAME")
+    pid: int | None = Field(default=None, description="the process that runs or ran it")
 
     @classmethod
     def of(cls, job: Job) -> "JobPublic":
         return cls(id=job.id, kind=job.kind, status=job.status, created_at=job.created_at,  # type: ignore[arg-type]
                    started_at=job.started_at, finished_at=job.finished_at, progress=job.progress,
-                   error=job.error, spec=job.spec)
+                   error=job.error, spec=job.spec, worker=job.worker, pid=job.pid)
 
 
 class JobsPublic(BaseModel):

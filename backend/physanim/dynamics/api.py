@@ -31,8 +31,12 @@ def _symbolic(*xs: Any) -> bool:
     return any(isinstance(x, (ca.SX, ca.MX)) for x in xs)
 
 
-def _evaluate(f: ca.Function, args: list[Any], batch_dims: list[int]) -> list[Any]:
-    """Evaluate f on numbers (one state or a batch of rows) or on symbols."""
+def _evaluate(f: ca.Function, args: list[Any], batch_dims: list[int], matrices: tuple[int, ...] = ()) -> list[Any]:
+    """Evaluate f on numbers (one state or a batch of rows) or on symbols.
+
+    batch_dims: the dimension of each argument for one sample (1 vector, 2 matrix); a numeric
+    argument with one more dimension is a batch. matrices: outputs that stay 2-D even when 1 x 1.
+    """
     if _symbolic(*args):
         kind = ca.MX if any(isinstance(a, ca.MX) for a in args) else ca.SX
         return list(f.call([a if isinstance(a, kind) else kind(ca.DM(np.asarray(a, dtype=float))) for a in args]))
@@ -40,7 +44,7 @@ def _evaluate(f: ca.Function, args: list[Any], batch_dims: list[int]) -> list[An
     batch = {a.shape[0] for a, d in zip(arrays, batch_dims, strict=True) if a.ndim == d + 1}
     if not batch:
         out = f.call([a.reshape(f.size_in(k), order="F") for k, a in enumerate(arrays)])
-        return [_squeeze(np.array(o), f.size_out(k)) for k, o in enumerate(out)]
+        return [_squeeze(np.array(o), f.size_out(k), k in matrices) for k, o in enumerate(out)]
     (n,) = batch
     mapped = f.map(n)
     stacked = []
@@ -53,12 +57,12 @@ def _evaluate(f: ca.Function, args: list[Any], batch_dims: list[int]) -> list[An
     for k, o in enumerate(out):
         rows, cols = f.size_out(k)
         o = np.array(o)
-        results.append(np.stack([_squeeze(o[:, i * cols:(i + 1) * cols], (rows, cols)) for i in range(n)]))
+        results.append(np.stack([_squeeze(o[:, i * cols:(i + 1) * cols], (rows, cols), k in matrices) for i in range(n)]))
     return results
 
 
-def _squeeze(o: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-    return o.ravel() if shape[1] == 1 else o.reshape(shape)
+def _squeeze(o: np.ndarray, shape: tuple[int, int], matrix: bool) -> np.ndarray:
+    return o.ravel() if shape[1] == 1 and not matrix else o.reshape(shape)
 
 
 def _f_ext(model: Model, f_ext: Mapping[str, ArrayLike] | ArrayLike | None, like: Any) -> Any:
@@ -120,7 +124,7 @@ def forward_dynamics(model: Model, q: ArrayLike, v: ArrayLike, tau: ArrayLike, *
 
 def mass_matrix(model: Model, q: ArrayLike) -> Any:
     """M(q) (nv x nv): composite-rigid-body algorithm."""
-    return _evaluate(fn.mass_matrix_function(articulation(model)), [q], [1])[0]
+    return _evaluate(fn.mass_matrix_function(articulation(model)), [q], [1], matrices=(0,))[0]
 
 
 def hybrid_dynamics(model: Model, q: ArrayLike, v: ArrayLike, *, tau_given: ArrayLike, qdd_given: ArrayLike,
@@ -143,7 +147,7 @@ def body_poses(model: Model, q: ArrayLike) -> dict[str, tuple[np.ndarray, np.nda
 
     In a batch, the quaternion sign is kept continuous from sample to sample (so players can slerp).
     """
-    pos, rot = _evaluate(fn.kinematics_function(articulation(model)), [q], [1])
+    pos, rot = _evaluate(fn.kinematics_function(articulation(model)), [q], [1], matrices=(0, 1))
     batch = pos.ndim == 3
     pos, rot = (pos, rot) if batch else (pos[None], rot[None])
     out = {}
@@ -179,7 +183,7 @@ def rotation_to_quaternion(R: np.ndarray) -> np.ndarray:
 def contact_points_world(model: Model, q: ArrayLike, v: ArrayLike | None = None) -> dict[str, Any]:
     """{contact point: position} in the world frame; with v, {contact point: (position, velocity)}."""
     art = articulation(model)
-    pos, vel = _evaluate(fn.contact_function(art), [q, np.zeros(model.nv) if v is None else v], [1, 1])
+    pos, vel = _evaluate(fn.contact_function(art), [q, np.zeros(model.nv) if v is None else v], [1, 1], matrices=(0, 1))
     names = [c.name for c in art.contacts]
     if v is None:
         return {n: pos[..., :, k] for k, n in enumerate(names)}

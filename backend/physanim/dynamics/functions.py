@@ -20,7 +20,7 @@ from physanim.dynamics.crba import crba
 from physanim.dynamics.energy import kinetic_energy, potential_energy
 from physanim.dynamics.forces import actuator_forces, contact_link_forces, passive_forces, world_to_link_forces
 from physanim.dynamics.integrators import INTEGRATORS, IntegratorName
-from physanim.dynamics.joints import entries
+from physanim.dynamics.joints import configuration_rate, entries, normalize_quaternions
 from physanim.dynamics.kinematics import body_poses, contact_points
 from physanim.dynamics.linalg import spd_solve
 from physanim.dynamics.rnea import rnea
@@ -166,33 +166,56 @@ def energy_function(art: Articulation) -> ca.Function:
                        ["q", "v"], ["kinetic", "potential"], _OPTIONS)
 
 
-def step_expression(
-    art: Articulation, ground: GroundContact | None, dt: float, integrator: IntegratorName, x: Any, u: Any
-) -> tuple[list[Scalar], list[Scalar]]:
-    """One time step from state x = [q; v] under actuator controls u: (x_next, contact forces 3 x n_c, flat)."""
-    xs, us = entries(x), entries(u)
-    q, v = xs[: art.nq], xs[art.nq:]
-    drive = actuator_forces(art, us)
-
-    def accel(qs: list[Scalar], vs: list[Scalar]) -> list[Scalar]:
-        tau = [add(d, p) for d, p in zip(drive, passive_forces(art, qs, vs), strict=True)]
-        f_link = contact_link_forces(art, ground, qs, vs)[0] if ground is not None and art.contacts else None
-        return aba(art, qs, vs, tau, f_link)
-
-    q1, v1 = INTEGRATORS[integrator](art, accel, q, v, dt)
-    forces = contact_link_forces(art, ground, q, v)[1] if ground is not None and art.contacts else []
-    return q1 + v1, [c for F in forces for c in F]
+@_memo
+def accelerations_function(art: Articulation, ground: GroundContact | None) -> ca.Function:
+    """(q, v, u) -> a under actuator controls u, passive joint forces and (unless ground is None) ground contact."""
+    q, v, qs, vs = _symbols(art)
+    u = ca.SX.sym("u", art.nu)
+    tau = [add(d, p) for d, p in zip(actuator_forces(art, entries(u)), passive_forces(art, qs, vs), strict=True)]
+    f_link = contact_link_forces(art, ground, qs, vs)[0] if ground is not None and art.contacts else None
+    return ca.Function("accelerations", [q, v, u], [_col(aba(art, qs, vs, tau, f_link))], ["q", "v", "u"], ["a"], _OPTIONS)
 
 
 @_memo
-def step_function(art: Articulation, ground: GroundContact | None, dt: float, integrator: IntegratorName = "rk4") -> ca.Function:
+def configuration_rate_function(art: Articulation) -> ca.Function:
+    """(q, v) -> dq/dt."""
+    q, v, qs, vs = _symbols(art)
+    return ca.Function("configuration_rate", [q, v], [_col(configuration_rate(art.links, art.nq, qs, vs))],
+                       ["q", "v"], ["qdot"], _OPTIONS)
+
+
+@_memo
+def normalize_function(art: Articulation) -> ca.Function:
+    """q -> q with unit quaternions."""
+    q, _, qs, _ = _symbols(art)
+    return ca.Function("normalize", [q], [_col(normalize_quaternions(art.links, qs))], ["q"], ["q_unit"], _OPTIONS)
+
+
+@_memo
+def step_function(art: Articulation, ground: GroundContact | None, dt: float, integrator: IntegratorName = "rk4",
+                  ) -> ca.Function:
     """(x, u) -> (x_next, contact_force): one step; x = [q; v], u = actuator controls (clipped to their limits).
 
     contact_force is the ground force on each contact point at the start of the step, 3 x n_c
-    (world frame, N); ground None leaves contact out.
+    (world frame, N); ground None leaves contact out. Euler inlines everything (SX); RK4 calls
+    the accelerations four times from MX, which keeps its generated C code a quarter the size.
     """
-    x, u = ca.SX.sym("x", art.nq + art.nv), ca.SX.sym("u", art.nu)
-    x1, forces = step_expression(art, ground, dt, integrator, x, u)
-    nc = len(art.contacts) if ground is not None else 0
-    F = ca.reshape(_col(forces), 3, nc) if nc else ca.SX(3, 0)
-    return ca.Function("step", [x, u], [_col(x1), F], ["x", "u"], ["x_next", "contact_force"], _OPTIONS)
+    sym = ca.SX if integrator == "euler" else ca.MX
+    x, u = sym.sym("x", art.nq + art.nv), sym.sym("u", art.nu)
+    q, v = x[: art.nq], x[art.nq:]
+    accelerations = accelerations_function(art, ground)
+    q1, v1 = INTEGRATORS[integrator](configuration_rate_function(art), lambda qs, vs: accelerations(qs, vs, u),
+                                     normalize_function(art), q, v, dt)
+    contacts = ground is not None and bool(art.contacts)
+    F = ground_force_function(art, ground)(q, v) if contacts else sym(3, 0)
+    return ca.Function("step", [x, u], [ca.vertcat(q1, v1), F], ["x", "u"], ["x_next", "contact_force"],
+                       _OPTIONS if sym is ca.SX else {})
+
+
+@_memo
+def ground_force_function(art: Articulation, ground: GroundContact) -> ca.Function:
+    """(q, v) -> ground force on each contact point, 3 x n_contacts (world frame, N)."""
+    q, v, qs, vs = _symbols(art)
+    forces = contact_link_forces(art, ground, qs, vs)[1]
+    F = ca.horzcat(*[_col(list(f)) for f in forces]) if forces else ca.SX(3, 0)
+    return ca.Function("ground_force", [q, v], [F], ["q", "v"], ["contact_force"], _OPTIONS)

@@ -26,6 +26,7 @@ log = logging.getLogger(__name__)
 class _Running:
     process: Any
     stop: Any
+    started: float = 0.0
     kill_at: float | None = None
 
 
@@ -107,14 +108,16 @@ class EmbeddedEngine:
         if free <= 0 or self._stopping.is_set():
             return
         for job_id in self.store.ids_with_status("queued", limit=free):
-            if not self.store.claim(job_id, self.worker_id):
-                continue
             stop = self._ctx.Event()
-            process = self._ctx.Process(target=run_job_process, args=(job_id, self.store.url, stop),
+            process = self._ctx.Process(target=run_job_process,
+                                        args=(job_id, self.store.url, stop, self.settings.job_timeout_s),
                                         name=f"physanim-job-{job_id[:8]}", daemon=True)
-            process.start()
+            # Claim and register under the lock: a cancel that sees the job running finds its flag.
             with self._lock:
-                self._running[job_id] = _Running(process=process, stop=stop)
+                if not self.store.claim(job_id, self.worker_id):
+                    continue
+                self._running[job_id] = _Running(process=process, stop=stop, started=time.monotonic())
+            process.start()
 
     def _reap(self) -> None:
         now = time.monotonic()
@@ -122,7 +125,8 @@ class EmbeddedEngine:
             items = list(self._running.items())
         for job_id, run in items:
             if run.process.is_alive():
-                if run.kill_at is not None and now >= run.kill_at:
+                overdue = now - run.started > self.settings.job_timeout_s + self.settings.cancel_grace_s
+                if (run.kill_at is not None and now >= run.kill_at) or overdue:
                     run.process.kill()
                 continue
             run.process.join()
@@ -136,6 +140,9 @@ class EmbeddedEngine:
                 self.store.finish(job_id, "cancelled", error={
                     "code": "cancelled", "message": "cancelled; the job's process was stopped after the grace period",
                     "details": None})
+            elif now - run.started > self.settings.job_timeout_s:
+                self.store.fail_running(job_id, "timeout", f"the job ran past its time limit of "
+                                        f"{self.settings.job_timeout_s:g} s and its process was killed")
             else:
                 how = f"was killed by signal {-code}" if code is not None and code < 0 else f"exited with code {code}"
                 self.store.fail_running(job_id, "process_died", f"the job's process {how} before it finished")

@@ -1,8 +1,10 @@
-"""What runs inside a job's own process: load the spec, solve, store the outcome.
+"""What runs a job, in whatever process an engine gives it: load the spec, solve, store the outcome.
 
-Any engine calls `run_job`; it is given a `should_stop` and talks only to the store.
+Every engine calls `run_job` with a `should_stop`; it talks only to the store.
 """
 
+import os
+import time
 import traceback
 
 from physanim import tasks
@@ -11,30 +13,42 @@ from physanim.jobs.store import JobStore
 from physanim.progress import Progress, StopFn
 
 
-def run_job(store: JobStore, job_id: str, should_stop: StopFn) -> str:
-    """Solve a claimed (running) job and record its final status; returns that status."""
+def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: float | None = None) -> str:
+    """Solve a claimed (running) job and record its final status; returns that status.
+
+    Past `timeout_s` the solver is asked to stop, and the job fails as timed out.
+    """
     job = store.get(job_id)
     if job is None:
         return "missing"
+    store.set_pid(job_id, os.getpid())
+    deadline = None if timeout_s is None else time.monotonic() + timeout_s
+
+    def timed_out() -> bool:
+        return deadline is not None and time.monotonic() > deadline
+
     try:
         spec = tasks.parse_spec(job.spec)
 
         def report(progress: Progress) -> None:
             store.add_progress(job_id, progress.as_dict())
 
-        motion = tasks.solve(spec, report=report, should_stop=should_stop)
+        motion = tasks.solve(spec, report=report, should_stop=lambda: should_stop() or timed_out())
     except Exception as err:  # a crash is a result too: the job says why, the server goes on
         store.fail_running(job_id, "exception", f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=8)}")
         return "failed"
     status, error = job_outcome(motion)
+    if status == "cancelled" and timed_out() and not should_stop():
+        status, error = "failed", {"code": "timeout", "details": None,
+                                   "message": f"the job ran past its time limit of {timeout_s:g} s and was stopped"}
     store.finish(job_id, status, error=error, motion_json=motion.model_dump_json())
     return status
 
 
-def run_job_process(job_id: str, database_url: str, stop_event) -> None:  # noqa: ANN001 (a multiprocessing Event)
-    """Entry point of a job process started by the embedded engine."""
+def run_job_process(job_id: str, database_url: str, stop_event, timeout_s: float | None = None) -> None:  # noqa: ANN001
+    """Entry point of a job process started by the embedded engine (stop_event: a multiprocessing Event)."""
     store = JobStore(database_url)
     try:
-        run_job(store, job_id, stop_event.is_set)
+        run_job(store, job_id, stop_event.is_set, timeout_s=timeout_s)
     finally:
         store.close()

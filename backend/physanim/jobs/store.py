@@ -13,10 +13,21 @@ from pathlib import Path
 from typing import Any
 
 from sqlalchemy import (
-    JSON, Boolean, DateTime, ForeignKey, Integer, String, Text, create_engine, event, func, select, update,
+    JSON,
+    Boolean,
+    DateTime,
+    ForeignKey,
+    Integer,
+    String,
+    Text,
+    create_engine,
+    event,
+    func,
+    select,
+    update,
 )
 from sqlalchemy.engine import Engine
-from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column, sessionmaker
+from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, sessionmaker
 
 FINISHED = ("succeeded", "infeasible", "failed", "cancelled")
 WITH_RESULT = ("succeeded", "infeasible", "failed", "cancelled")
@@ -44,6 +55,7 @@ class JobRow(Base):
     started_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
     finished_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
     worker: Mapped[str | None] = mapped_column(String(128), nullable=True)
+    pid: Mapped[int | None] = mapped_column(Integer, nullable=True)
 
 
 class EventRow(Base):
@@ -77,6 +89,7 @@ class Job:
     started_at: datetime | None
     finished_at: datetime | None
     worker: str | None
+    pid: int | None
 
     @property
     def finished(self) -> bool:
@@ -89,7 +102,8 @@ def _snapshot(row: JobRow) -> Job:
 
     return Job(id=row.id, kind=row.kind, status=row.status, spec=row.spec, progress=row.progress, error=row.error,
                cancel_requested=row.cancel_requested, created_at=aware(row.created_at),
-               started_at=aware(row.started_at), finished_at=aware(row.finished_at), worker=row.worker)
+               started_at=aware(row.started_at), finished_at=aware(row.finished_at), worker=row.worker,
+               pid=row.pid)
 
 
 def make_engine(url: str) -> Engine:
@@ -120,8 +134,15 @@ class JobStore:
         self.engine = make_engine(url)
         self._session = sessionmaker(self.engine, expire_on_commit=False)
 
-    def create_schema(self) -> None:
-        Base.metadata.create_all(self.engine)
+    def migrate(self) -> None:
+        """Bring the schema to the newest migration (Alembic); safe to call at every start-up."""
+        from alembic import command
+        from alembic.config import Config
+
+        config = Config()
+        config.set_main_option("script_location", str(Path(__file__).with_name("migrations")))
+        config.set_main_option("sqlalchemy.url", self.url.replace("%", "%%"))
+        command.upgrade(config, "head")
 
     def close(self) -> None:
         self.engine.dispose()
@@ -184,8 +205,12 @@ class JobStore:
     def fail_running(self, job_id: str, code: str, message: str) -> bool:
         return self.finish(job_id, "failed", error={"code": code, "message": message, "details": None})
 
+    def set_pid(self, job_id: str, pid: int) -> None:
+        """Record which process runs the job (for operators, and for tests that kill it)."""
+        self._transition(job_id, ("running",), pid=pid)
+
     def requeue(self, job_id: str) -> bool:
-        return self._transition(job_id, ("running",), status="queued", started_at=None, worker=None,
+        return self._transition(job_id, ("running",), status="queued", started_at=None, worker=None, pid=None,
                                 cancel_requested=False)
 
     # -- progress and results

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 
 from physanim.models.schema import Model
@@ -29,7 +29,7 @@ def load_model(name: str) -> Model:
     return _load(name).model_copy(deep=True)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _load(name: str) -> Model:
     if name not in list_models():
         raise UnknownModelError(name)

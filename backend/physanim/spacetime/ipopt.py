@@ -11,8 +11,8 @@ import casadi as ca
 import numpy as np
 
 from physanim.motion import SolverStatus
-from physanim.spacetime.nlp import NLP, SolveResult, bound_violation
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
+from physanim.spacetime.nlp import NLP, SolveResult, bound_violation
 
 _STATUS: dict[str, SolverStatus] = {
     "Solve_Succeeded": "succeeded",

@@ -1,0 +1,153 @@
+"""The rq engine: jobs queued in Redis (RQ), run by `physanim worker` processes on any machine,
+kept with their progress and results in the job store (PostgreSQL when deployed).
+
+The store is the truth; RQ only carries work. A monitor thread in the API reconciles the two:
+it ends jobs whose work-horse or worker died (RQ moves them to its failed registry, or their
+heartbeat expires), sends RQ's stop-job command to a job that outlived its cancel grace period,
+and re-enqueues queued jobs that Redis lost (Redis here keeps nothing on disk).
+"""
+
+import contextlib
+import logging
+import threading
+import time
+
+from redis import Redis
+from redis.exceptions import RedisError
+from rq import Queue
+from rq.command import send_stop_job_command
+from rq.exceptions import InvalidJobOperation, NoSuchJobError
+from rq.job import Job as RQJob
+from rq.job import JobStatus
+from rq.registry import StartedJobRegistry
+
+from physanim.jobs.store import JobStore
+from physanim.settings import Settings
+
+log = logging.getLogger(__name__)
+PERFORM = "physanim.jobs.rq_worker.perform"
+RECONCILE_S = 1.0
+LOST_AFTER_S = 5.0
+
+
+def stop_key(job_id: str) -> str:
+    return f"physanim:stop:{job_id}"
+
+
+def alive_key(job_id: str) -> str:
+    """Set by the worker running the job; expires 3 heartbeats after the worker falls silent."""
+    return f"physanim:alive:{job_id}"
+
+
+class RQEngine:
+    name = "rq"
+
+    def __init__(self, store: JobStore, settings: Settings):
+        self.store = store
+        self.settings = settings
+        self.redis = Redis.from_url(settings.redis_url)
+        self.queue = Queue(settings.queue_name, connection=self.redis)
+        self._hard_stop_at: dict[str, float] = {}
+        self._lock = threading.Lock()
+        self._stopping = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    def start(self) -> None:
+        self._thread = threading.Thread(target=self._loop, name="physanim-rq-monitor", daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self._stopping.set()
+        if self._thread is not None:
+            self._thread.join(timeout=10)
+        self.redis.close()
+
+    def submit(self, job_id: str) -> None:
+        # RQ's own timeout is the hard limit; the runner stops the solver cooperatively before it.
+        hard_timeout = int(self.settings.job_timeout_s + self.settings.cancel_grace_s + 30)
+        try:
+            self.queue.enqueue(PERFORM, job_id, job_id=job_id, job_timeout=hard_timeout,
+                               result_ttl=600, failure_ttl=7 * 86400)
+        except RedisError:  # the job is in the store; the monitor queues it again when Redis is back
+            log.exception("could not enqueue job %s", job_id)
+
+    def cancel(self, job_id: str) -> bool:
+        if self.store.cancel_queued(job_id):
+            with contextlib.suppress(NoSuchJobError, InvalidJobOperation):
+                RQJob.fetch(job_id, connection=self.redis).cancel()
+            return True
+        if not self.store.request_cancel(job_id):
+            return False
+        self.redis.set(stop_key(job_id), 1, ex=86400)
+        with self._lock:
+            self._hard_stop_at[job_id] = time.monotonic() + self.settings.cancel_grace_s
+        return True
+
+    def running_count(self) -> int:
+        return len(self.store.ids_with_status("running", limit=10_000))
+
+    # -- the monitor
+    def _loop(self) -> None:
+        while not self._stopping.wait(RECONCILE_S):
+            try:
+                self.reconcile()
+            except Exception:  # Redis or the store may blink; the monitor must not die of it
+                log.exception("rq reconcile failed")
+
+    def reconcile(self) -> None:
+        now = time.monotonic()
+        with self._lock:
+            due = [job_id for job_id, at in self._hard_stop_at.items() if at <= now]
+            for job_id in due:
+                del self._hard_stop_at[job_id]
+        for job_id in due:
+            job = self.store.get(job_id)
+            if job is not None and job.status == "running":
+                with contextlib.suppress(NoSuchJobError, InvalidJobOperation):
+                    send_stop_job_command(self.redis, job_id)
+        # Jobs whose worker died: their heartbeat expires and RQ moves them to the failed registry.
+        StartedJobRegistry(queue=self.queue).cleanup()
+        for job_id in self.store.ids_with_status("running", limit=10_000):
+            self._reconcile_running(job_id)
+        for job_id in self.store.ids_with_status("queued", limit=10_000):
+            job = self.store.get(job_id)
+            if job is None or job.status != "queued":
+                continue
+            age = (time.time() - job.created_at.timestamp())
+            if age > LOST_AFTER_S and not RQJob.exists(job_id, connection=self.redis):
+                log.warning("job %s was lost by Redis; queueing it again", job_id)
+                self.submit(job_id)
+
+    def _reconcile_running(self, job_id: str) -> None:
+        job = self.store.get(job_id)
+        if job is None or job.status != "running" or not (job.worker or "").startswith("rq:"):
+            return
+        if not self.redis.exists(alive_key(job_id)):
+            self.store.fail_running(job_id, "worker_lost", "the worker running this job stopped sending heartbeats "
+                                    f"(none for {3 * self.settings.heartbeat_s:g} s); it is presumed dead")
+            with contextlib.suppress(NoSuchJobError, InvalidJobOperation):
+                RQJob.fetch(job_id, connection=self.redis).cancel()
+            return
+        try:
+            rq_job = RQJob.fetch(job_id, connection=self.redis)
+            status = rq_job.get_status()
+        except NoSuchJobError:
+            self.store.fail_running(job_id, "lost", "the queue no longer knows this job (Redis lost it)")
+            return
+        if status not in (JobStatus.FAILED, JobStatus.STOPPED, JobStatus.CANCELED):
+            return
+        if job.cancel_requested:
+            self.store.finish(job_id, "cancelled", error={
+                "code": "cancelled", "details": None,
+                "message": "cancelled; the job's work-horse was stopped after the grace period"})
+            return
+        reason = _failure_reason(rq_job)
+        self.store.fail_running(job_id, "process_died", f"the job's worker process failed: {reason}")
+
+
+def _failure_reason(rq_job: RQJob) -> str:
+    with contextlib.suppress(Exception):
+        result = rq_job.latest_result()
+        if result is not None and result.exc_string:
+            return result.exc_string.strip().splitlines()[-1]
+    return "no reason recorded (its worker stopped sending heartbeats)"

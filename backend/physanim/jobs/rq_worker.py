@@ -1,0 +1,85 @@
+"""`physanim worker`: an RQ worker with casadi and the solvers imported before the first job.
+
+RQ forks a work-horse per job from this preloaded process, so a job starts in milliseconds.
+The work-horse claims the job in the store (so no job runs twice), reads its stop flag from
+Redis, and records its outcome itself; the worker records a work-horse that died.
+"""
+
+import os
+import socket
+import time
+from typing import Any
+
+from redis import Redis
+from rq import Queue, Worker, get_current_job
+
+from physanim.jobs.rq_engine import alive_key, stop_key
+from physanim.jobs.runner import run_job
+from physanim.jobs.store import JobStore
+from physanim.settings import get_settings
+
+STOP_POLL_S = 0.05
+
+
+def perform(job_id: str) -> str:
+    """Runs in the work-horse."""
+    settings = get_settings()
+    store = JobStore(settings.database_url or "")
+    current = get_current_job()
+    redis = current.connection if current is not None else Redis.from_url(settings.redis_url)
+    worker = os.environ.get("RQ_WORKER_ID", f"{socket.gethostname()}:{os.getpid()}")
+    try:
+        if not store.claim(job_id, f"rq:{worker}"):
+            return "not claimed"  # cancelled while queued, or already taken: never run twice
+        redis.set(alive_key(job_id), worker, ex=max(1, round(3 * settings.heartbeat_s)))
+        checked, stop = 0.0, False
+
+        def should_stop() -> bool:  # one Redis round trip at most every STOP_POLL_S
+            nonlocal checked, stop
+            now = time.monotonic()
+            if not stop and now - checked >= STOP_POLL_S:
+                checked, stop = now, bool(redis.exists(stop_key(job_id)))
+            return stop
+
+        return run_job(store, job_id, should_stop, timeout_s=settings.job_timeout_s)
+    finally:
+        store.close()
+
+
+class PhysanimWorker(Worker):
+    """Records in the store a job whose work-horse died or was stopped, and keeps a per-job
+    heartbeat from the worker's main process (a solver holding the GIL cannot starve it)."""
+
+    def maintain_heartbeats(self, job: Any) -> None:
+        super().maintain_heartbeats(job)
+        self.connection.set(alive_key(job.id), self.name, ex=max(1, round(3 * get_settings().heartbeat_s)))
+
+    def handle_job_failure(self, job: Any, queue: Any, started_job_registry: Any = None, exc_string: str = "") -> None:
+        super().handle_job_failure(job, queue, started_job_registry=started_job_registry, exc_string=exc_string)
+        store = JobStore(get_settings().database_url or "")
+        try:
+            record = store.get(job.id)
+            if record is None or record.status != "running":
+                return
+            reason = exc_string.strip().splitlines()[-1] if exc_string.strip() else "unknown"
+            if record.cancel_requested:
+                store.finish(job.id, "cancelled", error={
+                    "code": "cancelled", "details": None,
+                    "message": "cancelled; the job's work-horse was stopped after the grace period"})
+            else:
+                store.fail_running(job.id, "process_died", f"the job's work-horse died: {reason}")
+        finally:
+            store.close()
+
+
+def run_worker(*, burst: bool = False, name: str | None = None) -> None:
+    import casadi  # noqa: F401  (preloaded: every forked work-horse has it)
+
+    import physanim.tasks  # noqa: F401
+
+    settings = get_settings()
+    redis = Redis.from_url(settings.redis_url)
+    worker = PhysanimWorker([Queue(settings.queue_name, connection=redis)], connection=redis,
+                            name=name or f"physanim-{socket.gethostname()}-{os.getpid()}",
+                            job_monitoring_interval=max(1, round(settings.heartbeat_s)))
+    worker.work(burst=burst, with_scheduler=False, logging_level="WARNING")

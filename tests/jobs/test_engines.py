@@ -1,0 +1,146 @@
+"""The same behaviour from both engines: embedded (SQLite, a process per job) and rq (Redis
+queue, `physanim worker` processes, PostgreSQL store), over a real server."""
+
+import json
+import os
+import signal
+import time
+
+import httpx
+import pytest
+
+from physanim.jobs.store import JobStore
+
+QUICK = {"kind": "particle", "steps": 60, "end": 1.0}
+ITERATING = {"kind": "particle", "steps": 400, "end": 2.0, "duration": 2.0, "max_force": 2.1}
+SLOW = {"kind": "particle", "steps": 200_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}
+
+
+def wait_for(client: httpx.Client, job_id: str, test, timeout: float = 60) -> dict:  # noqa: ANN001
+    deadline = time.monotonic() + timeout
+    while True:
+        job = client.get(f"/api/jobs/{job_id}").json()
+        if test(job):
+            return job
+        assert time.monotonic() < deadline, f"timed out waiting on {job}"
+        time.sleep(0.05)
+
+
+def finished(job: dict) -> bool:
+    return job["status"] not in ("queued", "running")
+
+
+def sse(url: str) -> list[tuple[str, dict]]:
+    events, kind = [], None
+    with httpx.stream("GET", url, timeout=120) as response:
+        for line in response.iter_lines():
+            if line.startswith("event: "):
+                kind = line[7:]
+            elif line.startswith("data: "):
+                events.append((kind, json.loads(line[6:])))
+    return events
+
+
+def test_progress_increases_then_one_final_status(deployment_factory) -> None:
+    d = deployment_factory()
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        job = client.post("/api/jobs", json=ITERATING).json()
+        events = sse(f"{d.url}/api/jobs/{job['id']}/events")
+    progress = [data for kind, data in events if kind == "progress"]
+    assert len(progress) > 3
+    assert [p["iteration"] for p in progress] == list(range(len(progress)))
+    assert progress[-1]["constraint_violation"] < 1e-6 < progress[0]["constraint_violation"]
+    assert events[-1][0] == "status" and events[-1][1]["status"] == "succeeded"
+
+
+def test_cancel_a_running_job(deployment_factory) -> None:
+    d = deployment_factory()
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        job = client.post("/api/jobs", json=SLOW).json()
+        wait_for(client, job["id"], lambda j: j["progress"] is not None)
+        assert client.post(f"/api/jobs/{job['id']}/cancel").status_code == 200
+        job = wait_for(client, job["id"], finished, timeout=30)
+        assert job["status"] == "cancelled", job
+
+
+def test_cancel_a_queued_job_before_it_runs(deployment_factory) -> None:
+    d = deployment_factory(n_workers=1, PHYSANIM_MAX_PARALLEL_JOBS="1")
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        busy = client.post("/api/jobs", json=SLOW).json()
+        wait_for(client, busy["id"], lambda j: j["status"] == "running")
+        queued = client.post("/api/jobs", json=QUICK).json()
+        assert client.post(f"/api/jobs/{queued['id']}/cancel").json()["status"] == "cancelled"
+        client.post(f"/api/jobs/{busy['id']}/cancel")
+        wait_for(client, busy["id"], finished, timeout=30)
+        after = client.post("/api/jobs", json=QUICK).json()  # the queue still flows
+        assert wait_for(client, after["id"], finished)["status"] == "succeeded"
+        job = client.get(f"/api/jobs/{queued['id']}").json()
+        assert job["status"] == "cancelled" and job["started_at"] is None  # it never ran
+
+
+def test_a_killed_job_process_is_failed_with_its_reason(deployment_factory) -> None:
+    d = deployment_factory()
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        job = client.post("/api/jobs", json=SLOW).json()
+        job = wait_for(client, job["id"], lambda j: j["pid"] is not None and j["progress"] is not None)
+        os.kill(job["pid"], signal.SIGKILL)
+        job = wait_for(client, job["id"], finished, timeout=30)
+        assert job["status"] == "failed" and job["error"]["code"] == "process_died"
+        assert "signal 9" in job["error"]["message"] or "SIGKILL" in job["error"]["message"], job["error"]
+        again = client.post("/api/jobs", json=QUICK).json()
+        assert wait_for(client, again["id"], finished)["status"] == "succeeded"
+
+
+def test_a_job_past_its_time_limit_fails_as_timed_out(deployment_factory) -> None:
+    d = deployment_factory(PHYSANIM_JOB_TIMEOUT_S="1.5")
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        job = client.post("/api/jobs", json=SLOW).json()
+        job = wait_for(client, job["id"], finished, timeout=40)
+        assert job["status"] == "failed" and job["error"]["code"] == "timeout", job
+
+
+def test_a_restart_keeps_results(deployment_factory) -> None:
+    d = deployment_factory()
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        job = client.post("/api/jobs", json=QUICK).json()
+        wait_for(client, job["id"], finished)
+        before = client.get(f"/api/jobs/{job['id']}/result").json()
+    d.stop()
+    d = deployment_factory()
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        assert client.get(f"/api/jobs/{job['id']}").json()["status"] == "succeeded"
+        assert client.get(f"/api/jobs/{job['id']}/result").json() == before
+
+
+def test_many_jobs_on_several_workers_all_finish_once(deployment_factory) -> None:
+    d = deployment_factory(n_workers=2)
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        ids = [client.post("/api/jobs", json={**QUICK, "end": 1.0 + k / 10}).json()["id"] for k in range(16)]
+        jobs = [wait_for(client, job_id, finished, timeout=120) for job_id in ids]
+        assert [j["status"] for j in jobs] == ["succeeded"] * len(ids)
+        for k, job_id in enumerate(ids):
+            motion = client.get(f"/api/jobs/{job_id}/result").json()
+            assert motion["coordinates"]["x"][-1] == pytest.approx(1.0 + k / 10, abs=1e-9)
+    store = JobStore(d.database_url)
+    try:
+        for job_id in ids:  # exactly one run each: one first iteration, one final status
+            events = store.events_after(job_id, 0)
+            assert sum(1 for _, kind, data in events if kind == "progress" and data["iteration"] == 0) == 1
+            assert sum(1 for _, kind, _ in events if kind == "status") == 1
+    finally:
+        store.close()
+    if d.engine == "rq":
+        assert len({j["worker"] for j in jobs}) == 2  # both workers took work
+
+
+def test_a_dead_workers_job_is_failed_once_its_heartbeat_expires(deployment_factory) -> None:
+    d = deployment_factory()
+    if d.engine != "rq":
+        pytest.skip("the embedded engine has no separate workers")
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        job = client.post("/api/jobs", json=SLOW).json()
+        job = wait_for(client, job["id"], lambda j: j["pid"] is not None)
+        os.kill(d.workers[0].pid, signal.SIGKILL)  # the worker, then its work-horse: a machine lost
+        os.kill(job["pid"], signal.SIGKILL)
+        job = wait_for(client, job["id"], finished, timeout=30)
+        assert job["status"] == "failed" and job["error"]["code"] == "worker_lost", job
