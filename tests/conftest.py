@@ -1,66 +1,17 @@
-"""Shared fixtures: a real uvicorn server on a free loopback port, with its own data directory."""
+"""Shared fixtures: servers, workers and the services the rq engine needs."""
 
 import os
 import shutil
 import signal
-import socket
 import subprocess
-import sys
 import time
 import uuid
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-import httpx
 import pytest
-
-REPO = Path(__file__).resolve().parents[1]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@dataclass
-class LiveServer:
-    url: str
-    data_dir: Path
-    process: subprocess.Popen
-
-    def stop(self) -> None:
-        if self.process.poll() is None:
-            self.process.terminate()  # a graceful stop, as an operator's Ctrl+C
-            try:
-                self.process.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-
-
-def start_server(data_dir: Path, **env: str) -> LiveServer:
-    port = free_port()
-    environment = {**os.environ, "PHYSANIM_DATA_DIR": str(data_dir), **env}
-    log = open(data_dir / f"server-{port}.log", "ab")  # noqa: SIM115 (lives as long as the server)
-    process = subprocess.Popen(
-        [sys.executable, "-m", "uvicorn", "physanim.api.app:create_app", "--factory",
-         "--host", "127.0.0.1", "--port", str(port)],
-        cwd=REPO, env=environment, stdout=log, stderr=subprocess.STDOUT)
-    url = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 30
-    while time.monotonic() < deadline:
-        if process.poll() is not None:
-            raise RuntimeError(f"server exited early: {(data_dir / f'server-{port}.log').read_text()[-2000:]}")
-        try:
-            if httpx.get(f"{url}/api/health", timeout=1).status_code == 200:
-                return LiveServer(url=url, data_dir=data_dir, process=process)
-        except httpx.HTTPError:
-            pass
-        time.sleep(0.1)
-    process.kill()
-    raise RuntimeError("server did not answer /api/health within 30 s")
+from support import LiveServer, free_port, start_server, start_worker, stop_process
 
 
 @pytest.fixture
@@ -158,22 +109,6 @@ class Deployment:
         self.server.stop()
         for worker in self.workers:
             stop_process(worker)
-
-
-def start_worker(env: dict[str, str], log_path: Path) -> subprocess.Popen:
-    log = open(log_path, "ab")  # noqa: SIM115 (lives as long as the worker)
-    return subprocess.Popen([sys.executable, "-m", "physanim.cli", "worker"], cwd=REPO,
-                            env={**os.environ, **env}, stdout=log, stderr=subprocess.STDOUT)
-
-
-def stop_process(process: subprocess.Popen) -> None:
-    if process.poll() is None:
-        process.terminate()
-        try:
-            process.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
 
 
 @pytest.fixture(params=["embedded", "rq"])

@@ -57,6 +57,10 @@ def articulated_motion() -> dict:
     }
 
 
+def max_diff(a, b) -> float:
+    return max(abs(x - y) for x, y in zip(a, b, strict=True))
+
+
 def test_an_articulated_motion_plays_with_the_same_player(page: Page, physanim_server, console_errors, artifacts):
     page.goto("/?autosolve=0")
     page.wait_for_function("window.physanim !== undefined")
@@ -71,11 +75,12 @@ def test_an_articulated_motion_plays_with_the_same_player(page: Page, physanim_s
     for name, track in motion["bodies"].items():
         got = page.evaluate("n => physanim.bodyPosition(n)", name)
         assert got is not None, f"no object for body {name!r}"
-        assert max(abs(a - b) for a, b in zip(got, track["position"][k])) < 1e-5, (name, got)
+        assert max_diff(got, track["position"][k]) < 1e-5, (name, got)
     # The Motion's [w, x, y, z] became three.js's (x, y, z, w).
-    q = page.evaluate("""() => { const o = physanim.viewport.bodies.children.find(c => c.userData.body === 'upper link');
-                                 return [o.quaternion.w, o.quaternion.x, o.quaternion.y, o.quaternion.z]; }""")
-    assert max(abs(a - b) for a, b in zip(q, motion["bodies"]["upper link"]["quaternion"][k])) < 1e-5
+    q = page.evaluate("""() => {
+        const o = physanim.viewport.bodies.children.find(c => c.userData.body === 'upper link');
+        return [o.quaternion.w, o.quaternion.x, o.quaternion.y, o.quaternion.z]; }""")
+    assert max_diff(q, motion["bodies"]["upper link"]["quaternion"][k]) < 1e-5
     meshes = page.evaluate("physanim.viewport.bodies.children.map(c => c.children.length)")
     assert meshes == [1, 1, 2]
 

@@ -25,7 +25,8 @@ CANVAS_STATS_JS = """(point) => {
   let around = null;
   if (point) {
     const r = c.getBoundingClientRect();
-    const x = Math.round((point.x - r.left) * c.width / r.width), y = Math.round((point.y - r.top) * c.height / r.height);
+    const x = Math.round((point.x - r.left) * c.width / r.width);
+    const y = Math.round((point.y - r.top) * c.height / r.height);
     const p = g.getImageData(x - 2, y - 2, 5, 5).data;
     around = [];
     for (let i = 0; i < p.length; i += 4) around.push([p[i], p[i + 1], p[i + 2]]);
@@ -93,8 +94,9 @@ def test_particle_page_solves_plays_and_resolves_after_a_drag(page: Page, physan
     assert stats["width"] > 300 and stats["height"] > 200
     assert stats["distinct"] > 50, stats  # not a uniform fill: floor, grid, lights, the sphere
     sphere = chroma(hex_rgb(motion["model"]["bodies"][0]["geometry"][0]["color"]))
-    assert any(max(abs(a - b) for a, b in zip(chroma(p), sphere)) < 0.08 and sum(p) > 120 for p in stats["around"]), \
-        f"no pixel of the sphere's colour at the particle: {stats['around']}"
+    near = [max(abs(a - b) for a, b in zip(chroma(p), sphere, strict=True)) < 0.08 and sum(p) > 120
+            for p in stats["around"]]
+    assert any(near), f"no pixel of the sphere's colour at the particle: {stats['around']}"
     page.locator(".app").screenshot(path=str(artifacts / "particle-solved.png"))
 
     # Frames advance while playing, and the particle moves on screen (counted, not timed:

@@ -57,7 +57,8 @@ def _evaluate(f: ca.Function, args: list[Any], batch_dims: list[int], matrices: 
     for k, o in enumerate(out):
         rows, cols = f.size_out(k)
         o = np.array(o)
-        results.append(np.stack([_squeeze(o[:, i * cols:(i + 1) * cols], (rows, cols), k in matrices) for i in range(n)]))
+        samples = [_squeeze(o[:, i * cols:(i + 1) * cols], (rows, cols), k in matrices) for i in range(n)]
+        results.append(np.stack(samples))
     return results
 
 

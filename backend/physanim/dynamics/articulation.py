@@ -139,10 +139,12 @@ def _build(key: str, model_json: str) -> Articulation:
         elif j.type == "planar":
             x = add_link(f"{b.name}.x", parent.link, "prismatic", (1.0, 0.0, 0.0), to_joint, iq, iv)
             y = add_link(f"{b.name}.y", x, "prismatic", (0.0, 1.0, 0.0), Transform(), iq + 1, iv + 1)
-            frames[b.name] = BodyFrame(add_link(b.name, y, "revolute", (0.0, 0.0, 1.0), Transform(), iq + 2, iv + 2), Transform())
+            theta = add_link(b.name, y, "revolute", (0.0, 0.0, 1.0), Transform(), iq + 2, iv + 2)
+            frames[b.name] = BodyFrame(theta, Transform())
         else:
             kind: LinkKind = j.type  # type: ignore[assignment]
-            frames[b.name] = BodyFrame(add_link(b.name, parent.link, kind, tuple(j.axis), to_joint, iq, iv), Transform())
+            link = add_link(b.name, parent.link, kind, tuple(j.axis), to_joint, iq, iv)
+            frames[b.name] = BodyFrame(link, Transform())
         frame = frames[b.name]
         if frame.link >= 0 and not b.massless:
             inertia = RigidInertia.from_com(b.mass, tuple(b.com), _mat3(inertia_matrix(b.inertia)))
@@ -151,7 +153,7 @@ def _build(key: str, model_json: str) -> Articulation:
     links = [Link(lk.name, lk.parent, lk.kind, lk.axis, lk.placement, lk.q_index, lk.v_index, _floats(inertias[i]))
              for i, lk in enumerate(links)]
     contacts = tuple(
-        ContactSite(c.name, b.name, frames[b.name].link, tuple(frames[b.name].placement.point_inverse(tuple(c.position))))
+        ContactSite(c.name, b.name, frames[b.name].link, frames[b.name].placement.point_inverse(tuple(c.position)))
         for b in model.bodies
         for c in b.contacts
         if frames[b.name].link >= 0  # a point welded to the world never moves

@@ -44,7 +44,9 @@ def compiler() -> str | None:
     return None
 
 
-def compile_function(f: ca.Function, *, flags: tuple[str, ...] = DEFAULT_FLAGS, directory: Path | None = None) -> ca.Function:
+def compile_function(
+    f: ca.Function, *, flags: tuple[str, ...] = DEFAULT_FLAGS, directory: Path | None = None
+) -> ca.Function:
     """f as compiled C (an external Function with the same inputs and outputs), or f itself without a compiler."""
     cc = compiler()
     if cc is None:
@@ -64,7 +66,12 @@ def compile_function(f: ca.Function, *, flags: tuple[str, ...] = DEFAULT_FLAGS, 
             detail = getattr(error, "stderr", "") or error
             log.warning("compiling %s failed, using the interpreter: %s", name, detail)
             return f
-    compiled = ca.external(name, str(library))
+    try:
+        compiled = ca.external(name, str(library))
+    except RuntimeError as error:  # e.g. a library truncated by a full disk: drop it, build it next time
+        log.warning("loading %s failed, using the interpreter: %s", library, error)
+        library.unlink(missing_ok=True)
+        return f
     _loaded[str(library)] = compiled
     return compiled
 

@@ -63,8 +63,11 @@ def _external(art: Articulation, qs: list[Scalar]) -> tuple[ca.SX, list[Force | 
     return f, world_to_link_forces(art, qs, per_body)
 
 
-def _passive(art: Articulation, qs: list[Scalar], vs: list[Scalar], on: bool) -> list[Scalar]:
-    return passive_forces(art, qs, vs) if on else [0.0] * art.nv
+def _less_passive(tau: list[Scalar], art: Articulation, qs: list[Scalar], vs: list[Scalar], on: bool) -> list[Scalar]:
+    """tau minus the passive joint forces (which then count as part of the dynamics), or tau as is."""
+    if not on:
+        return tau
+    return [sub(t, p) for t, p in zip(tau, passive_forces(art, qs, vs), strict=True)]
 
 
 @_memo
@@ -73,7 +76,7 @@ def inverse_dynamics_function(art: Articulation, passive: bool = True) -> ca.Fun
     q, v, qs, vs = _symbols(art)
     a = ca.SX.sym("a", art.nv)
     f, f_link = _external(art, qs)
-    tau = [sub(t, p) for t, p in zip(rnea(art, qs, vs, entries(a), f_link), _passive(art, qs, vs, passive), strict=True)]
+    tau = _less_passive(rnea(art, qs, vs, entries(a), f_link), art, qs, vs, passive)
     return ca.Function("inverse_dynamics", [q, v, a, f], [_col(tau)], ["q", "v", "a", "f_ext"], ["tau"], _OPTIONS)
 
 
@@ -83,8 +86,7 @@ def forward_dynamics_function(art: Articulation, passive: bool = True) -> ca.Fun
     q, v, qs, vs = _symbols(art)
     tau = ca.SX.sym("tau", art.nv)
     f, f_link = _external(art, qs)
-    total_tau = [add(t, p) for t, p in zip(entries(tau), _passive(art, qs, vs, passive), strict=True)]
-    a = aba(art, qs, vs, total_tau, f_link)
+    a = aba(art, qs, vs, _less_passive(entries(-tau), art, qs, vs, passive), f_link)
     return ca.Function("forward_dynamics", [q, v, tau, f], [_col(a)], ["q", "v", "tau", "f_ext"], ["a"], _OPTIONS)
 
 
@@ -111,14 +113,15 @@ def hybrid_dynamics_function(art: Articulation, motion_mask: tuple[bool, ...], p
     f, f_link = _external(art, qs)
     given_a = entries(a_given)
     a_mixed = [given_a[k] if motion_mask[k] else 0.0 for k in range(art.nv)]
-    h = [sub(t, p) for t, p in zip(rnea(art, qs, vs, a_mixed, f_link), _passive(art, qs, vs, passive), strict=True)]
+    h = _less_passive(rnea(art, qs, vs, a_mixed, f_link), art, qs, vs, passive)
     force_dofs = [k for k in range(art.nv) if not motion_mask[k]]
     motion_dofs = [k for k in range(art.nv) if motion_mask[k]]
     a_out, tau_out = list(a_mixed), list(h)
     if force_dofs:
         M = crba(art, qs)
         given_tau = entries(tau_given)
-        a_f = spd_solve([[M[i][j] for j in force_dofs] for i in force_dofs], [sub(given_tau[k], h[k]) for k in force_dofs])
+        M_ff = [[M[i][j] for j in force_dofs] for i in force_dofs]
+        a_f = spd_solve(M_ff, [sub(given_tau[k], h[k]) for k in force_dofs])
         for k, ak in zip(force_dofs, a_f, strict=True):
             a_out[k], tau_out[k] = ak, given_tau[k]
         for m in motion_dofs:
@@ -133,7 +136,7 @@ def forward_dynamics_crba_function(art: Articulation, passive: bool = True) -> c
     q, v, qs, vs = _symbols(art)
     tau = ca.SX.sym("tau", art.nv)
     f, f_link = _external(art, qs)
-    h = [sub(t, p) for t, p in zip(rnea(art, qs, vs, [0.0] * art.nv, f_link), _passive(art, qs, vs, passive), strict=True)]
+    h = _less_passive(rnea(art, qs, vs, [0.0] * art.nv, f_link), art, qs, vs, passive)
     a = spd_solve(crba(art, qs), [sub(t, hk) for t, hk in zip(entries(tau), h, strict=True)])
     return ca.Function("forward_dynamics_crba", [q, v, tau, f], [_col(a)], ["q", "v", "tau", "f_ext"], ["a"], _OPTIONS)
 
@@ -173,7 +176,8 @@ def accelerations_function(art: Articulation, ground: GroundContact | None) -> c
     u = ca.SX.sym("u", art.nu)
     tau = [add(d, p) for d, p in zip(actuator_forces(art, entries(u)), passive_forces(art, qs, vs), strict=True)]
     f_link = contact_link_forces(art, ground, qs, vs)[0] if ground is not None and art.contacts else None
-    return ca.Function("accelerations", [q, v, u], [_col(aba(art, qs, vs, tau, f_link))], ["q", "v", "u"], ["a"], _OPTIONS)
+    a = aba(art, qs, vs, tau, f_link)
+    return ca.Function("accelerations", [q, v, u], [_col(a)], ["q", "v", "u"], ["a"], _OPTIONS)
 
 
 @_memo

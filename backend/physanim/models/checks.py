@@ -31,6 +31,8 @@ def check_model(model: Model) -> None:
     index = _check_names(model, errors)
     _check_tree(model, index, errors)
     _check_actuators(model, errors)
+    if model.planar:
+        _check_planar(model, errors)
     if errors.items:
         raise ValidationError.from_exception_data("Model", errors.items)
 
@@ -113,3 +115,24 @@ def _check_actuators(model: Model, errors: _Errors) -> None:
         elif a.dof >= joint.nv:
             errors.add(("actuators", k, "dof"), a.dof, "unknown_dof",
                        f"joint '{a.joint}' is {joint.type} with {joint.nv} degree(s) of freedom; dof {a.dof} does not exist")
+
+
+def _check_planar(model: Model, errors: _Errors) -> None:
+    """A planar model must stay in the x-y plane by construction: its joints allow no other motion."""
+    if abs(model.gravity[2]) > 0:
+        errors.add(("gravity",), model.gravity, "not_planar", "a planar model needs gravity in the x-y plane (z = 0)")
+    for i, b in enumerate(model.bodies):
+        j, loc = b.joint, ("bodies", i, "joint")
+        if j.type in ("ball", "free"):
+            errors.add((*loc, "type"), j.type, "not_planar",
+                       f"a planar model has revolute, prismatic, fixed or planar joints, not {j.type}")
+        if j.type == "revolute" and abs(abs(j.axis[2]) - 1.0) > 1e-12:
+            errors.add((*loc, "axis"), j.axis, "not_planar", "a hinge of a planar model turns about z: give axis [0, 0, 1]")
+        if j.type == "prismatic" and abs(j.axis[2]) > 1e-12:
+            errors.add((*loc, "axis"), j.axis, "not_planar", "a slider of a planar model moves in the x-y plane (axis z = 0)")
+        if abs(j.quaternion[1]) > 1e-12 or abs(j.quaternion[2]) > 1e-12:
+            errors.add((*loc, "quaternion"), j.quaternion, "not_planar",
+                       "a joint frame of a planar model may only be turned about z ([w, 0, 0, z])")
+        if abs(j.position[2]) > 0:
+            errors.add((*loc, "position"), j.position, "not_planar",
+                       "joints of a planar model lie in the plane z = 0 (offset the display shapes instead)")

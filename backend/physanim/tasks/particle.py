@@ -133,7 +133,7 @@ def solve(spec: ParticleSpec, *, report: ReportFn = no_report, should_stop: Stop
     result, nlp, times = solve_particle(spec, report=report, should_stop=should_stop)
     x_all, f = result.x[nlp.variables["x"]], result.x[nlp.variables["f"]]
     x = x_all[1:-1]
-    radius = 0.05 * max(1.0, abs(spec.end - spec.start))
+    radius = 0.05  # m; fixed, so dragging a marker does not resize the particle
     dynamics = next(b for b in nlp.blocks if b.name == "dynamics")
     lbx, ubx = _bounds(nlp, spec)
     violated = [] if result.status == "succeeded" else violated_constraints(nlp, result.g, result.x, lbx, ubx)

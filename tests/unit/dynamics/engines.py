@@ -147,9 +147,10 @@ class Pinocchio:
                 self.joint_ids[b.joint_name] = jx
                 frame_of[b.name] = (jid, pin.SE3.Identity())
             else:
+                axis = np.array(j.axis)
                 joint = {
-                    "revolute": lambda: pin.JointModelRevoluteUnaligned(np.array(j.axis)),
-                    "prismatic": lambda: pin.JointModelPrismaticUnaligned(np.array(j.axis)),
+                    "revolute": lambda: pin.JointModelRevoluteUnaligned(axis),  # noqa: B023 (called at once)
+                    "prismatic": lambda: pin.JointModelPrismaticUnaligned(axis),  # noqa: B023
                     "ball": pin.JointModelSpherical,
                     "free": pin.JointModelFreeFlyer,
                 }[j.type]()

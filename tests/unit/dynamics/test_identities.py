@@ -42,7 +42,8 @@ def test_mass_matrix_is_symmetric_positive_definite_and_matches_rnea(model: Mode
         assert np.linalg.eigvalsh(M).min() > 0
         zero = np.zeros(model.nv)
         gravity = D.inverse_dynamics(model, q, zero, zero, passive=False)
-        columns = np.column_stack([D.inverse_dynamics(model, q, zero, e, passive=False) - gravity for e in np.eye(model.nv)])
+        unit = np.eye(model.nv)
+        columns = np.column_stack([D.inverse_dynamics(model, q, zero, e, passive=False) - gravity for e in unit])
         assert_close(M, columns, TOL)
 
 

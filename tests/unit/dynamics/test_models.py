@@ -198,3 +198,14 @@ def test_quaternions_and_axes_are_normalized() -> None:
     assert np.isclose(np.linalg.norm(m.bodies[1].joint.quaternion), 1.0)
     data["bodies"][1]["joint"]["axis"] = [0, 0, 0]
     assert _error(data)["loc"] == ("bodies", 1, "joint", "axis")
+
+
+def test_a_planar_model_must_stay_in_its_plane() -> None:
+    data = _data("luxo")
+    data["bodies"][2]["joint"]["axis"] = [1, 0, 0]
+    assert _error(data)["loc"] == ("bodies", 2, "joint", "axis")
+    data = _data("biped")
+    data["bodies"][1]["joint"]["position"] = [0, 0, 0.1]
+    assert _error(data)["loc"] == ("bodies", 1, "joint", "position")
+    data["planar"] = False
+    Model.model_validate(data)  # the same figure is a fine 3D model
