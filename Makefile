@@ -6,7 +6,7 @@ NODE_STAMP := frontend/node_modules/.installed
 HOST   ?= 127.0.0.1
 PORT   ?= 8000
 
-.PHONY: install run test lint chromium openapi bench clean
+.PHONY: install run test lint system-deps openapi bench clean
 
 $(PY):
 	python3 -m venv $(VENV)
@@ -25,14 +25,18 @@ install: $(STAMP) $(NODE_STAMP)
 run: install
 	$(VENV)/bin/physanim serve --host $(HOST) --port $(PORT)
 
-# Browser tests need Debian's Chromium (never a browser downloaded by a test tool).
-chromium:
-	@test -x /usr/bin/chromium || (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium)
+# What the tests need from Debian: Chromium for the browser tests (never a browser downloaded by
+# a test tool), redis-server for the throwaway Redis of the rq engine's tests, docker-compose to
+# check docker-compose.yml against the Compose specification.
+SYSTEM_TOOLS := /usr/bin/chromium:chromium /usr/bin/redis-server:redis-server /usr/bin/docker-compose:docker-compose
+system-deps:
+	@missing=""; for pair in $(SYSTEM_TOOLS); do test -x "$${pair%%:*}" || missing="$$missing $${pair##*:}"; done; \
+	if [ -n "$$missing" ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; fi
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check backend tests bench scripts
 
-test: install chromium lint
+test: install system-deps lint
 	$(PY) -m pytest -q
 
 openapi: $(STAMP)

@@ -1,22 +1,71 @@
-# physanim deployment. Today: the API with the embedded engine and its SQLite store on a volume.
-# Workers (RQ over Redis) and PostgreSQL join with the distributed-workers work.
-name: physanim
+# physanim deployment: the API, RQ workers (scale them: `docker compose up --scale worker=4`),
+# Redis for the queue, PostgreSQL for jobs and results.
+x-physanim-env: &physanim-env
+  PHYSANIM_ENGINE: rq
+  PHYSANIM_REDIS_URL: redis://redis:6379/0
+  PHYSANIM_DATABASE_URL: postgresql+psycopg://physanim:physanim@postgres:5432/physanim
+
 services:
   api:
     build: .
     image: physanim:0.1.0
+    command: ["physanim", "serve", "--host", "0.0.0.0", "--port", "8000"]
     ports:
       - "127.0.0.1:8000:8000"
-    environment:
-      PHYSANIM_ENGINE: embedded
-      PHYSANIM_DATA_DIR: /data
-    volumes:
-      - physanim-data:/data
+    environment: *physanim-env
+    depends_on:
+      redis:
+        condition: service_healthy
+      postgres:
+        condition: service_healthy
     healthcheck:
       test: ["CMD", "python", "-c", "import urllib.request; urllib.request.urlopen('http://127.0.0.1:8000/api/health')"]
       interval: 10s
       timeout: 3s
       retries: 5
     restart: unless-stopped
+
+  worker:
+    image: physanim:0.1.0
+    command: ["physanim", "worker"]
+    environment: *physanim-env
+    depends_on:
+      api:
+        condition: service_healthy  # the API applies the store's migrations at start-up
+      redis:
+        condition: service_healthy
+    healthcheck:
+      test: ["CMD", "python", "-c", "import redis; redis.Redis.from_url('redis://redis:6379/0').ping()"]
+      interval: 10s
+      timeout: 3s
+      retries: 5
+    restart: unless-stopped
+
+  redis:
+    image: redis:7.0
+    command: ["redis-server", "--appendonly", "yes"]
+    volumes:
+      - redis-data:/data
+    healthcheck:
+      test: ["CMD", "redis-cli", "ping"]
+      interval: 5s
+      timeout: 3s
+      retries: 10
+
+  postgres:
+    image: postgres:15
+    environment:
+      POSTGRES_USER: physanim
+      POSTGRES_PASSWORD: physanim
+      POSTGRES_DB: physanim
+    volumes:
+      - postgres-data:/var/lib/postgresql/data
+    healthcheck:
+      test: ["CMD-SHELL", "pg_isready -U physanim -d physanim"]
+      interval: 5s
+      timeout: 3s
+      retries: 10
+
 volumes:
-  physanim-data:
+  redis-data:
+  postgres-data:

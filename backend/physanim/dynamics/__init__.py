@@ -1,9 +1,10 @@
 """Articulated-body dynamics on CasADi types: one code path for numbers and for symbols.
 
-Layers, bottom up: spatial (6D algebra on scalars), articulation (a Model as Featherstone's
-tree of links), joints, kinematics, rnea / crba / aba (the recursive algorithms), forces
-(passive, actuators, ground contact), energy, integrators, functions (named casadi.Functions
-built once per model), compile (C code cached by hash), api and simulate (what tasks call).
+Layers, bottom up: spatial (6D algebra on scalars) and inertia, articulation (a Model as
+Featherstone's tree of links), joints, kinematics, rnea / crba / aba (the recursive algorithms),
+linalg (L^T D L solves), forces (passive, actuators, ground contact), energy, integrators,
+functions (named casadi.Functions built once per model), compile (C code cached by hash), and
+on top api and simulate, what tasks call.
 """
 
 from physanim.dynamics.api import (

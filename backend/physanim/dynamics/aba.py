@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from physanim.dynamics.articulation import Articulation
+from physanim.dynamics.inertia import ArticulatedInertia
 from physanim.dynamics.joints import subspace
 from physanim.dynamics.kinematics import joint_velocity, link_transforms
 from physanim.dynamics.linalg import spd_inverse, spd_solve
 from physanim.dynamics.spatial import (
     ZERO3,
     ZERO_MOTION,
-    ArticulatedInertia,
     Force,
     Scalar,
     cross_force,

@@ -19,7 +19,8 @@ from typing import Literal
 
 import numpy as np
 
-from physanim.dynamics.spatial import RigidInertia, Transform, Vec3, rotation_from_quaternion, sym3, transpose
+from physanim.dynamics.inertia import RigidInertia, sym3
+from physanim.dynamics.spatial import Transform, Vec3, rotation_from_quaternion, transpose
 from physanim.models.schema import Body, Model, inertia_matrix
 
 LinkKind = Literal["revolute", "prismatic", "ball", "free"]

@@ -8,6 +8,7 @@ model's order): [moment about the world origin; force], world frame (N m, N).
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Callable
 from typing import Any
 
@@ -28,14 +29,21 @@ from physanim.dynamics.spatial import Force, Scalar, add, mul, sub, total
 from physanim.models.schema import GroundContact
 
 _OPTIONS = {"cse": True}  # common subexpressions (e.g. the kinematics shared by contact and ABA) once
-_cache: dict[tuple, ca.Function] = {}
+_CACHE_SIZE = 256  # Functions kept per process; a server sees many inline models over its life
+_cache: OrderedDict[tuple, ca.Function] = OrderedDict()
 
 
 def _memo(build: Callable[..., ca.Function]) -> Callable[..., ca.Function]:
+    """Build each Function once per (model content, options); least recently used ones are dropped."""
+
     def wrapper(art: Articulation, *args: Any, **kwargs: Any) -> ca.Function:
         key = (build.__name__, art.key, *map(_hashable, args), *((k, _hashable(a)) for k, a in sorted(kwargs.items())))
-        if key not in _cache:
+        if key in _cache:
+            _cache.move_to_end(key)
+        else:
             _cache[key] = build(art, *args, **kwargs)
+            if len(_cache) > _CACHE_SIZE:
+                _cache.popitem(last=False)
         return _cache[key]
 
     wrapper.__name__ = build.__name__
@@ -64,10 +72,12 @@ def _external(art: Articulation, qs: list[Scalar]) -> tuple[ca.SX, list[Force | 
 
 
 def _less_passive(tau: list[Scalar], art: Articulation, qs: list[Scalar], vs: list[Scalar], on: bool) -> list[Scalar]:
-    """tau minus the passive joint forces (which then count as part of the dynamics), or tau as is."""
-    if not on:
-        return tau
-    return [sub(t, p) for t, p in zip(tau, passive_forces(art, qs, vs), strict=True)]
+    """tau minus the passive joint forces (so that they count as part of the dynamics), or tau as is."""
+    return [sub(t, p) for t, p in zip(tau, passive_forces(art, qs, vs), strict=True)] if on else tau
+
+
+def _plus_passive(tau: list[Scalar], art: Articulation, qs: list[Scalar], vs: list[Scalar], on: bool) -> list[Scalar]:
+    return [add(t, p) for t, p in zip(tau, passive_forces(art, qs, vs), strict=True)] if on else tau
 
 
 @_memo
@@ -86,7 +96,7 @@ def forward_dynamics_function(art: Articulation, passive: bool = True) -> ca.Fun
     q, v, qs, vs = _symbols(art)
     tau = ca.SX.sym("tau", art.nv)
     f, f_link = _external(art, qs)
-    a = aba(art, qs, vs, _less_passive(entries(-tau), art, qs, vs, passive), f_link)
+    a = aba(art, qs, vs, _plus_passive(entries(tau), art, qs, vs, passive), f_link)
     return ca.Function("forward_dynamics", [q, v, tau, f], [_col(a)], ["q", "v", "tau", "f_ext"], ["a"], _OPTIONS)
 
 

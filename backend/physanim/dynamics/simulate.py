@@ -78,7 +78,9 @@ class Rollout:
         return X[:n], F[:n]
 
 
-def rollout(step: ca.Function, x0: ArrayLike, controls: ArrayLike, *, compiled: bool = True) -> tuple[np.ndarray, np.ndarray]:
+def rollout(
+    step: ca.Function, x0: ArrayLike, controls: ArrayLike, *, compiled: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
     """Run `step` from x0 under controls (N, nu): states after each step (N, nx), contact forces (N, n_c, 3)."""
     U = np.asarray(controls, dtype=float)
     return Rollout(step, compiled=compiled)(x0, U if U.ndim == 2 else U.reshape(-1, step.size1_in(1)))
@@ -106,7 +108,7 @@ def simulate(model: Model, *, duration: float, dt: float, q0: ArrayLike | None =
     if u.ndim == 1:
         u = np.broadcast_to(u, (n, model.nu))
     if u.shape != (n, model.nu):
-        raise ValueError(f"controls must be ({n}, {model.nu}): one row per step, one column per actuator; got {u.shape}")
+        raise ValueError(f"controls must be ({n}, {model.nu}), a row per step and a column per actuator; got {u.shape}")
     used_ground = (ground or model.ground) if contact else None
     step = step_function(model, dt=dt, integrator=integrator, contact=contact, ground=ground)
     X, F = rollout(step, np.concatenate([q0, v0]), u, compiled=compiled)

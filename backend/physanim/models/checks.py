@@ -106,7 +106,8 @@ def _check_actuators(model: Model, errors: _Errors) -> None:
     names: set[str] = set()
     for k, a in enumerate(model.actuators):
         if a.name in names:
-            errors.add(("actuators", k, "name"), a.name, "duplicate_name", f"there is already an actuator named '{a.name}'")
+            errors.add(("actuators", k, "name"), a.name, "duplicate_name",
+                       f"there is already an actuator named '{a.name}'")
         names.add(a.name)
         joint = joints.get(a.joint)
         if joint is None:
@@ -114,7 +115,7 @@ def _check_actuators(model: Model, errors: _Errors) -> None:
                        f"actuator '{a.name}' drives a joint '{a.joint}' that is not in this model")
         elif a.dof >= joint.nv:
             errors.add(("actuators", k, "dof"), a.dof, "unknown_dof",
-                       f"joint '{a.joint}' is {joint.type} with {joint.nv} degree(s) of freedom; dof {a.dof} does not exist")
+                       f"joint '{a.joint}' ({joint.type}) has {joint.nv} degree(s) of freedom, so no dof {a.dof}")
 
 
 def _check_planar(model: Model, errors: _Errors) -> None:
@@ -127,9 +128,11 @@ def _check_planar(model: Model, errors: _Errors) -> None:
             errors.add((*loc, "type"), j.type, "not_planar",
                        f"a planar model has revolute, prismatic, fixed or planar joints, not {j.type}")
         if j.type == "revolute" and abs(abs(j.axis[2]) - 1.0) > 1e-12:
-            errors.add((*loc, "axis"), j.axis, "not_planar", "a hinge of a planar model turns about z: give axis [0, 0, 1]")
+            errors.add((*loc, "axis"), j.axis, "not_planar",
+                       "a hinge of a planar model turns about z: give axis [0, 0, 1]")
         if j.type == "prismatic" and abs(j.axis[2]) > 1e-12:
-            errors.add((*loc, "axis"), j.axis, "not_planar", "a slider of a planar model moves in the x-y plane (axis z = 0)")
+            errors.add((*loc, "axis"), j.axis, "not_planar",
+                       "a slider of a planar model moves in the x-y plane (axis z = 0)")
         if abs(j.quaternion[1]) > 1e-12 or abs(j.quaternion[2]) > 1e-12:
             errors.add((*loc, "quaternion"), j.quaternion, "not_planar",
                        "a joint frame of a planar model may only be turned about z ([w, 0, 0, z])")

@@ -68,10 +68,12 @@ class Joint(BaseModel):
     type: JointType
     position: Position = Field(default=(0.0, 0.0, 0.0), description="joint origin in the parent body's frame (m)")
     quaternion: Quaternion = Field(
-        default=(1.0, 0.0, 0.0, 0.0), description="orientation of the joint frame in the parent frame [w, x, y, z]; normalized"
+        default=(1.0, 0.0, 0.0, 0.0),
+        description="orientation of the joint frame in the parent frame [w, x, y, z]; normalized",
     )
     axis: tuple[Unit, Unit, Unit] = Field(
-        default=(0.0, 0.0, 1.0), description="revolute: rotation axis, prismatic: sliding direction, in the joint frame; normalized"
+        default=(0.0, 0.0, 1.0),
+        description="revolute: rotation axis, prismatic: sliding direction, in the joint frame; normalized",
     )
     lower: float | None = Field(default=None, ge=-1e3, le=1e3, description="lower limit (rad or m), 1-DOF joints")
     upper: float | None = Field(default=None, ge=-1e3, le=1e3, description="upper limit (rad or m), 1-DOF joints")
@@ -95,11 +97,13 @@ class Joint(BaseModel):
         if not one_dof and (self.lower is not None or self.upper is not None):
             raise ValueError(f"limits apply to revolute and prismatic joints only, not to a {self.type} joint")
         if not one_dof and self.stiffness > 0:
-            raise ValueError(f"a spring (stiffness) applies to revolute and prismatic joints only, not to a {self.type} joint")
+            raise ValueError(f"a spring (stiffness) applies to revolute and prismatic joints only, not to {self.type}")
         if self.lower is not None and self.upper is not None and self.lower > self.upper:
             raise ValueError(f"the lower limit {self.lower} is above the upper limit {self.upper}")
-        if self.type in ("planar", "free") and (self.position != (0.0, 0.0, 0.0) or self.quaternion != (1.0, 0.0, 0.0, 0.0)):
-            raise ValueError(f"a {self.type} joint places the body by its coordinates alone; leave position and quaternion at their defaults")
+        moved = self.position != (0.0, 0.0, 0.0) or self.quaternion != (1.0, 0.0, 0.0, 0.0)
+        if self.type in ("planar", "free") and moved:
+            raise ValueError(f"a {self.type} joint places the body by its coordinates alone; "
+                             "leave position and quaternion at their defaults")
         return self
 
     @property
@@ -154,7 +158,7 @@ class Body(BaseModel):
     @classmethod
     def _inertia(cls, inertia: list[float], info: ValidationInfo) -> list[float]:
         if len(inertia) not in (3, 6):
-            raise ValueError("give the inertia as 3 principal moments [Ixx, Iyy, Izz] or 6 entries [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]")
+            raise ValueError("give the inertia as [Ixx, Iyy, Izz] or as [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (kg m^2)")
         matrix = inertia_matrix(inertia)
         if not np.any(matrix):
             return inertia  # a point mass (or a massless body)
@@ -207,7 +211,8 @@ class GroundContact(BaseModel):
     damping: float = Field(default=300.0, ge=0.0, le=1e6, description="normal damping per contact point (N s/m)")
     friction: float = Field(default=0.8, ge=0.0, le=5.0, description="Coulomb friction coefficient (dimensionless)")
     slip_velocity: float = Field(
-        default=0.01, gt=0.0, le=1.0, description="slip speed that smooths Coulomb friction: |f_t| = mu f_n / sqrt(2) there (m/s)"
+        default=0.01, gt=0.0, le=1.0,
+        description="slip speed that smooths Coulomb friction: |f_t| = mu f_n / sqrt(2) there (m/s)",
     )
 
 

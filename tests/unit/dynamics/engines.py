@@ -31,7 +31,11 @@ def _parents_first(model: Model) -> list:
     while pending:
         rest = []
         for b in pending:
-            (order.append(b), done.add(b.name)) if b.parent is None or b.parent in done else rest.append(b)
+            if b.parent is None or b.parent in done:
+                order.append(b)
+                done.add(b.name)
+            else:
+                rest.append(b)
         pending = rest
     return order
 

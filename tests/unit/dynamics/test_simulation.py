@@ -108,6 +108,8 @@ def test_compiled_functions_are_cached_on_disk(tmp_path, monkeypatch: pytest.Mon
     assert list(tmp_path.glob("step_*.so")) == libraries  # same expression, same file
     monkeypatch.setenv(compiling.NO_COMPILE_ENV, "1")
     assert compiling.compile_function(step) is step  # the interpreter fallback
+    run = D.simulate(load_model("pendulum"), q0=[0.5], duration=0.3, dt=0.01)
+    assert_close(run.q, D.simulate(load_model("pendulum"), q0=[0.5], duration=0.3, dt=0.01, compiled=False).q, 0.0)
 
 
 def test_controls_are_clipped_to_the_actuator_limits() -> None:

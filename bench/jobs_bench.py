@@ -1,0 +1,157 @@
+"""Jobs through each engine: 200 particle jobs from 20 concurrent clients, 2 job slots/workers.
+
+Run: .venv/bin/python bench/jobs_bench.py [--jobs 200 --clients 20 --workers 2]
+The rq engine needs PostgreSQL (PHYSANIM_TEST_POSTGRES_URL, default the local test database; a
+fresh database is made and dropped) and starts its own throwaway Redis. Loopback only; bounded.
+Prints JSON and a table: enqueue latency (POST /api/jobs), job start latency (claimed minus
+created), throughput, and whether every job finished exactly once.
+"""
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import uuid
+from concurrent.futures import ThreadPoolExecutor
+from datetime import datetime
+from pathlib import Path
+
+import httpx
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from support import free_port, start_server, start_worker, stop_process  # noqa: E402
+
+from physanim.jobs.store import JobStore  # noqa: E402
+
+SPEC = {"kind": "particle", "steps": 60, "end": 1.0}
+
+
+def percentile(values: list[float], q: float) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
+
+
+def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers: int, data_dir: Path) -> dict:
+    server = start_server(data_dir, **env)
+    workers = [start_worker(env, data_dir / f"worker-{k}.log") for k in range(n_workers)] if engine == "rq" else []
+    time.sleep(1.0 if workers else 0.0)  # workers up and listening before the clock starts
+    latencies: list[float] = []
+    try:
+        def submit(k: int) -> str:
+            with httpx.Client(base_url=server.url, timeout=30) as client:
+                started = time.perf_counter()
+                response = client.post("/api/jobs", json={**SPEC, "end": 1.0 + k / n_jobs})
+                latencies.append(time.perf_counter() - started)
+                response.raise_for_status()
+                return response.json()["id"]
+
+        wall = time.perf_counter()
+        with ThreadPoolExecutor(n_clients) as pool:
+            ids = list(pool.map(submit, range(n_jobs)))
+        deadline = time.monotonic() + 300
+        with httpx.Client(base_url=server.url, timeout=30) as client:
+            while time.monotonic() < deadline:
+                page = client.get("/api/jobs", params={"limit": 1}).json()
+                running = client.get("/api/health").json()["running_jobs"]
+                store = JobStore(env.get("PHYSANIM_DATABASE_URL") or f"sqlite:///{data_dir / 'physanim.sqlite3'}")
+                done = sum(1 for j in ids if (job := store.get(j)) is not None and job.finished)
+                if done == len(ids):
+                    break
+                store.close()
+                time.sleep(0.2)
+            del page, running
+        wall = time.perf_counter() - wall
+        jobs = [store.get(j) for j in ids]
+        starts = [(j.started_at - j.created_at).total_seconds() for j in jobs if j.started_at]
+        runs = [sum(1 for _, kind, data in store.events_after(j, 0) if kind == "progress" and data["iteration"] == 0)
+                for j in ids]
+        finished_at = max(j.finished_at for j in jobs if j.finished_at)
+        first = min(j.created_at for j in jobs)
+        store.close()
+        return {
+            "engine": engine, "jobs": n_jobs, "clients": n_clients, "workers": n_workers,
+            "succeeded": sum(1 for j in jobs if j.status == "succeeded"),
+            "lost": sum(1 for j in jobs if not j.finished), "ran_twice": sum(1 for r in runs if r > 1),
+            "enqueue_p50_ms": 1e3 * statistics.median(latencies), "enqueue_p99_ms": 1e3 * percentile(latencies, 0.99),
+            "start_p50_ms": 1e3 * statistics.median(starts), "start_min_ms": 1e3 * min(starts),
+            "throughput_jobs_per_s": n_jobs / (finished_at - first).total_seconds(),
+            "wall_s": wall,
+        }
+    finally:
+        server.stop()
+        for worker in workers:
+            stop_process(worker)
+
+
+def start_start_latency(engine: str, env: dict[str, str], data_dir: Path, n: int = 10) -> float:
+    """Job start latency on an idle engine (one job at a time, nothing queued ahead): median ms."""
+    server = start_server(data_dir, **env)
+    workers = [start_worker(env, data_dir / "idle-worker.log")] if engine == "rq" else []
+    time.sleep(1.0 if workers else 0.0)
+    samples = []
+    try:
+        with httpx.Client(base_url=server.url, timeout=30) as client:
+            for k in range(n + 1):
+                job = client.post("/api/jobs", json={**SPEC, "end": 2.0 + k}).json()
+                while (job := client.get(f"/api/jobs/{job['id']}").json())["status"] in ("queued", "running"):
+                    time.sleep(0.02)
+                if k:  # the first job also starts the forkserver; steady state is what we measure
+                    created, started = (datetime.fromisoformat(job[f]) for f in ("created_at", "started_at"))
+                    samples.append((started - created).total_seconds() * 1e3)
+    finally:
+        server.stop()
+        for worker in workers:
+            stop_process(worker)
+    return statistics.median(samples)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--jobs", type=int, default=200)
+    parser.add_argument("--clients", type=int, default=20)
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    import psycopg
+
+    base = os.environ.get("PHYSANIM_TEST_POSTGRES_URL", "postgresql+psycopg://postgres@127.0.0.1:5432/test")
+    admin = base.replace("postgresql+psycopg://", "postgresql://")
+    database = f"physanim_bench_{uuid.uuid4().hex[:8]}"
+    redis_port = free_port()
+    redis = subprocess.Popen([shutil.which("redis-server") or "redis-server", "--port", str(redis_port), "--bind",
+                              "127.0.0.1", "--save", "", "--appendonly", "no"], stdout=subprocess.DEVNULL)
+    rows = []
+    try:
+        with psycopg.connect(admin, autocommit=True) as connection:
+            connection.execute(f'CREATE DATABASE "{database}"')
+        engines = {
+            "embedded": {"PHYSANIM_ENGINE": "embedded", "PHYSANIM_MAX_PARALLEL_JOBS": str(args.workers)},
+            "rq": {"PHYSANIM_ENGINE": "rq", "PHYSANIM_REDIS_URL": f"redis://127.0.0.1:{redis_port}/0",
+                   "PHYSANIM_DATABASE_URL": base.rsplit("/", 1)[0] + f"/{database}",
+                   "PHYSANIM_QUEUE_NAME": "bench"},
+        }
+        for engine, env in engines.items():
+            with tempfile.TemporaryDirectory() as directory:
+                row = run(engine, env, args.jobs, args.clients, args.workers, Path(directory))
+            with tempfile.TemporaryDirectory() as directory:
+                row["idle_start_ms"] = start_start_latency(engine, env, Path(directory))
+            rows.append(row)
+    finally:
+        redis.terminate()
+        with psycopg.connect(admin, autocommit=True) as connection:
+            connection.execute(f'DROP DATABASE IF EXISTS "{database}" WITH (FORCE)')
+    print(json.dumps({"benchmark": "jobs", "rows": rows}, indent=1))
+    print(f"\n{'engine':>9} {'ok':>5} {'lost':>5} {'twice':>6} {'enq p50':>8} {'enq p99':>8} {'start idle':>11} "
+          f"{'start p50 (queued)':>19} {'jobs/s':>7}")
+    for r in rows:
+        print(f"{r['engine']:>9} {r['succeeded']:>5} {r['lost']:>5} {r['ran_twice']:>6} {r['enqueue_p50_ms']:6.1f}ms "
+              f"{r['enqueue_p99_ms']:6.1f}ms {r['idle_start_ms']:9.1f}ms {r['start_p50_ms']:17.0f}ms "
+              f"{r['throughput_jobs_per_s']:7.1f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,47 @@
+"""docker-compose.yml, checked against the Compose specification by docker-compose itself
+(no Docker engine runs on these machines, so nothing is started)."""
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[2]
+COMPOSE = shutil.which("docker-compose")
+
+
+def compose_config(path: Path) -> subprocess.CompletedProcess:
+    if COMPOSE is None:
+        pytest.fail("docker-compose is missing: `make test` installs Debian's docker-compose")
+    return subprocess.run([COMPOSE, "-f", str(path), "config"], capture_output=True, text=True, timeout=60,
+                          cwd=path.parent)
+
+
+def test_the_compose_file_is_valid_and_scales_workers() -> None:
+    done = compose_config(REPO / "docker-compose.yml")
+    assert done.returncode == 0, done.stderr
+    config = yaml.safe_load(done.stdout)
+    services = config["services"]
+    assert set(services) == {"api", "worker", "redis", "postgres"}
+    for name, service in services.items():
+        assert "healthcheck" in service, f"{name} has no health check"
+    worker = services["worker"]
+    assert "ports" not in worker and "container_name" not in worker  # what would stop --scale worker=4
+    assert worker["command"] == ["physanim", "worker"]
+    for name in ("api", "worker"):
+        env = services[name]["environment"]
+        assert env["PHYSANIM_ENGINE"] == "rq" and env["PHYSANIM_DATABASE_URL"].startswith("postgresql")
+    assert {"redis-data", "postgres-data"} <= set(config["volumes"])
+    assert services["api"]["depends_on"]["postgres"]["condition"] == "service_healthy"
+
+
+def test_the_validator_rejects_a_broken_file(tmp_path: Path) -> None:
+    broken = yaml.safe_load((REPO / "docker-compose.yml").read_text())
+    broken["services"]["worker"]["replicas_typo"] = 4
+    path = tmp_path / "docker-compose.yml"
+    path.write_text(json.dumps(broken))
+    done = compose_config(path)
+    assert done.returncode != 0 and "replicas_typo" in done.stderr
