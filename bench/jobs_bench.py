@@ -42,17 +42,21 @@ def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers
     time.sleep(1.0 if workers else 0.0)  # workers up and listening before the clock starts
     latencies: list[float] = []
     try:
-        def submit(k: int) -> str:
+        def client_session(c: int) -> list[str]:
+            """One client: a kept-alive connection, its share of the jobs sent one after another."""
+            made = []
             with httpx.Client(base_url=server.url, timeout=30) as client:
-                started = time.perf_counter()
-                response = client.post("/api/jobs", json={**SPEC, "end": 1.0 + k / n_jobs})
-                latencies.append(time.perf_counter() - started)
-                response.raise_for_status()
-                return response.json()["id"]
+                for k in range(c, n_jobs, n_clients):
+                    started = time.perf_counter()
+                    response = client.post("/api/jobs", json={**SPEC, "end": 1.0 + k / n_jobs})
+                    latencies.append(time.perf_counter() - started)
+                    response.raise_for_status()
+                    made.append(response.json()["id"])
+            return made
 
         wall = time.perf_counter()
         with ThreadPoolExecutor(n_clients) as pool:
-            ids = list(pool.map(submit, range(n_jobs)))
+            ids = [job_id for made in pool.map(client_session, range(n_clients)) for job_id in made]
         deadline = time.monotonic() + 300
         with httpx.Client(base_url=server.url, timeout=30) as client:
             while time.monotonic() < deadline:

@@ -19,12 +19,24 @@ from physanim.jobs.store import JobStore
 from physanim.settings import get_settings
 
 STOP_POLL_S = 0.05
+_store: JobStore | None = None  # made in the worker before it forks, so a work-horse starts connected
+
+
+def _horse_store() -> JobStore:
+    """The worker's store, made safe for this forked work-horse: its dialect is initialized
+    already, but pooled connections belong to the parent and must not be shared."""
+    global _store
+    if _store is None:
+        _store = JobStore(get_settings().database_url or "")
+    else:
+        _store.engine.dispose(close=False)
+    return _store
 
 
 def perform(job_id: str) -> str:
     """Runs in the work-horse."""
     settings = get_settings()
-    store = JobStore(settings.database_url or "")
+    store = _horse_store()
     current = get_current_job()
     redis = current.connection if current is not None else Redis.from_url(settings.redis_url)
     worker = os.environ.get("RQ_WORKER_ID", f"{socket.gethostname()}:{os.getpid()}")
@@ -43,7 +55,7 @@ def perform(job_id: str) -> str:
 
         return run_job(store, job_id, should_stop, timeout_s=settings.job_timeout_s)
     finally:
-        store.close()
+        store.engine.dispose(close=False)
 
 
 class PhysanimWorker(Worker):
@@ -77,7 +89,11 @@ def run_worker(*, burst: bool = False, name: str | None = None) -> None:
 
     import physanim.tasks  # noqa: F401
 
+    global _store
     settings = get_settings()
+    _store = JobStore(settings.database_url or "")
+    _store.page(limit=1)  # connect once: SQLAlchemy initializes the dialect on the first connection
+    _store.engine.dispose()
     redis = Redis.from_url(settings.redis_url)
     worker = PhysanimWorker([Queue(settings.queue_name, connection=redis)], connection=redis,
                             name=name or f"physanim-{socket.gethostname()}-{os.getpid()}",
