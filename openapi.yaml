@@ -234,6 +234,49 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /api/tasks:
+    get:
+      tags:
+      - tasks
+      summary: List Tasks
+      description: Every task kind, with its spec's JSON schema (for forms that edit a spec).
+      operationId: tasks-list
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                items:
+                  $ref: '#/components/schemas/TaskKind'
+                type: array
+                title: Response Tasks-List
+  /api/tasks/{kind}:
+    get:
+      tags:
+      - tasks
+      summary: Get Task
+      operationId: tasks-get
+      parameters:
+      - name: kind
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Kind
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/TaskKind'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
 components:
   schemas:
     BodyDisplay:
@@ -519,6 +562,18 @@ components:
           additionalProperties: true
           type: object
           title: Spec
+        worker:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Worker
+          description: who runs or ran it, e.g. embedded:HOST:PID or rq:NAME
+        pid:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Pid
+          description: the process that runs or ran it
       type: object
       required:
       - id
@@ -596,6 +651,14 @@ components:
             $ref: '#/components/schemas/ViolatedConstraint'
           type: array
           title: Violated Constraints
+        solver_state:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Solver State
+          description: what a later solve of the same structure warm-starts from (primal and dual values,
+            and a key naming the structure)
       type: object
       required:
       - kind
@@ -747,6 +810,28 @@ components:
       - wall_time_s
       title: SolverReport
       description: What the solver itself said. `status` comes from its return status.
+    TaskKind:
+      properties:
+        kind:
+          type: string
+          title: Kind
+        title:
+          type: string
+          title: Title
+        description:
+          type: string
+          title: Description
+        spec_schema:
+          additionalProperties: true
+          type: object
+          title: Spec Schema
+      type: object
+      required:
+      - kind
+      - title
+      - description
+      - spec_schema
+      title: TaskKind
     ValidationError:
       properties:
         loc:

@@ -6,7 +6,7 @@ validity figures, and handles (scene points bound to spec fields, which the page
 drag to edit the task and solve again).
 """
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, Field
 
@@ -66,3 +66,6 @@ class Motion(BaseModel):
     validity: dict[str, float] = Field(default_factory=dict, description="physical-consistency figures")
     handles: list[Handle] = Field(default_factory=list)
     violated_constraints: list[ViolatedConstraint] = Field(default_factory=list)
+    solver_state: dict[str, Any] | None = Field(
+        default=None, description="what a later solve of the same structure warm-starts from "
+                                  "(primal and dual values, and a key naming the structure)")

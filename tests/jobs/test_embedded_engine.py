@@ -34,17 +34,21 @@ def wait_status(store: JobStore, job_id: str, statuses: tuple[str, ...], timeout
     raise AssertionError(f"{job_id} stayed {store.get(job_id).status}")
 
 
+def wait_pid(store: JobStore, job_id: str, timeout: float = 30) -> int:
+    deadline = time.monotonic() + timeout
+    while (pid := store.get(job_id).pid) is None:
+        assert time.monotonic() < deadline, "the job never recorded its process"
+        time.sleep(0.01)
+    return pid
+
+
 def test_a_killed_job_process_is_marked_failed_with_the_reason(store: JobStore, tmp_path: Path) -> None:
     engine = EmbeddedEngine(store, Settings(data_dir=tmp_path, max_parallel_jobs=1))
     engine.start()
     try:
         job = store.create("particle", SLOW)
         engine.submit(job.id)
-        wait_status(store, job.id, ("running",))
-        deadline = time.monotonic() + 30
-        while job.id not in engine._running and time.monotonic() < deadline:
-            time.sleep(0.01)
-        os.kill(engine._running[job.id].process.pid, signal.SIGKILL)
+        os.kill(wait_pid(store, job.id), signal.SIGKILL)
         failed = wait_status(store, job.id, ("failed",))
         assert failed.error["code"] == "process_died"
         assert "signal 9" in failed.error["message"]
@@ -62,10 +66,10 @@ def test_a_job_that_ignores_its_stop_flag_is_killed_after_the_grace_period(store
     try:
         job = store.create("particle", SLOW)
         engine.submit(job.id)
-        wait_status(store, job.id, ("running",))
+        pid = wait_pid(store, job.id)
         time.sleep(0.5)
         # SIGSTOP: the process can no longer read its flag, as a solver stuck inside one long factorization
-        os.kill(engine._running[job.id].process.pid, signal.SIGSTOP)
+        os.kill(pid, signal.SIGSTOP)
         started = time.monotonic()
         assert engine.cancel(job.id)
         cancelled = wait_status(store, job.id, ("cancelled", "failed"))

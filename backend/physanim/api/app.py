@@ -8,11 +8,11 @@ from fastapi.staticfiles import StaticFiles
 
 from physanim import __version__
 from physanim.api.errors import install_error_handlers
-from physanim.api.routes import health, jobs
+from physanim.api.routes import health, jobs, tasks
 from physanim.jobs.engines import make_job_engine
 from physanim.jobs.store import JobStore
 from physanim.settings import Settings, get_settings
-from physanim.tasks import SOLVERS
+from physanim.tasks import TASKS
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -34,9 +34,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app = FastAPI(title="physanim", version=__version__, lifespan=lifespan,
                   description="Control of physically-based animation: submit a task as JSON, follow the job, "
                               "fetch the Motion.")
-    install_error_handlers(app, sorted(SOLVERS))
+    install_error_handlers(app, sorted(TASKS))
     app.include_router(health.router, prefix="/api")
     app.include_router(jobs.router, prefix="/api")
+    app.include_router(tasks.router, prefix="/api")
     if settings.frontend_dir.is_dir():
         app.mount("/", StaticFiles(directory=settings.frontend_dir, html=True), name="studio")
     return app

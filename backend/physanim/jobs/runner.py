@@ -3,6 +3,7 @@
 Every engine calls `run_job` with a `should_stop`; it talks only to the store.
 """
 
+import json
 import os
 import time
 import traceback
@@ -33,7 +34,8 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
         def report(progress: Progress) -> None:
             store.add_progress(job_id, progress.as_dict())
 
-        motion = tasks.solve(spec, report=report, should_stop=lambda: should_stop() or timed_out())
+        motion = tasks.solve(spec, report=report, should_stop=lambda: should_stop() or timed_out(),
+                             warm_start=warm_start_state(store, spec))
     except Exception as err:  # a crash is a result too: the job says why, the server goes on
         store.fail_running(job_id, "exception", f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=8)}")
         return "failed"
@@ -43,6 +45,15 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
                                    "message": f"the job ran past its time limit of {timeout_s:g} s and was stopped"}
     store.finish(job_id, status, error=error, motion_json=motion.model_dump_json())
     return status
+
+
+def warm_start_state(store: JobStore, spec: object) -> dict | None:
+    """The `solver_state` of the job a spec names in `warm_start`, if it has one."""
+    job_id = getattr(spec, "warm_start", None)
+    if not job_id:
+        return None
+    motion = store.result_json(job_id)
+    return None if motion is None else json.loads(motion).get("solver_state")
 
 
 def run_job_process(job_id: str, database_url: str, stop_event, timeout_s: float | None = None) -> None:  # noqa: ANN001

@@ -1,10 +1,13 @@
-"""Task kinds: each module holds its spec schema and `solve(spec, report, should_stop) -> Motion`.
+"""Task kinds: one module per kind, each with `Spec` (its pydantic schema, with a `kind` literal)
+and `solve(spec, *, report, should_stop, warm_start) -> Motion`; optionally `prepare(spec)`,
+which builds what a solve of that structure needs (a solver), so an engine can do it once in a
+long-lived process and fork solves from there.
 
-`TaskSpec` is the discriminated union of all specs (on `kind`); `solve` dispatches on it.
+`TaskSpec` is the discriminated union of all specs on `kind`.
 """
 
-from collections.abc import Callable
-from typing import Annotated, Any
+from types import ModuleType
+from typing import Annotated, Any, Union
 
 from pydantic import Field, TypeAdapter
 
@@ -12,11 +15,12 @@ from physanim.motion import Motion
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.tasks import particle
 
-SOLVERS: dict[str, Callable[..., Motion]] = {
-    "particle": particle.solve,
+# kind -> task module. Register a new kind here: one import above, one line below.
+TASKS: dict[str, ModuleType] = {
+    "particle": particle,
 }
 
-TaskSpec = Annotated[particle.ParticleSpec, Field(discriminator="kind")]
+TaskSpec = Annotated[Union[tuple(m.Spec for m in TASKS.values())], Field(discriminator="kind")]  # noqa: UP007
 task_spec_adapter: TypeAdapter[Any] = TypeAdapter(TaskSpec)
 
 
@@ -25,5 +29,14 @@ def parse_spec(data: Any) -> Any:
     return task_spec_adapter.validate_python(data)
 
 
-def solve(spec: Any, *, report: ReportFn = no_report, should_stop: StopFn = never_stop) -> Motion:
-    return SOLVERS[spec.kind](spec, report=report, should_stop=should_stop)
+def prepare(spec: Any) -> None:
+    """Build (and cache in this process) what solving this spec's structure needs."""
+    hook = getattr(TASKS[spec.kind], "prepare", None)
+    if hook is not None:
+        hook(spec)
+
+
+def solve(spec: Any, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
+          warm_start: dict[str, Any] | None = None) -> Motion:
+    """Solve a spec. `warm_start` is the `solver_state` of an earlier Motion, when the spec names one."""
+    return TASKS[spec.kind].solve(spec, report=report, should_stop=should_stop, warm_start=warm_start)

@@ -128,8 +128,14 @@ def resimulate_end_error(spec: ParticleSpec, x: np.ndarray, f: np.ndarray, refin
     return abs(position - spec.end)
 
 
-def solve(spec: ParticleSpec, *, report: ReportFn = no_report, should_stop: StopFn = never_stop) -> Motion:
-    """The particle task: spec in, Motion out."""
+def prepare(spec: ParticleSpec) -> None:
+    """Build the solver for this structure (steps, rest_at_ends) in this process."""
+    (_seed_sqp if spec.solver == "seed-sqp" else _ipopt)(spec.steps, spec.rest_at_ends)
+
+
+def solve(spec: ParticleSpec, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
+          warm_start: dict | None = None) -> Motion:
+    """The particle task: spec in, Motion out. (A QP solved in one iteration needs no warm start.)"""
     result, nlp, times = solve_particle(spec, report=report, should_stop=should_stop)
     x_all, f = result.x[nlp.variables["x"]], result.x[nlp.variables["f"]]
     x = x_all[1:-1]
@@ -160,3 +166,6 @@ def solve(spec: ParticleSpec, *, report: ReportFn = no_report, should_stop: Stop
                  Handle(name="end", label="B", position=[spec.end, radius, 0.0], bind={"x": "end"})],
         violated_constraints=violated,
     )
+
+
+Spec = ParticleSpec
