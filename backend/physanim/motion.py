@@ -32,6 +32,8 @@ class SolverReport(BaseModel):
     objective: float | None = None
     constraint_violation: float | None = Field(default=None, description="max |c| over equality constraints and bounds")
     wall_time_s: float
+    setup_s: float = Field(default=0.0, description="time this job spent building its solver; ~0 when the "
+                                                   "engine had the solver of this structure built already")
 
 
 class Handle(BaseModel):

@@ -144,3 +144,18 @@ def test_a_dead_workers_job_is_failed_once_its_heartbeat_expires(deployment_fact
         os.kill(job["pid"], signal.SIGKILL)
         job = wait_for(client, job["id"], finished, timeout=30)
         assert job["status"] == "failed" and job["error"]["code"] == "worker_lost", job
+
+
+def test_a_resolve_of_the_same_structure_inherits_the_built_solver(deployment_factory) -> None:
+    d = deployment_factory()
+    spec = {"kind": "particle", "steps": 8000, "end": 1.0}  # building its solver takes a visible while
+    with httpx.Client(base_url=d.url, timeout=30) as client:
+        setups = []
+        for end in (1.0, 1.5):  # "moving the target": same structure, new parameters
+            job = client.post("/api/jobs", json={**spec, "end": end}).json()
+            assert wait_for(client, job["id"], finished)["status"] == "succeeded"
+            motion = client.get(f"/api/jobs/{job['id']}/result").json()
+            assert motion["coordinates"]["x"][-1] == pytest.approx(end, abs=1e-9)
+            setups.append(motion["solver"]["setup_s"])
+            time.sleep(1.0)  # the engine prepares the structure after the first job started
+    assert setups[0] > 0.05 and setups[1] < setups[0] / 20, setups

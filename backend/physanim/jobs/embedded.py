@@ -1,32 +1,36 @@
 """The embedded engine: no servers, one process per job, at most `max_parallel_jobs` at once.
 
-A dispatcher thread in the server claims queued jobs and starts each in its own process, from a
-forkserver that has casadi and the tasks imported already (a job starts in milliseconds, and no
-solver ever runs in the server's event loop). Cancelling sets the job's stop flag, which the
-solver's iteration callback reads; a job still alive after the grace period is killed.
+A dispatcher thread in the server claims queued jobs and asks the zygote (jobs/zygote.py) to
+fork a process for each, from a process that has casadi and the tasks imported and the job's
+solver built already: a job starts in milliseconds, no solver ever runs in the server's event
+loop, and a re-solve of the same structure does not build again. Cancelling sends the job's
+process SIGUSR1, which sets the stop flag its solver reads every iteration; a job still alive
+after the grace period is killed.
 """
 
 import logging
 import multiprocessing as mp
 import os
+import signal
 import socket
 import threading
 import time
 from dataclasses import dataclass
 from typing import Any
 
-from physanim.jobs.runner import run_job_process
 from physanim.jobs.store import JobStore
+from physanim.jobs.zygote import zygote_main
 from physanim.settings import Settings
 
 log = logging.getLogger(__name__)
+PRELOAD = ["casadi", "numpy", "scipy.sparse.linalg", "physanim.tasks", "physanim.jobs.runner"]
 
 
 @dataclass
 class _Running:
-    process: Any
-    stop: Any
-    started: float = 0.0
+    started: float
+    pid: int | None = None
+    stop_sent: bool = False
     kill_at: float | None = None
 
 
@@ -37,8 +41,9 @@ class EmbeddedEngine:
         self.store = store
         self.settings = settings
         self.worker_id = f"embedded:{socket.gethostname()}:{os.getpid()}"
-        self._ctx = mp.get_context("forkserver")
-        self._ctx.set_forkserver_preload(["casadi", "physanim.tasks", "physanim.jobs.runner"])
+        self._ctx = mp.get_context("spawn")
+        self._zygote: Any = None
+        self._conn: Any = None
         self._running: dict[str, _Running] = {}
         self._lock = threading.Lock()
         self._wake = threading.Event()
@@ -48,8 +53,16 @@ class EmbeddedEngine:
     # -- life cycle
     def start(self) -> None:
         self._recover()
+        self._start_zygote()
         self._thread = threading.Thread(target=self._loop, name="physanim-dispatcher", daemon=True)
         self._thread.start()
+
+    def _start_zygote(self) -> None:
+        self._conn, child = self._ctx.Pipe()
+        self._zygote = self._ctx.Process(target=zygote_main, args=(child, PRELOAD), name="physanim-zygote",
+                                         daemon=True)
+        self._zygote.start()
+        child.close()
 
     def stop(self) -> None:
         """Stop dispatching; jobs still running are stopped and go back to the queue."""
@@ -61,10 +74,16 @@ class EmbeddedEngine:
             running = list(self._running.items())
             self._running.clear()
         for job_id, run in running:
-            run.stop.set()
-            run.process.kill()
-            run.process.join(timeout=5)
+            if run.pid is not None:
+                self._signal(run.pid, signal.SIGKILL)
             self.store.requeue(job_id)
+        try:
+            self._conn.send(("quit",))
+        except OSError:
+            pass
+        self._zygote.join(timeout=5)
+        if self._zygote.is_alive():
+            self._zygote.kill()
 
     def _recover(self) -> None:
         """Jobs left running by a server that died cannot be resumed: say so."""
@@ -86,67 +105,105 @@ class EmbeddedEngine:
         with self._lock:
             run = self._running.get(job_id)
             if run is not None:
-                run.stop.set()
                 run.kill_at = time.monotonic() + self.settings.cancel_grace_s
+                if run.pid is not None:
+                    run.stop_sent = self._signal(run.pid, signal.SIGUSR1)
         self._wake.set()
         return True
+
+    def running_count(self) -> int:
+        with self._lock:
+            return len(self._running)
 
     # -- the dispatcher
     def _loop(self) -> None:
         while not self._stopping.is_set():
             try:
-                self._reap()
+                self._receive()
+                self._enforce_limits()
                 self._start_queued()
             except Exception:  # the dispatcher must outlive any one bad job or store hiccup
                 log.exception("dispatcher iteration failed")
-            self._wake.wait(timeout=0.1)
+            self._wake.wait(timeout=0.02 if self._running else 0.2)
             self._wake.clear()
 
     def _start_queued(self) -> None:
+        if not self._zygote.is_alive():
+            self._zygote_died()
         with self._lock:
             free = self.settings.max_parallel_jobs - len(self._running)
         if free <= 0 or self._stopping.is_set():
             return
         for job_id in self.store.ids_with_status("queued", limit=free):
-            stop = self._ctx.Event()
-            process = self._ctx.Process(target=run_job_process,
-                                        args=(job_id, self.store.url, stop, self.settings.job_timeout_s),
-                                        name=f"physanim-job-{job_id[:8]}", daemon=True)
-            # Claim and register under the lock: a cancel that sees the job running finds its flag.
+            # Claim and register under the lock: a cancel that sees the job running finds it here.
             with self._lock:
                 if not self.store.claim(job_id, self.worker_id):
                     continue
-                self._running[job_id] = _Running(process=process, stop=stop, started=time.monotonic())
-            process.start()
+                self._running[job_id] = _Running(started=time.monotonic())
+            job = self.store.get(job_id)
+            self._conn.send(("run", job_id, job.spec, self.store.url, self.settings.job_timeout_s))
 
-    def _reap(self) -> None:
+    def _receive(self) -> None:
+        while self._conn.poll():
+            try:
+                message = self._conn.recv()
+            except (EOFError, OSError):
+                return
+            kind, job_id, value = message
+            with self._lock:
+                run = self._running.get(job_id)
+            if run is None:
+                continue
+            if kind == "started":
+                with self._lock:
+                    run.pid = value
+                    if run.kill_at is not None and not run.stop_sent:  # cancelled before it had a pid
+                        run.stop_sent = self._signal(value, signal.SIGUSR1)
+            elif kind == "exit":
+                with self._lock:
+                    self._running.pop(job_id, None)
+                self._ended(job_id, value, run)
+
+    def _enforce_limits(self) -> None:
         now = time.monotonic()
         with self._lock:
-            items = list(self._running.items())
-        for job_id, run in items:
-            if run.process.is_alive():
-                overdue = now - run.started > self.settings.job_timeout_s + self.settings.cancel_grace_s
-                if (run.kill_at is not None and now >= run.kill_at) or overdue:
-                    run.process.kill()
-                continue
-            run.process.join()
-            with self._lock:
-                self._running.pop(job_id, None)
-            job = self.store.get(job_id)
-            if job is None or job.status != "running":
-                continue  # the job recorded its own outcome
-            code = run.process.exitcode
-            if job.cancel_requested:
-                self.store.finish(job_id, "cancelled", error={
-                    "code": "cancelled", "message": "cancelled; the job's process was stopped after the grace period",
-                    "details": None})
-            elif now - run.started > self.settings.job_timeout_s:
-                self.store.fail_running(job_id, "timeout", f"the job ran past its time limit of "
-                                        f"{self.settings.job_timeout_s:g} s and its process was killed")
-            else:
-                how = f"was killed by signal {-code}" if code is not None and code < 0 else f"exited with code {code}"
-                self.store.fail_running(job_id, "process_died", f"the job's process {how} before it finished")
+            runs = list(self._running.values())
+        for run in runs:
+            overdue = now - run.started > self.settings.job_timeout_s + self.settings.cancel_grace_s
+            if run.pid is not None and ((run.kill_at is not None and now >= run.kill_at) or overdue):
+                self._signal(run.pid, signal.SIGKILL)
 
-    def running_count(self) -> int:
+    def _ended(self, job_id: str, code: int, run: _Running) -> None:
+        job = self.store.get(job_id)
+        if job is None or job.status != "running":
+            return  # the job recorded its own outcome
+        if job.cancel_requested:
+            self.store.finish(job_id, "cancelled", error={
+                "code": "cancelled", "message": "cancelled; the job's process was stopped after the grace period",
+                "details": None})
+        elif time.monotonic() - run.started > self.settings.job_timeout_s:
+            self.store.fail_running(job_id, "timeout", f"the job ran past its time limit of "
+                                    f"{self.settings.job_timeout_s:g} s and its process was killed")
+        else:
+            how = f"was killed by signal {-code}" if code < 0 else f"exited with code {code}"
+            self.store.fail_running(job_id, "process_died", f"the job's process {how} before it finished")
+
+    def _zygote_died(self) -> None:
+        """Its job processes die with their pipe; fail them with the reason and start a new zygote."""
+        log.error("the zygote process died (exit code %s); starting a new one", self._zygote.exitcode)
         with self._lock:
-            return len(self._running)
+            running = list(self._running.items())
+            self._running.clear()
+        for job_id, run in running:
+            if run.pid is not None:
+                self._signal(run.pid, signal.SIGKILL)
+            self.store.fail_running(job_id, "process_died", "the process that starts jobs died while this job ran")
+        self._start_zygote()
+
+    @staticmethod
+    def _signal(pid: int, signum: int) -> bool:
+        try:
+            os.kill(pid, signum)
+            return True
+        except ProcessLookupError:
+            return False

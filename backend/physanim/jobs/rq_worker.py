@@ -13,6 +13,7 @@ from typing import Any
 from redis import Redis
 from rq import Queue, Worker, get_current_job
 
+from physanim import tasks
 from physanim.jobs.rq_engine import alive_key, stop_key
 from physanim.jobs.runner import run_job
 from physanim.jobs.store import JobStore
@@ -61,6 +62,17 @@ def perform(job_id: str) -> str:
 class PhysanimWorker(Worker):
     """Records in the store a job whose work-horse died or was stopped, and keeps a per-job
     heartbeat from the worker's main process (a solver holding the GIL cannot starve it)."""
+
+    def fork_work_horse(self, job: Any, queue: Any) -> None:
+        super().fork_work_horse(job, queue)
+        # In the worker, after the fork: the next work-horse of this structure inherits the solver.
+        if _store is not None and job.args:
+            record = _store.get(job.args[0])
+            if record is not None:
+                try:
+                    tasks.prepare(tasks.parse_spec(record.spec))
+                except Exception:  # the job meets the same problem itself and reports it
+                    pass
 
     def maintain_heartbeats(self, job: Any) -> None:
         super().maintain_heartbeats(job)

@@ -15,12 +15,14 @@ from physanim.motion import SolverStatus, ViolatedConstraint
 
 @dataclass(frozen=True)
 class ConstraintBlock:
-    """Rows [start, stop) of g, all of one kind; `times` gives each row's time when it has one."""
+    """Rows [start, stop) of g, all of one kind; `times` gives each row's time when it has one, and
+    `labels` what each row is about (a degree of freedom, a contact point), when the block says."""
 
     name: str
     start: int
     stop: int
     times: np.ndarray | None = None
+    labels: tuple[str, ...] | None = None
 
 
 @dataclass
@@ -59,6 +61,7 @@ class SolveResult:
     constraint_violation: float
     wall_time_s: float
     solver: str
+    setup_s: float = 0.0  # building the solver, when the caller measured it
 
 
 def bound_violation(values: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
@@ -83,7 +86,8 @@ def violated_constraints(
         for row in range(block.start, block.stop):
             if gv[row] > tol:
                 t = None if block.times is None else float(block.times[row - block.start])
-                found.append(ViolatedConstraint(name=block.name, time=t, size=float(gv[row])))
+                name = block.name if block.labels is None else f"{block.name} {block.labels[row - block.start]}"
+                found.append(ViolatedConstraint(name=name, time=t, size=float(gv[row])))
     xv = bound_violation(x, lbx, ubx)
     for name, view in nlp.variables.items():
         for k, size in enumerate(xv[view]):

@@ -10,6 +10,7 @@ ends (the particle is at rest before and after the interval); otherwise they are
 optimum is the ballistic motion, f = 0.
 """
 
+import time
 from functools import lru_cache
 from typing import Literal
 
@@ -94,12 +95,15 @@ def solve_particle(
     p = np.array([spec.mass, spec.start, spec.end, h, spec.gravity])
     x0 = np.zeros(nlp.n_variables)
     x0[nlp.variables["x"]] = np.linspace(spec.start, spec.end, n + 2)  # straight line, ghosts included
+    started = time.perf_counter()
+    solver = (_seed_sqp if spec.solver == "seed-sqp" else _ipopt)(n, spec.rest_at_ends)
+    setup = time.perf_counter() - started
     if spec.solver == "seed-sqp":
-        result = _seed_sqp(n, spec.rest_at_ends).solve(x0=x0, p=p, report=report, should_stop=should_stop)
+        result = solver.solve(x0=x0, p=p, report=report, should_stop=should_stop)
     else:
         lbx, ubx = _bounds(nlp, spec)
-        result = _ipopt(n, spec.rest_at_ends).solve(x0=x0, p=p, lbx=lbx, ubx=ubx, report=report,
-                                                     should_stop=should_stop)
+        result = solver.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, report=report, should_stop=should_stop)
+    result.setup_s = setup
     return result, nlp, np.arange(n) * h
 
 
@@ -128,9 +132,13 @@ def resimulate_end_error(spec: ParticleSpec, x: np.ndarray, f: np.ndarray, refin
     return abs(position - spec.end)
 
 
+PREPARE_MAX_STEPS = 20_000  # beyond, a build takes seconds: the job builds its own, the cache stays lean
+
+
 def prepare(spec: ParticleSpec) -> None:
     """Build the solver for this structure (steps, rest_at_ends) in this process."""
-    (_seed_sqp if spec.solver == "seed-sqp" else _ipopt)(spec.steps, spec.rest_at_ends)
+    if spec.steps <= PREPARE_MAX_STEPS:
+        (_seed_sqp if spec.solver == "seed-sqp" else _ipopt)(spec.steps, spec.rest_at_ends)
 
 
 def solve(spec: ParticleSpec, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
@@ -157,7 +165,8 @@ def solve(spec: ParticleSpec, *, report: ReportFn = no_report, should_stop: Stop
             Geometry(type="sphere", size=[radius], color="#f0a040")])]),
         solver=SolverReport(name=result.solver, status=result.status, return_status=result.return_status,
                             iterations=result.iterations, objective=result.objective,
-                            constraint_violation=result.constraint_violation, wall_time_s=result.wall_time_s),
+                            constraint_violation=result.constraint_violation, wall_time_s=result.wall_time_s,
+                            setup_s=result.setup_s),
         validity={
             "dynamics_residual_N": float(np.max(np.abs(result.g[dynamics.start:dynamics.stop]))),
             "resimulated_end_error_m": resimulate_end_error(spec, x_all, f),
