@@ -36,7 +36,9 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
 
-def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers: int, data_dir: Path) -> dict:
+def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers: int, data_dir: Path,
+        pace_s: float = 0.0) -> dict:
+    """All jobs from n_clients threads; each client waits pace_s between its requests (0: a burst)."""
     server = start_server(data_dir, **env)
     workers = [start_worker(env, data_dir / f"worker-{k}.log") for k in range(n_workers)] if engine == "rq" else []
     time.sleep(1.0 if workers else 0.0)  # workers up and listening before the clock starts
@@ -52,6 +54,7 @@ def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers
                     latencies.append(time.perf_counter() - started)
                     response.raise_for_status()
                     made.append(response.json()["id"])
+                    time.sleep(pace_s)
             return made
 
         wall = time.perf_counter()
@@ -78,7 +81,7 @@ def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers
         first = min(j.created_at for j in jobs)
         store.close()
         return {
-            "engine": engine, "jobs": n_jobs, "clients": n_clients, "workers": n_workers,
+            "engine": engine, "mode": f"paced {pace_s:g} s" if pace_s else "burst", "jobs": n_jobs, "clients": n_clients, "workers": n_workers,
             "succeeded": sum(1 for j in jobs if j.status == "succeeded"),
             "lost": sum(1 for j in jobs if not j.finished), "ran_twice": sum(1 for r in runs if r > 1),
             "enqueue_p50_ms": 1e3 * statistics.median(latencies), "enqueue_p99_ms": 1e3 * percentile(latencies, 0.99),
@@ -140,19 +143,21 @@ def main() -> None:
         }
         for engine, env in engines.items():
             with tempfile.TemporaryDirectory() as directory:
-                row = run(engine, env, args.jobs, args.clients, args.workers, Path(directory))
-            with tempfile.TemporaryDirectory() as directory:
-                row["idle_start_ms"] = start_start_latency(engine, env, Path(directory))
-            rows.append(row)
+                idle_start = start_start_latency(engine, env, Path(directory))
+            for pace in (0.0, 0.5):
+                with tempfile.TemporaryDirectory() as directory:
+                    row = run(engine, env, args.jobs, args.clients, args.workers, Path(directory), pace_s=pace)
+                row["idle_start_ms"] = idle_start
+                rows.append(row)
     finally:
         redis.terminate()
         with psycopg.connect(admin, autocommit=True) as connection:
             connection.execute(f'DROP DATABASE IF EXISTS "{database}" WITH (FORCE)')
     print(json.dumps({"benchmark": "jobs", "rows": rows}, indent=1))
-    print(f"\n{'engine':>9} {'ok':>5} {'lost':>5} {'twice':>6} {'enq p50':>8} {'enq p99':>8} {'start idle':>11} "
+    print(f"\n{'engine':>9} {'mode':>11} {'ok':>5} {'lost':>5} {'twice':>6} {'enq p50':>8} {'enq p99':>8} {'start idle':>11} "
           f"{'start p50 (queued)':>19} {'jobs/s':>7}")
     for r in rows:
-        print(f"{r['engine']:>9} {r['succeeded']:>5} {r['lost']:>5} {r['ran_twice']:>6} {r['enqueue_p50_ms']:6.1f}ms "
+        print(f"{r['engine']:>9} {r['mode']:>11} {r['succeeded']:>5} {r['lost']:>5} {r['ran_twice']:>6} {r['enqueue_p50_ms']:6.1f}ms "
               f"{r['enqueue_p99_ms']:6.1f}ms {r['idle_start_ms']:9.1f}ms {r['start_p50_ms']:17.0f}ms "
               f"{r['throughput_jobs_per_s']:7.1f}")
 

@@ -17,6 +17,7 @@ from physanim import tasks
 from physanim.jobs.rq_engine import alive_key, stop_key
 from physanim.jobs.runner import run_job
 from physanim.jobs.store import JobStore
+from physanim.jobs.zygote import JOB_NICENESS
 from physanim.settings import get_settings
 
 STOP_POLL_S = 0.05
@@ -36,6 +37,7 @@ def _horse_store() -> JobStore:
 
 def perform(job_id: str) -> str:
     """Runs in the work-horse."""
+    os.nice(JOB_NICENESS)
     settings = get_settings()
     store = _horse_store()
     current = get_current_job()

@@ -19,6 +19,8 @@ import sys
 from typing import Any
 
 log = logging.getLogger(__name__)
+# Solves yield the CPU to the server that shares their machine: the API stays responsive under load.
+JOB_NICENESS = 10
 
 
 def _run_child(job_id: str, database_url: str, timeout_s: float | None) -> int:
@@ -30,6 +32,7 @@ def _run_child(job_id: str, database_url: str, timeout_s: float | None) -> int:
     def on_stop(signum: int, frame: Any) -> None:
         stop["requested"] = True
 
+    os.nice(JOB_NICENESS)
     signal.signal(signal.SIGUSR1, on_stop)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl+C in the server's terminal is the server's
