@@ -70,12 +70,7 @@ class EmbeddedEngine:
         self._wake.set()
         if self._thread is not None:
             self._thread.join(timeout=10)
-        with self._lock:
-            running = list(self._running.items())
-            self._running.clear()
-        for job_id, run in running:
-            if run.pid is not None:
-                self._signal(run.pid, signal.SIGKILL)
+        for job_id in self._kill_all():
             self.store.requeue(job_id)
         try:
             self._conn.send(("quit",))
@@ -191,14 +186,19 @@ class EmbeddedEngine:
     def _zygote_died(self) -> None:
         """Its job processes die with their pipe; fail them with the reason and start a new zygote."""
         log.error("the zygote process died (exit code %s); starting a new one", self._zygote.exitcode)
+        for job_id in self._kill_all():
+            self.store.fail_running(job_id, "process_died", "the process that starts jobs died while this job ran")
+        self._start_zygote()
+
+    def _kill_all(self) -> list[str]:
+        """Kill every running job's process and forget them; returns their ids."""
         with self._lock:
             running = list(self._running.items())
             self._running.clear()
-        for job_id, run in running:
+        for _, run in running:
             if run.pid is not None:
                 self._signal(run.pid, signal.SIGKILL)
-            self.store.fail_running(job_id, "process_died", "the process that starts jobs died while this job ran")
-        self._start_zygote()
+        return [job_id for job_id, _ in running]
 
     @staticmethod
     def _signal(pid: int, signum: int) -> bool:
