@@ -112,3 +112,25 @@ def test_an_exception_in_a_task_fails_the_job_with_its_reason(store: JobStore, t
         assert failed.error["code"] == "exception" and "mass" in failed.error["message"]
     finally:
         engine.stop()
+
+
+def test_the_engine_survives_the_death_of_its_zygote(store: JobStore, tmp_path: Path) -> None:
+    engine = EmbeddedEngine(store, Settings(data_dir=tmp_path, max_parallel_jobs=1))
+    engine.start()
+    try:
+        job = store.create("particle", SLOW)
+        engine.submit(job.id)
+        pid = wait_pid(store, job.id)
+        os.kill(engine._zygote.pid, signal.SIGKILL)
+        failed = wait_status(store, job.id, ("failed",))
+        assert failed.error["code"] == "process_died" and "died" in failed.error["message"]
+        with pytest.raises(ProcessLookupError):  # its orphaned job process was killed, not left running
+            deadline = time.monotonic() + 5
+            while time.monotonic() < deadline:
+                os.kill(pid, 0)
+                time.sleep(0.05)
+        nxt = store.create("particle", QUICK)
+        engine.submit(nxt.id)
+        assert wait_status(store, nxt.id, ("succeeded",)).status == "succeeded"
+    finally:
+        engine.stop()
