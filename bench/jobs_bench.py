@@ -81,7 +81,8 @@ def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers
         first = min(j.created_at for j in jobs)
         store.close()
         return {
-            "engine": engine, "mode": f"paced {pace_s:g} s" if pace_s else "burst", "jobs": n_jobs, "clients": n_clients, "workers": n_workers,
+            "engine": engine, "mode": f"paced {pace_s:g} s" if pace_s else "burst",
+            "jobs": n_jobs, "clients": n_clients, "workers": n_workers,
             "succeeded": sum(1 for j in jobs if j.status == "succeeded"),
             "lost": sum(1 for j in jobs if not j.finished), "ran_twice": sum(1 for r in runs if r > 1),
             "enqueue_p50_ms": 1e3 * statistics.median(latencies), "enqueue_p99_ms": 1e3 * percentile(latencies, 0.99),
@@ -154,11 +155,12 @@ def main() -> None:
         with psycopg.connect(admin, autocommit=True) as connection:
             connection.execute(f'DROP DATABASE IF EXISTS "{database}" WITH (FORCE)')
     print(json.dumps({"benchmark": "jobs", "rows": rows}, indent=1))
-    print(f"\n{'engine':>9} {'mode':>11} {'ok':>5} {'lost':>5} {'twice':>6} {'enq p50':>8} {'enq p99':>8} {'start idle':>11} "
-          f"{'start p50 (queued)':>19} {'jobs/s':>7}")
+    print(f"\n{'engine':>9} {'mode':>11} {'ok':>5} {'lost':>5} {'twice':>6} {'enq p50':>8} {'enq p99':>8} "
+          f"{'start idle':>11} {'start p50 (queued)':>19} {'jobs/s':>7}")
     for r in rows:
-        print(f"{r['engine']:>9} {r['mode']:>11} {r['succeeded']:>5} {r['lost']:>5} {r['ran_twice']:>6} {r['enqueue_p50_ms']:6.1f}ms "
-              f"{r['enqueue_p99_ms']:6.1f}ms {r['idle_start_ms']:9.1f}ms {r['start_p50_ms']:17.0f}ms "
+        print(f"{r['engine']:>9} {r['mode']:>11} {r['succeeded']:>5} {r['lost']:>5} {r['ran_twice']:>6} "
+              f"{r['enqueue_p50_ms']:6.1f}ms {r['enqueue_p99_ms']:6.1f}ms {r['idle_start_ms']:9.1f}ms "
+              f"{r['start_p50_ms']:17.0f}ms "
               f"{r['throughput_jobs_per_s']:7.1f}")
 
 
