@@ -30,7 +30,19 @@ paths:
         content:
           application/json:
             schema:
-              $ref: '#/components/schemas/ParticleSpec'
+              oneOf:
+              - $ref: '#/components/schemas/ParticleSpec'
+              - $ref: '#/components/schemas/SimulateSpec'
+              - $ref: '#/components/schemas/InverseSpec'
+              - $ref: '#/components/schemas/HybridSpec'
+              discriminator:
+                propertyName: kind
+                mapping:
+                  particle: '#/components/schemas/ParticleSpec'
+                  simulate: '#/components/schemas/SimulateSpec'
+                  inverse: '#/components/schemas/InverseSpec'
+                  hybrid: '#/components/schemas/HybridSpec'
+              title: Spec
       responses:
         '202':
           description: Successful Response
@@ -277,8 +289,223 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /api/models:
+    get:
+      tags:
+      - models
+      summary: List Builtin Models
+      description: Every built-in model, in brief; a spec's `model` may name any of them.
+      operationId: models-list
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                items:
+                  $ref: '#/components/schemas/ModelSummary'
+                type: array
+                title: Response Models-List
+  /api/models/{name}:
+    get:
+      tags:
+      - models
+      summary: Get Model
+      description: 'The whole model: bodies, joints, masses, inertias, contact points, actuators, display
+        geometry.'
+      operationId: models-get
+      parameters:
+      - name: name
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Name
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Model'
+        '404':
+          description: no built-in model of that name
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /api/models/{name}/mjcf:
+    get:
+      tags:
+      - models
+      summary: Get Model Mjcf
+      description: The model exported as MJCF, MuJoCo's format (see docs/dynamics.md for what carries
+        over).
+      operationId: models-mjcf
+      parameters:
+      - name: name
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Name
+      responses:
+        '200':
+          description: the model as MJCF (MuJoCo XML)
+          content:
+            application/xml: {}
+        '404':
+          description: no built-in model of that name
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
 components:
   schemas:
+    Actuator:
+      properties:
+        name:
+          type: string
+          maxLength: 64
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          title: Name
+        joint:
+          type: string
+          maxLength: 64
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          title: Joint
+          description: name of the joint it drives
+        dof:
+          type: integer
+          maximum: 5.0
+          minimum: 0.0
+          title: Dof
+          description: which DOF of a multi-DOF joint (0 for revolute and prismatic)
+          default: 0
+        gear:
+          type: number
+          maximum: 1000.0
+          minimum: -1000.0
+          title: Gear
+          description: joint force per unit of control (dimensionless)
+          default: 1.0
+        lower:
+          type: number
+          maximum: 0.0
+          minimum: -1000000.0
+          title: Lower
+          description: lowest control (N m or N, before the gear)
+          default: -1000.0
+        upper:
+          type: number
+          maximum: 1000000.0
+          minimum: 0.0
+          title: Upper
+          description: highest control (N m or N, before the gear)
+          default: 1000.0
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      - joint
+      title: Actuator
+      description: 'A motor on one degree of freedom: joint force = gear * clip(control, lower, upper).'
+    Body:
+      properties:
+        name:
+          type: string
+          maxLength: 64
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          title: Name
+        parent:
+          anyOf:
+          - type: string
+            maxLength: 64
+            minLength: 1
+            pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          - type: 'null'
+          title: Parent
+          description: parent body's name; none for a body attached to the world
+        joint:
+          $ref: '#/components/schemas/Joint'
+        massless:
+          type: boolean
+          title: Massless
+          description: true for a body with no mass (a rod, a connector)
+          default: false
+        mass:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: Mass
+          description: mass (kg)
+          default: 0.0
+        com:
+          prefixItems:
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Com
+          description: centre of mass in the body frame (m)
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+        inertia:
+          items:
+            type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          type: array
+          maxItems: 6
+          minItems: 3
+          title: Inertia
+          description: 'about the centre of mass, body axes (kg m^2): [Ixx, Iyy, Izz] or [Ixx, Iyy, Izz,
+            Ixy, Ixz, Iyz]'
+        geometry:
+          items:
+            $ref: '#/components/schemas/Geometry'
+          type: array
+          maxItems: 16
+          title: Geometry
+          description: display shapes
+        contacts:
+          items:
+            $ref: '#/components/schemas/ContactPoint'
+          type: array
+          maxItems: 16
+          title: Contacts
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      - joint
+      title: Body
+      description: A rigid body and the joint that attaches it to its parent.
     BodyDisplay:
       properties:
         name:
@@ -319,6 +546,37 @@ components:
       - quaternion
       title: BodyTrack
       description: World poses of one body, one row per sample (y up).
+    ContactPoint:
+      properties:
+        name:
+          type: string
+          maxLength: 64
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          title: Name
+        position:
+          prefixItems:
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Position
+          description: in the body frame (m)
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      - position
+      title: ContactPoint
+      description: A point of a body that can touch the ground (plane y = 0).
     DisplayModel:
       properties:
         name:
@@ -431,6 +689,41 @@ components:
       - size
       title: Geometry
       description: One visual shape attached to a body, posed in the body's frame.
+    GroundContact:
+      properties:
+        stiffness:
+          type: number
+          maximum: 100000000.0
+          exclusiveMinimum: 0.0
+          title: Stiffness
+          description: normal stiffness per contact point (N/m)
+          default: 20000.0
+        damping:
+          type: number
+          maximum: 1000000.0
+          minimum: 0.0
+          title: Damping
+          description: normal damping per contact point (N s/m)
+          default: 300.0
+        friction:
+          type: number
+          maximum: 5.0
+          minimum: 0.0
+          title: Friction
+          description: Coulomb friction coefficient (dimensionless)
+          default: 0.8
+        slip_velocity:
+          type: number
+          maximum: 1.0
+          exclusiveMinimum: 0.0
+          title: Slip Velocity
+          description: 'slip speed that smooths Coulomb friction: |f_t| = mu f_n / sqrt(2) there (m/s)'
+          default: 0.01
+      additionalProperties: false
+      type: object
+      title: GroundContact
+      description: 'The ground plane y = 0 used in simulation: a spring-damper pushing up, smoothed Coulomb
+        friction.'
     HTTPValidationError:
       properties:
         detail:
@@ -496,6 +789,196 @@ components:
       - engine
       - running_jobs
       title: HealthPublic
+    HybridSpec:
+      properties:
+        kind:
+          type: string
+          const: hybrid
+          title: Kind
+        model:
+          anyOf:
+          - type: string
+          - $ref: '#/components/schemas/Model'
+          description: a built-in model's name (GET /api/models) or a whole model inline
+          default: double_pendulum
+        times:
+          items:
+            type: number
+          type: array
+          minItems: 2
+          title: Times
+          description: sample times (s) of the given motions and forces, strictly increasing; the motion
+            runs from the first to the last
+        motion:
+          additionalProperties:
+            items:
+              type: number
+            type: array
+          type: object
+          title: Motion
+          description: 'motion-given DOFs: name -> position per sample time (m or rad), followed along
+            a cubic spline'
+        force:
+          additionalProperties:
+            items:
+              type: number
+            type: array
+          type: object
+          title: Force
+          description: 'force-given DOFs: name -> generalized force per sample time (N or N m), piecewise
+            linear; DOFs named in neither are force-given with zero force'
+        q0:
+          anyOf:
+          - additionalProperties:
+              type: number
+            type: object
+          - items:
+              type: number
+            type: array
+          - type: 'null'
+          title: Q0
+          description: initial coordinates of the force-given DOFs (as simulate's q0); motion-given DOFs
+            start on their trajectory
+        v0:
+          anyOf:
+          - additionalProperties:
+              type: number
+            type: object
+          - items:
+              type: number
+            type: array
+          - type: 'null'
+          title: V0
+          description: initial velocities of the force-given DOFs (m/s, rad/s)
+        dt:
+          type: number
+          maximum: 0.1
+          exclusiveMinimum: 0.0
+          title: Dt
+          description: time step (s)
+          default: 0.001
+        integrator:
+          type: string
+          enum:
+          - rk4
+          - euler
+          title: Integrator
+          description: classical RK4 or semi-implicit Euler
+          default: rk4
+        contact:
+          type: boolean
+          title: Contact
+          description: the ground plane y = 0 pushes on the model's contact points
+          default: true
+        ground:
+          anyOf:
+          - $ref: '#/components/schemas/GroundContact'
+          - type: 'null'
+          description: ground parameters; default the model's own
+        output_every:
+          anyOf:
+          - type: integer
+            maximum: 1000000.0
+            minimum: 1.0
+          - type: 'null'
+          title: Output Every
+          description: 'keep every k-th step in the Motion (and the last); default: at most 2001 samples'
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      - times
+      title: HybridSpec
+      description: Per DOF, its force or its motion over time; the other is deduced.
+    InverseSpec:
+      properties:
+        kind:
+          type: string
+          const: inverse
+          title: Kind
+        model:
+          anyOf:
+          - type: string
+          - $ref: '#/components/schemas/Model'
+          description: a built-in model's name (GET /api/models) or a whole model inline
+          default: double_pendulum
+        trajectory:
+          $ref: '#/components/schemas/Samples'
+          description: 'the motion: sample times (s) and, per coordinate name, its values (m, rad; quaternion
+            components); coordinates not named stay neutral'
+        differentiation:
+          type: string
+          enum:
+          - finite_difference
+          - spline
+          title: Differentiation
+          description: 'how velocities and accelerations come from the samples: second-order finite differences,
+            or the not-a-knot cubic spline through them'
+          default: finite_difference
+        velocities:
+          anyOf:
+          - additionalProperties:
+              items:
+                type: number
+              type: array
+            type: object
+          - type: 'null'
+          title: Velocities
+          description: given velocities per velocity name, one per sample (m/s, rad/s); others differentiated
+        accelerations:
+          anyOf:
+          - additionalProperties:
+              items:
+                type: number
+              type: array
+            type: object
+          - type: 'null'
+          title: Accelerations
+          description: given accelerations per velocity name, one per sample (m/s^2, rad/s^2)
+        contact:
+          type: boolean
+          title: Contact
+          description: split a floating base's forces among contact points in stance
+          default: true
+        friction:
+          anyOf:
+          - type: number
+            maximum: 5.0
+            minimum: 0.0
+          - type: 'null'
+          title: Friction
+          description: Coulomb friction coefficient of the contacts; default the model's ground friction
+        stance_height:
+          type: number
+          maximum: 1.0
+          minimum: 0.0
+          title: Stance Height
+          description: a contact point at most this high (m) is in stance, unless `stance` gives the schedule
+          default: 0.005
+        stance:
+          anyOf:
+          - additionalProperties:
+              items:
+                prefixItems:
+                - type: number
+                - type: number
+                type: array
+                maxItems: 2
+                minItems: 2
+              type: array
+            type: object
+          - type: 'null'
+          title: Stance
+          description: 'contact schedule: per contact point, its stance intervals [start, end] (s); points
+            not named are never in stance'
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      - trajectory
+      title: InverseSpec
+      description: The generalized forces (and, for a floating base, the contact forces) that produce
+        a given motion.
     JobError:
       properties:
         code:
@@ -598,6 +1081,231 @@ components:
       - data
       - count
       title: JobsPublic
+    Joint:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 64
+            minLength: 1
+            pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          - type: 'null'
+          title: Name
+          description: unique joint name; defaults to the body's name
+        type:
+          type: string
+          enum:
+          - revolute
+          - prismatic
+          - fixed
+          - planar
+          - ball
+          - free
+          title: Type
+        position:
+          prefixItems:
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Position
+          description: joint origin in the parent body's frame (m)
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+        quaternion:
+          prefixItems:
+          - type: number
+            maximum: 1.0
+            minimum: -1.0
+          - type: number
+            maximum: 1.0
+            minimum: -1.0
+          - type: number
+            maximum: 1.0
+            minimum: -1.0
+          - type: number
+            maximum: 1.0
+            minimum: -1.0
+          type: array
+          maxItems: 4
+          minItems: 4
+          title: Quaternion
+          description: orientation of the joint frame in the parent frame [w, x, y, z]; normalized
+          default:
+          - 1.0
+          - 0.0
+          - 0.0
+          - 0.0
+        axis:
+          prefixItems:
+          - type: number
+            maximum: 1.0
+            minimum: -1.0
+          - type: number
+            maximum: 1.0
+            minimum: -1.0
+          - type: number
+            maximum: 1.0
+            minimum: -1.0
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Axis
+          description: 'revolute: rotation axis, prismatic: sliding direction, in the joint frame; normalized'
+          default:
+          - 0.0
+          - 0.0
+          - 1.0
+        lower:
+          anyOf:
+          - type: number
+            maximum: 1000.0
+            minimum: -1000.0
+          - type: 'null'
+          title: Lower
+          description: lower limit (rad or m), 1-DOF joints
+        upper:
+          anyOf:
+          - type: number
+            maximum: 1000.0
+            minimum: -1000.0
+          - type: 'null'
+          title: Upper
+          description: upper limit (rad or m), 1-DOF joints
+        damping:
+          type: number
+          maximum: 100000.0
+          minimum: 0.0
+          title: Damping
+          description: viscous damping at each DOF (N m s/rad or N s/m)
+          default: 0.0
+        stiffness:
+          type: number
+          maximum: 10000000.0
+          minimum: 0.0
+          title: Stiffness
+          description: spring stiffness, 1-DOF joints (N m/rad or N/m)
+          default: 0.0
+        rest:
+          type: number
+          maximum: 1000.0
+          minimum: -1000.0
+          title: Rest
+          description: spring rest position (rad or m)
+          default: 0.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: Joint
+      description: How a body moves relative to its parent.
+    Model:
+      properties:
+        name:
+          type: string
+          maxLength: 64
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          title: Name
+        description:
+          type: string
+          maxLength: 2000
+          title: Description
+          default: ''
+        planar:
+          type: boolean
+          title: Planar
+          description: the figure moves in the x-y plane only (display and tasks use it)
+          default: false
+        gravity:
+          prefixItems:
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Gravity
+          description: gravitational acceleration (m/s^2), y up
+          default:
+          - 0.0
+          - -9.81
+          - 0.0
+        bodies:
+          items:
+            $ref: '#/components/schemas/Body'
+          type: array
+          maxItems: 64
+          minItems: 1
+          title: Bodies
+        actuators:
+          items:
+            $ref: '#/components/schemas/Actuator'
+          type: array
+          maxItems: 64
+          title: Actuators
+        ground:
+          $ref: '#/components/schemas/GroundContact'
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      - bodies
+      title: Model
+      description: 'An articulated figure: bodies, their joints, actuators, gravity and ground contact.'
+    ModelSummary:
+      properties:
+        name:
+          type: string
+          title: Name
+        description:
+          type: string
+          title: Description
+        planar:
+          type: boolean
+          title: Planar
+          description: moves in the x-y plane only
+        bodies:
+          type: integer
+          title: Bodies
+          description: number of bodies
+        dofs:
+          type: integer
+          title: Dofs
+          description: degrees of freedom (generalized velocities)
+        coordinates:
+          type: integer
+          title: Coordinates
+          description: generalized coordinates (a quaternion counts four)
+        actuators:
+          type: integer
+          title: Actuators
+      type: object
+      required:
+      - name
+      - description
+      - planar
+      - bodies
+      - dofs
+      - coordinates
+      - actuators
+      title: ModelSummary
     Motion:
       properties:
         kind:
@@ -765,6 +1473,119 @@ components:
       required:
       - iteration
       title: ProgressPublic
+    Samples:
+      properties:
+        times:
+          items:
+            type: number
+          type: array
+          minItems: 1
+          title: Times
+          description: sample times (s), strictly increasing
+        values:
+          additionalProperties:
+            items:
+              type: number
+            type: array
+          type: object
+          title: Values
+          description: name -> one value per sample time
+      additionalProperties: false
+      type: object
+      required:
+      - times
+      title: Samples
+      description: 'A signal given as samples: `times` and one value per time for each name, interpolated
+        piecewise
+
+        linearly in between and held at the first and last values outside.'
+    SimulateSpec:
+      properties:
+        kind:
+          type: string
+          const: simulate
+          title: Kind
+        model:
+          anyOf:
+          - type: string
+          - $ref: '#/components/schemas/Model'
+          description: a built-in model's name (GET /api/models) or a whole model inline
+          default: double_pendulum
+        q0:
+          anyOf:
+          - additionalProperties:
+              type: number
+            type: object
+          - items:
+              type: number
+            type: array
+          - type: 'null'
+          title: Q0
+          description: 'initial coordinates (m, rad; quaternions [w, x, y, z]): a mapping coordinate name
+            -> value (others neutral) or one value per coordinate; default the neutral configuration'
+        v0:
+          anyOf:
+          - additionalProperties:
+              type: number
+            type: object
+          - items:
+              type: number
+            type: array
+          - type: 'null'
+          title: V0
+          description: 'initial velocities (m/s, rad/s): a mapping velocity name -> value (others zero)
+            or one value per velocity; default at rest'
+        duration:
+          type: number
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: simulated time (s)
+          default: 2.0
+        dt:
+          type: number
+          maximum: 0.1
+          exclusiveMinimum: 0.0
+          title: Dt
+          description: time step (s)
+          default: 0.001
+        integrator:
+          type: string
+          enum:
+          - rk4
+          - euler
+          title: Integrator
+          description: classical RK4 or semi-implicit Euler
+          default: rk4
+        contact:
+          type: boolean
+          title: Contact
+          description: the ground plane y = 0 pushes on the model's contact points
+          default: true
+        ground:
+          anyOf:
+          - $ref: '#/components/schemas/GroundContact'
+          - type: 'null'
+          description: ground stiffness, damping and friction; default the model's own
+        controls:
+          anyOf:
+          - $ref: '#/components/schemas/Samples'
+          - type: 'null'
+          description: 'actuator controls over time: times (s) and values per actuator name (N m or N,
+            before the gear); none: unactuated'
+        output_every:
+          anyOf:
+          - type: integer
+            maximum: 1000000.0
+            minimum: 1.0
+          - type: 'null'
+          title: Output Every
+          description: 'keep every k-th step in the Motion (and the last); default: at most 2001 samples'
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      title: SimulateSpec
+      description: Simulate a figure from an initial state under actuator controls over time (or none).
     SolverReport:
       properties:
         name:
@@ -801,6 +1622,12 @@ components:
         wall_time_s:
           type: number
           title: Wall Time S
+        setup_s:
+          type: number
+          title: Setup S
+          description: time this job spent building its solver; ~0 when the engine had the solver of this
+            structure built already
+          default: 0.0
       type: object
       required:
       - name

@@ -48,8 +48,10 @@ def _solve(args: argparse.Namespace) -> int:
     else:
         sys.stdout.write(text + "\n")
     s = motion.solver
-    print(f"physanim: {status} ({s.return_status}) in {s.iterations} iterations, objective {s.objective:.6g}, "
-          f"constraint violation {s.constraint_violation:.2e}, {s.wall_time_s * 1000:.1f} ms", file=sys.stderr)
+    figures = [] if s.objective is None else [f"objective {s.objective:.6g}"]  # a simulation has none
+    figures += [] if s.constraint_violation is None else [f"constraint violation {s.constraint_violation:.2e}"]
+    print(f"physanim: {status} ({s.return_status}) in {s.iterations} iterations, "
+          + ", ".join([*figures, f"{s.wall_time_s * 1000:.1f} ms"]), file=sys.stderr)
     if error:
         print(f"physanim: {error['message']}", file=sys.stderr)
     return 0 if status == "succeeded" else 1

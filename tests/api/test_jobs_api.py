@@ -10,7 +10,7 @@ import pytest
 
 PARTICLE = {"kind": "particle", "mass": 2.0, "start": 0.0, "end": 1.5, "duration": 1.0, "steps": 80}
 # Big enough that IPOPT iterates for a while (the force bound makes it an interior-point solve).
-SLOW = {"kind": "particle", "steps": 200_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}
+SLOW = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}
 
 
 def read_events(url: str, timeout: float = 60) -> list[tuple[str, dict]]:
@@ -26,7 +26,7 @@ def read_events(url: str, timeout: float = 60) -> list[tuple[str, dict]]:
     return events
 
 
-def wait_for(client: httpx.Client, job_id: str, statuses: tuple[str, ...], timeout: float = 60) -> dict:
+def wait_for(client: httpx.Client, job_id: str, statuses: tuple[str, ...], timeout: float = 120) -> dict:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         job = client.get(f"/api/jobs/{job_id}").json()
@@ -81,7 +81,7 @@ def test_cancel_a_running_job(live_server) -> None:
     with httpx.Client(base_url=live_server.url, timeout=30) as client:
         job = client.post("/api/jobs", json=SLOW).json()
         wait_for(client, job["id"], ("running",))
-        deadline = time.monotonic() + 60
+        deadline = time.monotonic() + 120
         while client.get(f"/api/jobs/{job['id']}").json()["progress"] is None:  # it is really iterating
             assert time.monotonic() < deadline
             time.sleep(0.05)

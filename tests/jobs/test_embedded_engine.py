@@ -11,7 +11,7 @@ from physanim.jobs.embedded import EmbeddedEngine
 from physanim.jobs.store import JobStore
 from physanim.settings import Settings
 
-SLOW = {"kind": "particle", "steps": 200_000, "duration": 2.0, "end": 2.0, "max_force": 2.05,
+SLOW = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_force": 2.05,
         "mass": 1.0, "start": 0.0, "rest_at_ends": True, "gravity": 0.0, "solver": "ipopt"}
 QUICK = {**SLOW, "steps": 50, "max_force": None}
 

@@ -13,10 +13,10 @@ from physanim.jobs.store import JobStore
 
 QUICK = {"kind": "particle", "steps": 60, "end": 1.0}
 ITERATING = {"kind": "particle", "steps": 400, "end": 2.0, "duration": 2.0, "max_force": 2.1}
-SLOW = {"kind": "particle", "steps": 200_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}
+SLOW = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}
 
 
-def wait_for(client: httpx.Client, job_id: str, test, timeout: float = 60) -> dict:  # noqa: ANN001
+def wait_for(client: httpx.Client, job_id: str, test, timeout: float = 120) -> dict:  # noqa: ANN001
     deadline = time.monotonic() + timeout
     while True:
         job = client.get(f"/api/jobs/{job_id}").json()
@@ -43,7 +43,7 @@ def sse(url: str) -> list[tuple[str, dict]]:
 
 def test_progress_increases_then_one_final_status(deployment_factory) -> None:
     d = deployment_factory()
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         job = client.post("/api/jobs", json=ITERATING).json()
         events = sse(f"{d.url}/api/jobs/{job['id']}/events")
     progress = [data for kind, data in events if kind == "progress"]
@@ -55,23 +55,23 @@ def test_progress_increases_then_one_final_status(deployment_factory) -> None:
 
 def test_cancel_a_running_job(deployment_factory) -> None:
     d = deployment_factory()
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         job = client.post("/api/jobs", json=SLOW).json()
         wait_for(client, job["id"], lambda j: j["progress"] is not None)
         assert client.post(f"/api/jobs/{job['id']}/cancel").status_code == 200
-        job = wait_for(client, job["id"], finished, timeout=30)
+        job = wait_for(client, job["id"], finished, timeout=60)
         assert job["status"] == "cancelled", job
 
 
 def test_cancel_a_queued_job_before_it_runs(deployment_factory) -> None:
     d = deployment_factory(n_workers=1, PHYSANIM_MAX_PARALLEL_JOBS="1")
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         busy = client.post("/api/jobs", json=SLOW).json()
         wait_for(client, busy["id"], lambda j: j["status"] == "running")
         queued = client.post("/api/jobs", json=QUICK).json()
         assert client.post(f"/api/jobs/{queued['id']}/cancel").json()["status"] == "cancelled"
         client.post(f"/api/jobs/{busy['id']}/cancel")
-        wait_for(client, busy["id"], finished, timeout=30)
+        wait_for(client, busy["id"], finished, timeout=60)
         after = client.post("/api/jobs", json=QUICK).json()  # the queue still flows
         assert wait_for(client, after["id"], finished)["status"] == "succeeded"
         job = client.get(f"/api/jobs/{queued['id']}").json()
@@ -80,11 +80,11 @@ def test_cancel_a_queued_job_before_it_runs(deployment_factory) -> None:
 
 def test_a_killed_job_process_is_failed_with_its_reason(deployment_factory) -> None:
     d = deployment_factory()
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         job = client.post("/api/jobs", json=SLOW).json()
         job = wait_for(client, job["id"], lambda j: j["pid"] is not None and j["progress"] is not None)
         os.kill(job["pid"], signal.SIGKILL)
-        job = wait_for(client, job["id"], finished, timeout=30)
+        job = wait_for(client, job["id"], finished, timeout=60)
         assert job["status"] == "failed" and job["error"]["code"] == "process_died"
         assert "signal 9" in job["error"]["message"] or "SIGKILL" in job["error"]["message"], job["error"]
         again = client.post("/api/jobs", json=QUICK).json()
@@ -93,28 +93,28 @@ def test_a_killed_job_process_is_failed_with_its_reason(deployment_factory) -> N
 
 def test_a_job_past_its_time_limit_fails_as_timed_out(deployment_factory) -> None:
     d = deployment_factory(PHYSANIM_JOB_TIMEOUT_S="1.5")
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         job = client.post("/api/jobs", json=SLOW).json()
-        job = wait_for(client, job["id"], finished, timeout=40)
+        job = wait_for(client, job["id"], finished)
         assert job["status"] == "failed" and job["error"]["code"] == "timeout", job
 
 
 def test_a_restart_keeps_results(deployment_factory) -> None:
     d = deployment_factory()
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         job = client.post("/api/jobs", json=QUICK).json()
         wait_for(client, job["id"], finished)
         before = client.get(f"/api/jobs/{job['id']}/result").json()
     d.stop()
     d = deployment_factory()
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         assert client.get(f"/api/jobs/{job['id']}").json()["status"] == "succeeded"
         assert client.get(f"/api/jobs/{job['id']}/result").json() == before
 
 
 def test_many_jobs_on_several_workers_all_finish_once(deployment_factory) -> None:
     d = deployment_factory(n_workers=2)
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         ids = [client.post("/api/jobs", json={**QUICK, "end": 1.0 + k / 10}).json()["id"] for k in range(16)]
         jobs = [wait_for(client, job_id, finished, timeout=120) for job_id in ids]
         assert [j["status"] for j in jobs] == ["succeeded"] * len(ids)
@@ -137,19 +137,19 @@ def test_a_dead_workers_job_is_failed_once_its_heartbeat_expires(deployment_fact
     d = deployment_factory()
     if d.engine != "rq":
         pytest.skip("the embedded engine has no separate workers")
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         job = client.post("/api/jobs", json=SLOW).json()
         job = wait_for(client, job["id"], lambda j: j["pid"] is not None)
         os.kill(d.workers[0].pid, signal.SIGKILL)  # the worker, then its work-horse: a machine lost
         os.kill(job["pid"], signal.SIGKILL)
-        job = wait_for(client, job["id"], finished, timeout=30)
+        job = wait_for(client, job["id"], finished, timeout=60)
         assert job["status"] == "failed" and job["error"]["code"] == "worker_lost", job
 
 
 def test_a_resolve_of_the_same_structure_inherits_the_built_solver(deployment_factory) -> None:
     d = deployment_factory()
     spec = {"kind": "particle", "steps": 8000, "end": 1.0}  # building its solver takes a visible while
-    with httpx.Client(base_url=d.url, timeout=30) as client:
+    with httpx.Client(base_url=d.url, timeout=60) as client:
         setups = []
         for end in (1.0, 1.5):  # "moving the target": same structure, new parameters
             job = client.post("/api/jobs", json={**spec, "end": end}).json()

@@ -69,6 +69,8 @@ def install_error_handlers(app: FastAPI, kinds: list[str]) -> None:
         details = []
         for e in err.errors():
             path = _field_path(tuple(e.get("loc", ())), kinds)
+            if not path and e.get("type") in ("union_tag_invalid", "union_tag_not_found"):
+                path = ["kind"]  # with several kinds the discriminator's error sits on the body; it is kind's
             field = ".".join(str(p) for p in path)
             details.append({"loc": path, "field": field, "msg": _sentence(e, kinds, field), "type": e.get("type", "")})
         message = "; ".join(f"{d['field']}: {d['msg']}" if d["field"] else d["msg"] for d in details)

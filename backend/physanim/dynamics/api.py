@@ -154,12 +154,41 @@ def body_poses(model: Model, q: ArrayLike) -> dict[str, tuple[np.ndarray, np.nda
     out = {}
     for k, b in enumerate(model.bodies):
         p = pos[:, :, k]
-        quat = np.stack([rotation_to_quaternion(r[:, k].reshape(3, 3)) for r in rot])
-        for i in range(1, len(quat)):
-            if np.dot(quat[i], quat[i - 1]) < 0:
-                quat[i] = -quat[i]
+        quat = rotations_to_quaternions(rot[:, :, k].reshape(-1, 3, 3))
+        # flip a sample when it points away from the previous one (after that one's own flip)
+        turned = np.einsum("ij,ij->i", quat[1:], quat[:-1]) < 0
+        quat[1:] *= np.cumprod(np.where(turned, -1.0, 1.0))[:, None]
         out[b.name] = (p, quat) if batch else (p[0], quat[0])
     return out
+
+
+def rotations_to_quaternions(R: np.ndarray) -> np.ndarray:
+    """rotation_to_quaternion for a stack of rotation matrices (N, 3, 3) -> (N, 4), without a Python loop."""
+    n = len(R)
+    diag = np.stack([R[:, 0, 0], R[:, 1, 1], R[:, 2, 2]], axis=1)
+    t = diag.sum(axis=1)
+    case = np.where(t > 0, 0, 1 + np.argmax(diag, axis=1))  # the same pivots as the one-matrix version
+    q = np.empty((n, 4))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = 2.0 * np.sqrt(np.maximum(1.0 + t, 1e-300))
+        w = case == 0
+        q[w] = np.stack([s / 4, (R[:, 2, 1] - R[:, 1, 2]) / s, (R[:, 0, 2] - R[:, 2, 0]) / s,
+                         (R[:, 1, 0] - R[:, 0, 1]) / s], axis=1)[w]
+        for i in range(3):
+            j, k = (i + 1) % 3, (i + 2) % 3
+            rows = case == 1 + i
+            if not rows.any():
+                continue
+            Ri = R[rows]
+            s = 2.0 * np.sqrt(np.maximum(1.0 + Ri[:, i, i] - Ri[:, j, j] - Ri[:, k, k], 1e-300))
+            qi = np.empty((len(Ri), 4))
+            qi[:, 0] = (Ri[:, k, j] - Ri[:, j, k]) / s
+            qi[:, 1 + i] = s / 4
+            qi[:, 1 + j] = (Ri[:, j, i] + Ri[:, i, j]) / s
+            qi[:, 1 + k] = (Ri[:, k, i] + Ri[:, i, k]) / s
+            q[rows] = qi
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    return np.where(q[:, :1] >= 0, q, -q)
 
 
 def rotation_to_quaternion(R: np.ndarray) -> np.ndarray:

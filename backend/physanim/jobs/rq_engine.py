@@ -64,7 +64,7 @@ class RQEngine:
 
     def submit(self, job_id: str) -> None:
         # RQ's own timeout is the hard limit; the runner stops the solver cooperatively before it.
-        hard_timeout = int(self.settings.job_timeout_s + self.settings.cancel_grace_s + 30)
+        hard_timeout = max(1, round(self.settings.job_timeout_s + self.settings.cancel_grace_s + 2))
         try:
             self.queue.enqueue(PERFORM, job_id, job_id=job_id, job_timeout=hard_timeout,
                                result_ttl=600, failure_ttl=7 * 86400)

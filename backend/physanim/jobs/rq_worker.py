@@ -16,7 +16,7 @@ from rq import Queue, Worker, get_current_job
 from physanim import tasks
 from physanim.jobs.rq_engine import alive_key, stop_key
 from physanim.jobs.runner import run_job
-from physanim.jobs.store import JobStore
+from physanim.jobs.store import JobStore, utcnow
 from physanim.jobs.zygote import JOB_NICENESS
 from physanim.settings import get_settings
 
@@ -88,10 +88,15 @@ class PhysanimWorker(Worker):
             if record is None or record.status != "running":
                 return
             reason = exc_string.strip().splitlines()[-1] if exc_string.strip() else "unknown"
+            timeout = get_settings().job_timeout_s
+            elapsed = (utcnow() - record.started_at).total_seconds() if record.started_at else 0.0
             if record.cancel_requested:
                 store.finish(job.id, "cancelled", error={
                     "code": "cancelled", "details": None,
                     "message": "cancelled; the job's work-horse was stopped after the grace period"})
+            elif elapsed > timeout:
+                store.fail_running(job.id, "timeout", f"the job ran past its time limit of {timeout:g} s and its "
+                                   f"work-horse was stopped ({reason})")
             else:
                 store.fail_running(job.id, "process_died", f"the job's work-horse died: {reason}")
         finally:

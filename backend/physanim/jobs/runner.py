@@ -37,7 +37,10 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
         motion = tasks.solve(spec, report=report, should_stop=lambda: should_stop() or timed_out(),
                              warm_start=warm_start_state(store, spec))
     except Exception as err:  # a crash is a result too: the job says why, the server goes on
-        store.fail_running(job_id, "exception", f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=8)}")
+        if timed_out():  # e.g. RQ's own time limit, raised in the middle of a solver build
+            store.fail_running(job_id, "timeout", f"the job ran past its time limit of {timeout_s:g} s ({err})")
+        else:
+            store.fail_running(job_id, "exception", f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=8)}")
         return "failed"
     status, error = job_outcome(motion)
     if status == "cancelled" and timed_out() and not should_stop():

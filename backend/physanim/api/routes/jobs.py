@@ -22,7 +22,8 @@ KEEPALIVE_S = 15.0
 
 @router.post("", status_code=202, response_model=JobPublic, operation_id="jobs-create",
              responses={422: {"model": ValidationErrorPublic, "description": "the spec is invalid"}})
-def create_job(store: StoreDep, engine: EngineDep, spec: TaskSpec = Body(...)) -> JobPublic:  # noqa: B008
+def create_job(store: StoreDep, engine: EngineDep,
+               spec: TaskSpec = Body(..., discriminator="kind")) -> JobPublic:  # noqa: B008 (FastAPI's default)
     """Queue a task; its spec's `kind` says which."""
     return JobPublic.of(services.submit_job(store, engine, spec))
 
