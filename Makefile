@@ -43,7 +43,7 @@ openapi: $(STAMP)
 	$(PY) scripts/gen_openapi.py
 
 bench: install
-	$(PY) bench/particle_bench.py
+	for b in bench/*_bench.py; do $(PY) $$b || exit 1; done
 
 clean:
 	rm -rf $(VENV) frontend/node_modules var

@@ -35,6 +35,9 @@ paths:
               - $ref: '#/components/schemas/SimulateSpec'
               - $ref: '#/components/schemas/InverseSpec'
               - $ref: '#/components/schemas/HybridSpec'
+              - $ref: '#/components/schemas/TrackingSpec'
+              - $ref: '#/components/schemas/TuneSpec'
+              - $ref: '#/components/schemas/LocomotionSpec'
               discriminator:
                 propertyName: kind
                 mapping:
@@ -42,6 +45,9 @@ paths:
                   simulate: '#/components/schemas/SimulateSpec'
                   inverse: '#/components/schemas/InverseSpec'
                   hybrid: '#/components/schemas/HybridSpec'
+                  tracking: '#/components/schemas/TrackingSpec'
+                  tune: '#/components/schemas/TuneSpec'
+                  locomotion: '#/components/schemas/LocomotionSpec'
               title: Spec
       responses:
         '202':
@@ -424,6 +430,70 @@ components:
       - joint
       title: Actuator
       description: 'A motor on one degree of freedom: joint force = gear * clip(control, lower, upper).'
+    Anchor:
+      properties:
+        object:
+          type: string
+          maxLength: 32
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_]*$
+          title: Object
+        body:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Body
+          description: body of a figure; a particle's is its mass
+        point:
+          prefixItems:
+          - type: number
+          - type: number
+          - type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Point
+          description: in the body's frame (m)
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+      additionalProperties: false
+      type: object
+      required:
+      - object
+      title: Anchor
+    Attach:
+      properties:
+        type:
+          type: string
+          const: attach
+          title: Type
+        a:
+          $ref: '#/components/schemas/Anchor'
+        b:
+          $ref: '#/components/schemas/Anchor'
+        stiffness:
+          type: number
+          maximum: 10000000.0
+          minimum: 0.0
+          title: Stiffness
+          description: N/m
+          default: 5000.0
+        damping:
+          type: number
+          maximum: 100000.0
+          minimum: 0.0
+          title: Damping
+          description: N s/m
+          default: 100.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - a
+      - b
+      title: Attach
     Body:
       properties:
         name:
@@ -546,6 +616,40 @@ components:
       - quaternion
       title: BodyTrack
       description: World poses of one body, one row per sample (y up).
+    CMASettings:
+      properties:
+        generations:
+          type: integer
+          maximum: 1000.0
+          minimum: 1.0
+          title: Generations
+          description: CMA-ES iterations
+          default: 20
+        population:
+          anyOf:
+          - type: integer
+            maximum: 256.0
+            minimum: 2.0
+          - type: 'null'
+          title: Population
+          description: candidates per generation; default 4 + 3 ln(n)
+        sigma:
+          type: number
+          maximum: 1.0
+          exclusiveMinimum: 0.0
+          title: Sigma
+          description: initial step, as a fraction of each range
+          default: 0.25
+        seed:
+          type: integer
+          maximum: 2147483647.0
+          minimum: 1.0
+          title: Seed
+          description: 'random seed: same seed, same result'
+          default: 1
+      additionalProperties: false
+      type: object
+      title: CMASettings
     ContactPoint:
       properties:
         name:
@@ -593,6 +697,37 @@ components:
       - bodies
       title: DisplayModel
       description: 'A model reduced to what a player needs to draw it: names and shapes, no dynamics.'
+    EndEffector:
+      properties:
+        body:
+          type: string
+          maxLength: 64
+          minLength: 1
+          title: Body
+          description: body of the model
+        point:
+          prefixItems:
+          - type: number
+          - type: number
+          - type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Point
+          description: in the body's frame (m)
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+        target:
+          $ref: '#/components/schemas/KeyframedPath'
+          description: keyframed [x, y, z] (m)
+      additionalProperties: false
+      type: object
+      required:
+      - body
+      - target
+      title: EndEffector
     ErrorPublic:
       properties:
         detail:
@@ -629,6 +764,166 @@ components:
       - msg
       - type
       title: FieldError
+    Figure:
+      properties:
+        type:
+          type: string
+          const: figure
+          title: Type
+        name:
+          type: string
+          maxLength: 32
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_]*$
+          title: Name
+        model:
+          type: string
+          title: Model
+          description: a built-in model
+        origin:
+          prefixItems:
+          - type: number
+          - type: number
+          - type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Origin
+          description: where its root joints sit in the world (m); models with a floating base are placed
+            by q0 instead
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+        q0:
+          additionalProperties:
+            type: number
+          type: object
+          title: Q0
+          description: initial coordinates by name (others zero)
+        controller:
+          type: string
+          enum:
+          - computed_torque
+          - pd
+          - cartesian
+          - none
+          title: Controller
+          default: computed_torque
+        gains:
+          $ref: '#/components/schemas/Gains'
+        gravity_compensation:
+          type: boolean
+          title: Gravity Compensation
+          description: 'pd and cartesian: add g(q) to the servo'
+          default: true
+        joints:
+          anyOf:
+          - additionalProperties:
+              $ref: '#/components/schemas/KeyframedPath'
+            type: object
+          - type: 'null'
+          title: Joints
+          description: reference per coordinate (one value per keyframe); others hold q0
+        reference:
+          anyOf:
+          - $ref: '#/components/schemas/MotionReference'
+          - type: 'null'
+        end_effector:
+          anyOf:
+          - $ref: '#/components/schemas/EndEffector'
+          - type: 'null'
+          description: 'cartesian: the point and its target'
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - name
+      - model
+      title: Figure
+    Fluid:
+      properties:
+        tangential_drag:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Tangential Drag
+          description: along a link, per metre (N s/m^2)
+          default: 0.5
+        normal_drag:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Normal Drag
+          description: across a link, per metre (N s/m^2)
+          default: 5.0
+      additionalProperties: false
+      type: object
+      title: Fluid
+    Formation:
+      properties:
+        type:
+          type: string
+          const: formation
+          title: Type
+        leader:
+          type: string
+          maxLength: 32
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_]*$
+          title: Leader
+        offsets:
+          additionalProperties:
+            prefixItems:
+            - type: number
+            - type: number
+            - type: number
+            type: array
+            maxItems: 3
+            minItems: 3
+          type: object
+          title: Offsets
+          description: member -> offset from the leader's target (m)
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - leader
+      - offsets
+      title: Formation
+    ForwardEntry:
+      properties:
+        velocity:
+          type: number
+          title: Velocity
+          description: m/s
+        controller:
+          $ref: '#/components/schemas/OscillatorSpec'
+      additionalProperties: false
+      type: object
+      required:
+      - velocity
+      - controller
+      title: ForwardEntry
+    Gains:
+      properties:
+        kp:
+          type: number
+          maximum: 1000000.0
+          minimum: 0.0
+          title: Kp
+          description: stiffness (N/m for points; 1/s^2 for computed torque; N m/rad for a joint servo)
+          default: 50.0
+        kd:
+          type: number
+          maximum: 1000000.0
+          minimum: 0.0
+          title: Kd
+          description: damping (N s/m; 1/s; N m s/rad)
+          default: 10.0
+      additionalProperties: false
+      type: object
+      title: Gains
     Geometry:
       properties:
         type:
@@ -1209,6 +1504,132 @@ components:
       - type
       title: Joint
       description: How a body moves relative to its parent.
+    Keyframe:
+      properties:
+        time:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: Time
+          description: s
+        value:
+          items:
+            type: number
+          type: array
+          maxItems: 64
+          minItems: 1
+          title: Value
+          description: where the target is at that time (m for points, rad or m for joints)
+      additionalProperties: false
+      type: object
+      required:
+      - time
+      - value
+      title: Keyframe
+    KeyframedPath:
+      properties:
+        keyframes:
+          items:
+            $ref: '#/components/schemas/Keyframe'
+          type: array
+          maxItems: 1000
+          minItems: 1
+          title: Keyframes
+          description: in increasing time
+        interpolation:
+          type: string
+          enum:
+          - linear
+          - cubic
+          title: Interpolation
+          description: '''linear'' or ''cubic'' (C2 spline, at rest at both ends)'
+          default: cubic
+      additionalProperties: false
+      type: object
+      required:
+      - keyframes
+      title: KeyframedPath
+      description: A target moving through keyframes.
+    LocomotionSpec:
+      properties:
+        kind:
+          type: string
+          const: locomotion
+          title: Kind
+        creature:
+          type: string
+          const: swimmer
+          title: Creature
+          default: swimmer
+        skills:
+          anyOf:
+          - $ref: '#/components/schemas/SkillTable'
+          - type: 'null'
+          description: 'a learned skill table; default: the shipped one'
+        warm_start:
+          anyOf:
+          - type: string
+            maxLength: 64
+          - type: 'null'
+          title: Warm Start
+          description: id of a tune job whose skill table to use (a `tune` with `skill`)
+        script:
+          anyOf:
+          - items:
+              oneOf:
+              - $ref: '#/components/schemas/MoveForward'
+              - $ref: '#/components/schemas/Turn'
+              - $ref: '#/components/schemas/Rest'
+              discriminator:
+                propertyName: command
+                mapping:
+                  move_forward: '#/components/schemas/MoveForward'
+                  rest: '#/components/schemas/Rest'
+                  turn: '#/components/schemas/Turn'
+            type: array
+            maxItems: 200
+            minItems: 1
+          - type: 'null'
+          title: Script
+        seek:
+          anyOf:
+          - $ref: '#/components/schemas/Seek'
+          - type: 'null'
+        duration:
+          type: number
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: longest simulated time (s)
+          default: 30.0
+        dt:
+          type: number
+          maximum: 0.01
+          minimum: 0.0001
+          title: Dt
+          description: simulation step (s)
+          default: 0.001
+        integrator:
+          type: string
+          enum:
+          - rk4
+          - euler
+          title: Integrator
+          default: rk4
+        decision_interval:
+          type: number
+          maximum: 5.0
+          minimum: 0.01
+          title: Decision Interval
+          description: supervisor period (s)
+          default: 0.1
+        fluid:
+          $ref: '#/components/schemas/Fluid'
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      title: LocomotionSpec
+      description: A creature's skills sequenced by a script, or triggered by what it senses.
     Model:
       properties:
         name:
@@ -1378,6 +1799,251 @@ components:
       - solver
       title: Motion
       description: The result of every task.
+    MotionReference:
+      properties:
+        times:
+          items:
+            type: number
+          type: array
+          maxItems: 200000
+          minItems: 2
+          title: Times
+          description: s, increasing
+        coordinates:
+          additionalProperties:
+            items:
+              type: number
+            type: array
+          type: object
+          title: Coordinates
+          description: coordinate name -> value per sample (rad or m)
+        interpolation:
+          type: string
+          enum:
+          - linear
+          - cubic
+          title: Interpolation
+          default: cubic
+      additionalProperties: false
+      type: object
+      required:
+      - times
+      - coordinates
+      title: MotionReference
+      description: Joint trajectories sampled in time (e.g. the coordinates of another job's Motion).
+    MoveForward:
+      properties:
+        command:
+          type: string
+          const: move_forward
+          title: Command
+        velocity:
+          type: number
+          maximum: 5.0
+          exclusiveMinimum: 0.0
+          title: Velocity
+          description: m/s
+        duration:
+          type: number
+          maximum: 600.0
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: s
+      additionalProperties: false
+      type: object
+      required:
+      - command
+      - velocity
+      - duration
+      title: MoveForward
+    ObjectiveTerm:
+      properties:
+        type:
+          type: string
+          enum:
+          - distance
+          - speed
+          - turn_rate
+          - effort
+          - reach
+          - upright
+          title: Type
+        weight:
+          type: number
+          maximum: 1000000.0
+          minimum: -1000000.0
+          title: Weight
+          description: 'multiplies the term (dimension: 1/term)'
+          default: 1.0
+        value:
+          type: number
+          maximum: 1000.0
+          minimum: -1000.0
+          title: Value
+          description: 'speed: m/s; turn_rate: rad/s; upright: the coordinate''s upright value'
+          default: 0.0
+        target:
+          anyOf:
+          - prefixItems:
+            - type: number
+            - type: number
+            - type: number
+            type: array
+            maxItems: 3
+            minItems: 3
+          - type: 'null'
+          title: Target
+          description: 'reach: point in the world (m)'
+        coordinate:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Coordinate
+          description: 'upright: the coordinate that should stay at value'
+        after:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: After
+          description: measure from this time on (s)
+          default: 0.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: ObjectiveTerm
+      description: 'One term. distance: minus the displacement of the centre of mass along the initial
+        heading (m);
+
+        speed: (forward speed - value)^2 ((m/s)^2); turn_rate: (heading rate - value)^2 ((rad/s)^2);
+
+        effort: mean squared applied torque (N^2 m^2); reach: squared distance of the centre of mass
+
+        from `target` at the end (m^2); upright: mean squared deviation of `coordinate` from value.'
+    OscillatorSpec:
+      properties:
+        type:
+          type: string
+          const: oscillator
+          title: Type
+          default: oscillator
+        amplitude:
+          anyOf:
+          - type: number
+          - items:
+              type: number
+            type: array
+          title: Amplitude
+          description: rad, per joint or one for all
+          default: 0.3
+        frequency:
+          type: number
+          maximum: 10.0
+          minimum: 0.0
+          title: Frequency
+          description: Hz, shared by the joints
+          default: 1.0
+        phase:
+          anyOf:
+          - type: number
+          - items:
+              type: number
+            type: array
+          title: Phase
+          description: rad, per joint or one for all
+          default: 0.0
+        offset:
+          anyOf:
+          - type: number
+          - items:
+              type: number
+            type: array
+          title: Offset
+          description: rad, per joint or one for all
+          default: 0.0
+        servo:
+          $ref: '#/components/schemas/Servo'
+      additionalProperties: false
+      type: object
+      title: OscillatorSpec
+      description: 'A gait as data: per-joint sinusoids target_j = offset_j + amplitude_j sin(2 pi f t
+        + phase_j),
+
+        followed by a joint PD servo. A scalar applies to every joint.'
+    Particle:
+      properties:
+        type:
+          type: string
+          const: particle
+          title: Type
+        name:
+          type: string
+          maxLength: 32
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_]*$
+          title: Name
+        mass:
+          type: number
+          maximum: 10000.0
+          exclusiveMinimum: 0.0
+          title: Mass
+          description: kg
+          default: 1.0
+        start:
+          prefixItems:
+          - type: number
+          - type: number
+          - type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Start
+          description: initial position (m)
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+        velocity:
+          prefixItems:
+          - type: number
+          - type: number
+          - type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Velocity
+          description: initial velocity (m/s)
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+        target:
+          anyOf:
+          - $ref: '#/components/schemas/KeyframedPath'
+          - type: 'null'
+          description: keyframed [x, y, z] (m); none for a formation member, which follows its leader
+        servo:
+          $ref: '#/components/schemas/Gains'
+        max_force:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Max Force
+          description: thrust limit per axis (N)
+          default: 1000.0
+        radius:
+          type: number
+          maximum: 10.0
+          exclusiveMinimum: 0.0
+          title: Radius
+          description: display radius (m)
+          default: 0.05
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - name
+      title: Particle
     ParticleSpec:
       properties:
         kind:
@@ -1473,6 +2139,24 @@ components:
       required:
       - iteration
       title: ProgressPublic
+    Rest:
+      properties:
+        command:
+          type: string
+          const: rest
+          title: Command
+        duration:
+          type: number
+          maximum: 600.0
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: s
+      additionalProperties: false
+      type: object
+      required:
+      - command
+      - duration
+      title: Rest
     Samples:
       properties:
         times:
@@ -1499,6 +2183,87 @@ components:
         piecewise
 
         linearly in between and held at the first and last values outside.'
+    Seek:
+      properties:
+        target:
+          prefixItems:
+          - type: number
+          - type: number
+          type: array
+          maxItems: 2
+          minItems: 2
+          title: Target
+          description: point in the x-y plane to swim to (m)
+        velocity:
+          type: number
+          maximum: 5.0
+          exclusiveMinimum: 0.0
+          title: Velocity
+          description: m/s
+          default: 0.15
+        turn_when:
+          type: number
+          maximum: 3.2
+          exclusiveMinimum: 0.0
+          title: Turn When
+          description: turn while the bearing is off by more (rad)
+          default: 0.35
+        arrive_radius:
+          type: number
+          maximum: 10.0
+          exclusiveMinimum: 0.0
+          title: Arrive Radius
+          description: arrived within this distance (m)
+          default: 0.15
+      additionalProperties: false
+      type: object
+      required:
+      - target
+      title: Seek
+    SeparationRule:
+      properties:
+        type:
+          type: string
+          const: separation
+          title: Type
+        radius:
+          type: number
+          maximum: 100.0
+          exclusiveMinimum: 0.0
+          title: Radius
+          description: particles closer than this push apart (m)
+          default: 0.5
+        stiffness:
+          type: number
+          maximum: 1000000.0
+          minimum: 0.0
+          title: Stiffness
+          description: N/m of overlap
+          default: 200.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: SeparationRule
+    Servo:
+      properties:
+        kp:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: Kp
+          description: joint servo stiffness (N m/rad)
+          default: 1.0
+        kd:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: Kd
+          description: joint servo damping (N m s/rad)
+          default: 0.05
+      additionalProperties: false
+      type: object
+      title: Servo
     SimulateSpec:
       properties:
         kind:
@@ -1586,6 +2351,50 @@ components:
       - kind
       title: SimulateSpec
       description: Simulate a figure from an initial state under actuator controls over time (or none).
+    SkillGrid:
+      properties:
+        velocities:
+          items:
+            type: number
+          type: array
+          maxItems: 16
+          minItems: 1
+          title: Velocities
+          description: grid of forward speeds (m/s)
+        turn_rate:
+          anyOf:
+          - type: number
+            maximum: 5.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Turn Rate
+          description: learn turn at this rate (rad/s)
+      additionalProperties: false
+      type: object
+      required:
+      - velocities
+      title: SkillGrid
+    SkillTable:
+      properties:
+        creature:
+          type: string
+          title: Creature
+        move_forward:
+          items:
+            $ref: '#/components/schemas/ForwardEntry'
+          type: array
+          title: Move Forward
+        turn:
+          items:
+            $ref: '#/components/schemas/TurnEntry'
+          type: array
+          title: Turn
+      additionalProperties: false
+      type: object
+      required:
+      - creature
+      title: SkillTable
+      description: 'A creature''s learned skills: gaits at grid velocities, interpolated in between.'
     SolverReport:
       properties:
         name:
@@ -1659,6 +2468,257 @@ components:
       - description
       - spec_schema
       title: TaskKind
+    TrackingSpec:
+      properties:
+        kind:
+          type: string
+          const: tracking
+          title: Kind
+        objects:
+          items:
+            oneOf:
+            - $ref: '#/components/schemas/Particle'
+            - $ref: '#/components/schemas/Figure'
+            discriminator:
+              propertyName: type
+              mapping:
+                figure: '#/components/schemas/Figure'
+                particle: '#/components/schemas/Particle'
+          type: array
+          maxItems: 32
+          minItems: 1
+          title: Objects
+        coordination:
+          items:
+            oneOf:
+            - $ref: '#/components/schemas/Formation'
+            - $ref: '#/components/schemas/SeparationRule'
+            - $ref: '#/components/schemas/Attach'
+            discriminator:
+              propertyName: type
+              mapping:
+                attach: '#/components/schemas/Attach'
+                formation: '#/components/schemas/Formation'
+                separation: '#/components/schemas/SeparationRule'
+          type: array
+          maxItems: 32
+          title: Coordination
+        gravity:
+          type: number
+          maximum: 100.0
+          minimum: -100.0
+          title: Gravity
+          description: along y, for every object (m/s^2)
+          default: -9.81
+        duration:
+          type: number
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: s
+          default: 3.0
+        dt:
+          type: number
+          maximum: 0.05
+          minimum: 1.0e-05
+          title: Dt
+          description: simulation step (s)
+          default: 0.001
+        integrator:
+          type: string
+          enum:
+          - rk4
+          - euler
+          title: Integrator
+          default: rk4
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      - objects
+      title: TrackingSpec
+      description: Objects follow invisible targets; the rules say how they keep together.
+    TuneSpec:
+      properties:
+        kind:
+          type: string
+          const: tune
+          title: Kind
+        creature:
+          type: string
+          const: swimmer
+          title: Creature
+          description: a creature of control/creatures.py
+          default: swimmer
+        controller:
+          $ref: '#/components/schemas/OscillatorSpec'
+          description: the gait to start from
+        tune:
+          items:
+            $ref: '#/components/schemas/TunedParameter'
+          type: array
+          minItems: 1
+          title: Tune
+        objective:
+          items:
+            $ref: '#/components/schemas/ObjectiveTerm'
+          type: array
+          maxItems: 16
+          minItems: 1
+          title: Objective
+          description: weighted terms, summed and minimized
+        skill:
+          anyOf:
+          - $ref: '#/components/schemas/SkillGrid'
+          - type: 'null'
+          description: learn a skill table instead of one objective (by CMA-ES)
+        fluid:
+          $ref: '#/components/schemas/Fluid'
+        duration:
+          type: number
+          maximum: 120.0
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: simulated time per rollout (s)
+          default: 5.0
+        dt:
+          type: number
+          maximum: 0.01
+          minimum: 0.0001
+          title: Dt
+          description: simulation step (s)
+          default: 0.001
+        integrator:
+          type: string
+          enum:
+          - rk4
+          - euler
+          title: Integrator
+          default: rk4
+        method:
+          type: string
+          enum:
+          - cma
+          - shooting
+          title: Method
+          description: 'cma: CMA-ES over compiled rollouts in a pool; shooting: IPOPT with gradients through
+            the rollout (local)'
+          default: cma
+        cma:
+          $ref: '#/components/schemas/CMASettings'
+        iterations:
+          type: integer
+          maximum: 500.0
+          minimum: 1.0
+          title: Iterations
+          description: 'shooting: IPOPT''s iteration limit'
+          default: 20
+        processes:
+          anyOf:
+          - type: integer
+            maximum: 64.0
+            minimum: 1.0
+          - type: 'null'
+          title: Processes
+          description: 'rollout processes; default: the cores'
+        warm_start:
+          anyOf:
+          - type: string
+            maxLength: 64
+          - type: 'null'
+          title: Warm Start
+          description: id of an earlier tune job to start from
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      title: TuneSpec
+      description: Tune a creature's gait by CMA-ES over rollouts.
+    TunedParameter:
+      properties:
+        name:
+          type: string
+          enum:
+          - amplitude
+          - frequency
+          - phase
+          - offset
+          - kp
+          - kd
+          title: Name
+          description: 'a parameter of the gait: amplitude, frequency, phase, offset (per joint), kp,
+            kd (the servo''s)'
+        lower:
+          anyOf:
+          - type: number
+            maximum: 1000.0
+            minimum: -1000.0
+          - type: 'null'
+          title: Lower
+          description: 'search bound (its units); default: the creature''s'
+        upper:
+          anyOf:
+          - type: number
+            maximum: 1000.0
+            minimum: -1000.0
+          - type: 'null'
+          title: Upper
+          description: search bound (its units)
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      title: TunedParameter
+    Turn:
+      properties:
+        command:
+          type: string
+          const: turn
+          title: Command
+        velocity:
+          type: number
+          maximum: 5.0
+          exclusiveMinimum: 0.0
+          title: Velocity
+          description: m/s
+        angle:
+          type: number
+          maximum: 50.0
+          minimum: -50.0
+          title: Angle
+          description: heading change (rad), positive = to the left
+        timeout:
+          type: number
+          maximum: 600.0
+          exclusiveMinimum: 0.0
+          title: Timeout
+          description: give up after this long (s)
+          default: 30.0
+      additionalProperties: false
+      type: object
+      required:
+      - command
+      - velocity
+      - angle
+      title: Turn
+    TurnEntry:
+      properties:
+        velocity:
+          type: number
+          title: Velocity
+          description: m/s
+        turn_rate:
+          type: number
+          title: Turn Rate
+          description: rad/s, positive = to the left (counter-clockwise)
+        controller:
+          $ref: '#/components/schemas/OscillatorSpec'
+      additionalProperties: false
+      type: object
+      required:
+      - velocity
+      - turn_rate
+      - controller
+      title: TurnEntry
     ValidationError:
       properties:
         loc:

@@ -25,7 +25,9 @@ class Conflict(DomainError):
 
 def _sentence(error: dict[str, Any], kinds: list[str], field: str) -> str:
     kind, msg, value = error.get("type", ""), error.get("msg", ""), error.get("input")
-    if field == "kind" and kind == "literal_error":  # a union of one kind reports a literal mismatch
+    ctx = error.get("ctx", {}) or {}
+    top = field == "kind"  # the spec's own kind; nested tagged unions (commands, objects) have their own tags
+    if top and kind == "literal_error":  # a union of one kind reports a literal mismatch
         return f"unknown task kind {value!r}; known kinds: {', '.join(kinds)}"
     if kind == "missing":
         return "this field is required"
@@ -34,11 +36,16 @@ def _sentence(error: dict[str, Any], kinds: list[str], field: str) -> str:
     if kind == "finite_number":
         return "must be a finite number, not NaN or infinity"
     if kind == "union_tag_invalid":
-        return f"unknown task kind {error.get('ctx', {}).get('tag')!r}; known kinds: {', '.join(kinds)}"
+        if top:
+            return f"unknown task kind {ctx.get('tag')!r}; known kinds: {', '.join(kinds)}"
+        tag, expected = ctx.get('tag'), ctx.get('expected_tags')
+        return f"unknown {ctx.get('discriminator', 'tag')} {tag!r}; expected one of {expected}"
     if kind == "union_tag_not_found":
-        return f"every spec needs a 'kind', one of: {', '.join(kinds)}"
+        if top:
+            return f"every spec needs a 'kind', one of: {', '.join(kinds)}"
+        return f"needs the field {ctx.get('discriminator', 'tag')}"
     if kind == "json_invalid":
-        where = error.get("ctx", {}).get("error", "")
+        where = ctx.get("error", "")
         at = error.get("loc", ())[-1] if error.get("loc") else None
         at_text = f" at character {at}" if isinstance(at, int) else ""
         return f"the request body is not valid JSON{at_text}" + (f": {where}" if where else "")
@@ -48,15 +55,35 @@ def _sentence(error: dict[str, Any], kinds: list[str], field: str) -> str:
     return text
 
 
-def _field_path(loc: tuple[Any, ...], kinds: list[str]) -> list[str | int]:
+def _field_path(loc: tuple[Any, ...], body: Any) -> list[str | int]:
+    """The location as a person reads it: the path into the body they sent.
+
+    pydantic puts the tag of a tagged union into the location ('objects', 0, 'particle', 'mass');
+    walking the body alongside it tells such tags (not keys of the object there) from fields.
+    """
     path = list(loc)
     if path and path[0] == "body":
         path = path[1:]
-    if path and isinstance(path[0], int):  # a JSON syntax error is located by character, not field
+    if path and isinstance(path[0], int) and not isinstance(body, list):  # a JSON syntax error: a character
         return []
-    if path and path[0] in kinds:  # pydantic puts the union tag in the path; a person does not
-        path = path[1:]
-    return path
+    out: list[str | int] = []
+    node = body
+    for k, key in enumerate(path):
+        if isinstance(node, dict):
+            is_tag = isinstance(key, str) and key in {v for v in node.values() if isinstance(v, str)}
+            following = path[k + 1] if k + 1 < len(path) else None
+            if is_tag and (key not in node or following in node):
+                continue  # the union's tag (the value of "kind" or "type" here), not a field
+            if key in node:
+                node = node[key]
+            else:
+                node = None  # a missing field; the rest of the path is below it
+        elif isinstance(node, list) and isinstance(key, int) and 0 <= key < len(node):
+            node = node[key]
+        else:
+            node = None
+        out.append(key)
+    return out
 
 
 def install_error_handlers(app: FastAPI, kinds: list[str]) -> None:
@@ -68,7 +95,7 @@ def install_error_handlers(app: FastAPI, kinds: list[str]) -> None:
     async def _invalid(_: Request, err: RequestValidationError) -> JSONResponse:
         details = []
         for e in err.errors():
-            path = _field_path(tuple(e.get("loc", ())), kinds)
+            path = _field_path(tuple(e.get("loc", ())), err.body)
             if not path and e.get("type") in ("union_tag_invalid", "union_tag_not_found"):
                 path = ["kind"]  # with several kinds the discriminator's error sits on the body; it is kind's
             field = ".".join(str(p) for p in path)

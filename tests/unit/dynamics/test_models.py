@@ -19,6 +19,8 @@ EXPECTED = {  # name: (nq, nv, actuators)
     "hopper": (5, 5, 2),
     "biped": (9, 9, 6),
     "humanoid": (33, 27, 21),
+    "swimmer": (7, 7, 4),
+    "bar": (3, 3, 0),
 }
 
 

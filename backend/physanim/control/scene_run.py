@@ -1,0 +1,138 @@
+"""Running a tracking scene: its targets, gains and start as numbers for the compiled loop, and the Motion."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from physanim.control.paths import sample_curve
+from physanim.control.recording import full_trajectory, motion_from_rollout
+from physanim.control.scene import Scene
+from physanim.models.library import load_model
+from physanim.motion import Handle, Motion, SolverReport
+from physanim.progress import Progress, ReportFn, StopFn
+
+
+def _references(scene: Scene, spec: Any) -> dict[str, Any]:
+    """Per tracked object, a function of time -> (value, rate, acceleration) of its target."""
+    objects = {o.name: o for o in spec.objects}
+    leaders = {m: (r.leader, np.asarray(off)) for r in spec.coordination if r.type == "formation"
+               for m, off in r.offsets.items()}
+    refs = {}
+    for name in scene.tracked:
+        o = objects[name]
+        if o.type == "particle":
+            leader, offset = leaders.get(name, (name, np.zeros(3)))
+            path = objects[leader].target
+
+            def point(t, path=path, offset=offset):  # noqa: ANN001, ANN202
+                value, rate, accel = path.sample(t)
+                return value + offset, rate, accel
+            refs[name] = point
+        elif o.controller == "cartesian":
+            refs[name] = o.end_effector.target.sample
+        else:
+            refs[name] = _joint_reference(o)
+    return refs
+
+
+def _joint_reference(fig: Any) -> Any:
+    coords = load_model(fig.model).coordinate_names()
+
+    def sample(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        out = [np.zeros((len(t), len(coords))) for _ in range(3)]
+        for k, c in enumerate(coords):
+            if fig.joints and c in fig.joints:
+                parts = fig.joints[c].sample(t)
+            elif fig.reference and c in fig.reference.coordinates:
+                parts = sample_curve(np.asarray(fig.reference.times), np.asarray(fig.reference.coordinates[c])[:, None],
+                                     t, fig.reference.interpolation)
+            else:
+                parts = (np.full((len(t), 1), fig.q0.get(c, 0.0)), np.zeros((len(t), 1)), np.zeros((len(t), 1)))
+            for j in range(3):
+                out[j][:, k] = parts[j][:, 0]
+        return out[0], out[1], out[2]
+    return sample
+
+
+def _parameters(scene: Scene, spec: Any) -> dict[str, Any]:
+    values: dict[str, Any] = {}
+    for o in spec.objects:
+        if o.name not in scene.tracked:
+            continue
+        gains = o.servo if o.type == "particle" else o.gains
+        values[f"{o.name}.kp"], values[f"{o.name}.kd"] = gains.kp, gains.kd
+        if o.type == "particle":  # hold its own weight
+            values[f"{o.name}.bias"] = [0.0, -o.mass * spec.gravity, 0.0]
+    for k, r in enumerate(spec.coordination):
+        if r.type == "attach":
+            values[f"attach{k}.stiffness"], values[f"attach{k}.damping"] = r.stiffness, r.damping
+        elif r.type == "separation" and scene.separation:
+            values["separation.radius"], values["separation.stiffness"] = r.radius, r.stiffness
+    return values
+
+
+def _initial_state(scene: Scene, spec: Any) -> np.ndarray:
+    names = scene.model.coordinate_names()
+    q0, v0 = np.zeros(scene.model.nq), np.zeros(scene.model.nv)
+    for o in spec.objects:
+        if o.type == "particle":
+            for k, axis in enumerate("xyz"):
+                q0[names.index(f"{o.name}.{axis}")], v0[names.index(f"{o.name}.{axis}")] = o.start[k], o.velocity[k]
+        else:
+            for c, value in o.q0.items():
+                q0[names.index(f"{o.name}.{c}")] = value
+    return scene.loop.initial_state(q0, v0)
+
+
+def _handles(spec: Any) -> list[Handle]:
+    handles = []
+    for i, o in enumerate(spec.objects):
+        path, field_path = (o.target, f"objects.{i}.target") if o.type == "particle" else \
+            (o.end_effector.target, f"objects.{i}.end_effector.target") if o.end_effector else (None, "")
+        for j, key in enumerate(path.keyframes if path else []):
+            handles.append(Handle(name=f"{o.name}.target.{j}", label=f"{o.name} @ {key.time:g} s",
+                                  position=list(key.value),
+                                  bind={a: f"{field_path}.keyframes.{j}.value.{k}" for k, a in enumerate("xyz")}))
+    return handles
+
+
+def run_scene(scene: Scene, spec: Any, *, report: ReportFn, should_stop: StopFn, started: float) -> Motion:
+    loop = scene.loop
+    n = int(round(spec.duration / loop.dt))
+    refs, params = _references(scene, spec), loop.parameter_vector(_parameters(scene, spec))
+    W = loop.inputs(n, refs, params)
+    z0 = _initial_state(scene, spec)
+    segment = max(1, int(round(1.0 / loop.dt)))  # report and look at the stop flag every simulated second
+    z, Zs, Ys, status = z0, [], [], "succeeded"
+    for a in range(0, n, segment):
+        if should_stop():
+            status = "cancelled"
+            break
+        Z, Y = loop.rollout(z, W[a:a + segment])
+        Zs.append(Z), Ys.append(Y)
+        z = Z[-1]
+        report(Progress(iteration=len(Zs), message=f"simulated {min(a + segment, n) * loop.dt:.2f} s"))
+    Z, Y = np.vstack(Zs), np.vstack(Ys)
+    w_end = loop.inputs(1, refs, params, start=len(Z) * loop.dt)[0]
+    times, states, outputs = full_trajectory(loop, z0, W[:len(Z)], Z, Y, w_end)
+    finite = bool(np.all(np.isfinite(states)))
+    status = status if finite else "failed"
+    ys = loop.y_layout()
+    series = {name: outputs[:, ys[name][0]] for name in ys if name != "torque"}
+    validity: dict[str, float] = {}
+    for name, units in scene.tracked.items():
+        e = series[f"error:{name}"]
+        validity |= {f"{name}.rms_error_{units}": float(np.sqrt(np.mean(e**2))),
+                     f"{name}.max_error_{units}": float(np.max(e)), f"{name}.final_error_{units}": float(e[-1])}
+    for a in scene.attachments:
+        validity[f"{a}.max_stretch_m"] = float(np.max(series[f"stretch:{a}"]))
+    if scene.separation:
+        validity["min_separation_m"] = float(np.min(series["min_separation"]))
+    solver = SolverReport(name="closed-loop simulation", status=status, iterations=len(Zs),
+                          return_status="done" if finite else "the simulation diverged (non-finite state)",
+                          wall_time_s=time.perf_counter() - started)
+    return motion_from_rollout(kind="tracking", model=scene.model, times=times, states=states, outputs=outputs,
+                               loop=loop, solver=solver, series=series, validity=validity, handles=_handles(spec))

@@ -1,0 +1,213 @@
+"""The `tune` task: a controller's parameters optimized for a task objective over simulated rollouts.
+
+The creature's gait (an oscillator driving a joint servo, control/creatures.py) is rolled out
+for `duration` seconds per candidate; CMA-ES (control/tuning.py) minimizes the weighted
+objective terms over the parameters named in `tune`, generation after generation, with the
+rollouts spread over a pool of processes. With `skill`, it learns a skill table instead
+(move_forward at each grid velocity, and turn if a turn rate is given), for `locomotion`.
+
+The result: the best controller's motion, and in solver_state the tuned controller as a
+reusable spec (`controller`), the skill table (`skills`) and the search (`search`), which a
+later tune job of the same structure warm-starts from (`warm_start`: that job's id).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
+
+from physanim.control.creatures import CREATURES, Fluid, GaitLoop, OscillatorSpec, cached_gait_loop
+from physanim.control.objectives import ObjectiveTerm, evaluate_terms, term_values
+from physanim.control.pool import available_cores
+from physanim.control.recording import full_trajectory, motion_from_rollout
+from physanim.control.skills import SETTLE_S, forward_terms, learn_skills, tune_gait
+from physanim.motion import Motion, SolverReport
+from physanim.progress import ReportFn, StopFn, never_stop, no_report
+from physanim.settings import get_settings
+from physanim.tasks.base import DurationLimit, SpecBase
+
+_STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
+GaitParameter = Literal["amplitude", "frequency", "phase", "offset", "kp", "kd"]
+
+
+class TunedParameter(BaseModel):
+    model_config = _STRICT
+
+    name: GaitParameter = Field(description="a parameter of the gait: amplitude, frequency, phase, offset (per "
+                                            "joint), kp, kd (the servo's)")
+    lower: float | None = Field(default=None, ge=-1e3, le=1e3, description="search bound (its units); "
+                                                                            "default: the creature's")
+    upper: float | None = Field(default=None, ge=-1e3, le=1e3, description="search bound (its units)")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> TunedParameter:
+        if self.lower is not None and self.upper is not None and self.lower >= self.upper:
+            raise ValueError(f"lower ({self.lower}) must be below upper ({self.upper})")
+        return self
+
+
+class CMASettings(BaseModel):
+    model_config = _STRICT
+
+    generations: int = Field(default=20, ge=1, le=1000, description="CMA-ES iterations")
+    population: int | None = Field(default=None, ge=2, le=256, description="candidates per generation; "
+                                                                           "default 4 + 3 ln(n)")
+    sigma: float = Field(default=0.25, gt=0.0, le=1.0, description="initial step, as a fraction of each range")
+    seed: int = Field(default=1, ge=1, le=2**31 - 1, description="random seed: same seed, same result")
+
+
+class SkillGrid(BaseModel):
+    model_config = _STRICT
+
+    velocities: list[float] = Field(min_length=1, max_length=16, description="grid of forward speeds (m/s)")
+    turn_rate: float | None = Field(default=None, gt=0.0, le=5.0, description="learn turn at this rate (rad/s)")
+
+    @field_validator("velocities")
+    @classmethod
+    def _positive(cls, v: list[float]) -> list[float]:
+        if any(x <= 0 or x > 5 for x in v) or len(set(v)) != len(v):
+            raise ValueError("velocities must be distinct, above 0 and at most 5 m/s")
+        return v
+
+
+class TuneSpec(SpecBase):
+    """Tune a creature's gait by CMA-ES over rollouts."""
+
+    kind: Literal["tune"]
+    creature: Literal["swimmer"] = Field(default="swimmer", description="a creature of control/creatures.py")
+    controller: OscillatorSpec = Field(default_factory=OscillatorSpec, description="the gait to start from")
+    tune: list[TunedParameter] = Field(
+        default_factory=lambda: [TunedParameter(name=n) for n in ("amplitude", "frequency", "phase")], min_length=1)
+    objective: list[ObjectiveTerm] = Field(
+        default_factory=lambda: [ObjectiveTerm(type="distance", after=1.0), ObjectiveTerm(type="effort", weight=1e-2)],
+        min_length=1, max_length=16, description="weighted terms, summed and minimized")
+    skill: SkillGrid | None = Field(default=None, description="learn a skill table instead of one objective "
+                                                               "(by CMA-ES)")
+    fluid: Fluid = Field(default_factory=Fluid)
+    duration: DurationLimit = Field(default=5.0, gt=0.0, le=120.0, description="simulated time per rollout (s)")
+    dt: float = Field(default=1e-3, ge=1e-4, le=1e-2, description="simulation step (s)")
+    integrator: Literal["rk4", "euler"] = "rk4"
+    method: Literal["cma", "shooting"] = Field(default="cma", description="cma: CMA-ES over compiled rollouts in a "
+                                               "pool; shooting: IPOPT with gradients through the rollout (local)")
+    cma: CMASettings = Field(default_factory=CMASettings)
+    iterations: int = Field(default=20, ge=1, le=500, description="shooting: IPOPT's iteration limit")
+    processes: int | None = Field(default=None, ge=1, le=64, description="rollout processes; default: the cores")
+    warm_start: str | None = Field(default=None, max_length=64, description="id of an earlier tune job to start from")
+
+    @field_validator("tune")
+    @classmethod
+    def _unique(cls, tune: list[TunedParameter]) -> list[TunedParameter]:
+        names = [t.name for t in tune]
+        if len(set(names)) != len(names):
+            raise ValueError(f"each parameter may be tuned once; got {names}")
+        return tune
+
+    @field_validator("controller")
+    @classmethod
+    def _sizes(cls, controller: OscillatorSpec, info: ValidationInfo) -> OscillatorSpec:
+        joints = len(CREATURES[info.data.get("creature", "swimmer")].joints)
+        for name in ("amplitude", "phase", "offset"):
+            value = getattr(controller, name)
+            if isinstance(value, list) and len(value) != joints:
+                raise ValueError(f"{name} needs one value per joint ({joints}) or a single number; got {len(value)}")
+        return controller
+
+    @field_validator("objective")
+    @classmethod
+    def _terms(cls, terms: list[ObjectiveTerm], info: ValidationInfo) -> list[ObjectiveTerm]:
+        coordinates = CREATURES[info.data.get("creature", "swimmer")].load().coordinate_names()
+        for k, t in enumerate(terms):
+            if t.type == "upright" and t.coordinate not in coordinates:
+                raise ValueError(f"term {k} (upright) needs a coordinate, one of {coordinates}")
+            if t.type == "reach" and t.target is None:
+                raise ValueError(f"term {k} (reach) needs a target [x, y, z] (m)")
+        return terms
+
+    @field_validator("dt")
+    @classmethod
+    def _steps(cls, dt: float, info: ValidationInfo) -> float:
+        steps, limit = info.data.get("duration", 0.0) / dt, get_settings().max_steps
+        if steps > limit:
+            raise ValueError(f"duration / dt = {steps:.0f} steps; at most {limit} are allowed on this server")
+        return dt
+
+
+def structure_key(spec: TuneSpec) -> str:
+    return f"tune:{spec.creature}:{spec.dt:g}:{spec.integrator}:{','.join(t.name for t in spec.tune)}"
+
+
+def prepare(spec: TuneSpec) -> None:
+    """Build and compile the creature's closed loop in this process."""
+    cached_gait_loop(spec.creature, spec.dt, spec.integrator)
+
+
+def solve(spec: TuneSpec, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
+          warm_start: dict | None = None) -> Motion:
+    started = time.perf_counter()
+    gait = cached_gait_loop(spec.creature, spec.dt, spec.integrator)
+    processes = spec.processes or available_cores()
+    start = spec.controller
+    if warm_start and warm_start.get("key") == structure_key(spec) and warm_start.get("controller"):
+        start = OscillatorSpec.model_validate(warm_start["controller"])
+    solver_state: dict = {"key": structure_key(spec)}
+    if spec.skill is not None:
+        table, results = learn_skills(gait, velocities=spec.skill.velocities, turn_rate=spec.skill.turn_rate,
+                                      fluid=spec.fluid, start=start, duration=spec.duration,
+                                      generations=spec.cma.generations, population=spec.cma.population,
+                                      seed=spec.cma.seed, processes=processes, report=report, should_stop=should_stop)
+        velocity = table.move_forward[-1].velocity
+        best, terms = table.forward(velocity), forward_terms(velocity)
+        solver_state["skills"] = table.model_dump()
+        status = "cancelled" if any(r.status == "cancelled" for r in results) else "succeeded"
+        reason = f"{len(results)} gaits tuned"
+        generations = sum(r.generations for r in results)
+        objective, initial = results[-1].objective, results[-1].initial_objective
+    else:
+        bounds = {f"gait.{t.name}": (t.lower, t.upper) for t in spec.tune if t.lower is not None or t.upper is not None}
+        limits = {n: (lo if lo is not None else gait.creature.bounds[n][0], hi if hi is not None
+                      else gait.creature.bounds[n][1]) for n, (lo, hi) in bounds.items()}
+        shooting = spec.method == "shooting"
+        result, best, _ = tune_gait(gait, start=start, fluid=spec.fluid, tuned=[f"gait.{t.name}" for t in spec.tune],
+                                    terms=spec.objective, duration=spec.duration,
+                                    generations=spec.iterations if shooting else spec.cma.generations,
+                                    population=spec.cma.population, sigma=spec.cma.sigma, seed=spec.cma.seed,
+                                    processes=processes, bounds=limits, method=spec.method, report=report,
+                                    should_stop=should_stop)
+        terms, status, reason = spec.objective, result.status, result.return_status
+        generations, objective, initial = result.generations, result.objective, result.initial_objective
+        solver_state["search"] = {"method": spec.method, "history": result.history, "evaluations": result.evaluations,
+                                  "sigma": result.sigma}
+    solver_state["controller"] = best.model_dump()
+    return _motion(spec, gait, best, terms, SolverReport(
+        name="ipopt-shooting" if spec.method == "shooting" and spec.skill is None else "cma-es", status=status,
+        return_status=reason, iterations=generations, objective=objective,
+        wall_time_s=time.perf_counter() - started), initial, solver_state)
+
+
+def _motion(spec: TuneSpec, gait: GaitLoop, best: OscillatorSpec, terms: list[ObjectiveTerm], solver: SolverReport,
+            initial: float, solver_state: dict) -> Motion:
+    """Roll the best gait out once more, recording it; the validity figures compare it with the start."""
+    loop = gait.loop
+    n = int(round(spec.duration / loop.dt))
+    W = gait.inputs(n, gait.parameters(best, spec.fluid))
+    z0 = gait.initial_state()
+    Z, Y = loop.rollout(z0, W)
+    times, states, outputs = full_trajectory(loop, z0, W, Z, Y)
+    layout = gait.layout()
+    com = outputs[:, slice(*layout.y["com"])]
+    heading = outputs[:, slice(*layout.y["heading"])][:, 0]
+    first = int(round(min(SETTLE_S, spec.duration / 2) / loop.dt))
+    validity = {"objective": evaluate_terms(terms, layout, Y, Z), "initial_objective": initial,
+                "distance_m": float(np.linalg.norm(com[-1, :2] - com[first, :2])),
+                "mean_speed_m_s": float(np.linalg.norm(com[-1, :2] - com[first, :2]) / max(times[-1] - times[first],
+                                                                                            1e-9)),
+                **{f"term_{k}": v for k, v in term_values(terms, layout, Y, Z).items()}}
+    return motion_from_rollout(kind="tune", model=gait.model, times=times, states=states, outputs=outputs, loop=loop,
+                               solver=solver, series={"heading": heading}, validity=validity,
+                               solver_state=solver_state)
+
+
+Spec = TuneSpec
