@@ -38,6 +38,7 @@ paths:
               - $ref: '#/components/schemas/TrackingSpec'
               - $ref: '#/components/schemas/TuneSpec'
               - $ref: '#/components/schemas/LocomotionSpec'
+              - $ref: '#/components/schemas/ControlGraphSpec'
               discriminator:
                 propertyName: kind
                 mapping:
@@ -48,6 +49,7 @@ paths:
                   tracking: '#/components/schemas/TrackingSpec'
                   tune: '#/components/schemas/TuneSpec'
                   locomotion: '#/components/schemas/LocomotionSpec'
+                  control_graph: '#/components/schemas/ControlGraphSpec'
               title: Spec
       responses:
         '202':
@@ -494,6 +496,86 @@ components:
       - a
       - b
       title: Attach
+    Attitude:
+      properties:
+        type:
+          type: string
+          const: attitude
+          title: Type
+        body:
+          type: string
+          title: Body
+        joint:
+          type: string
+          title: Joint
+        compensate:
+          items:
+            type: string
+          type: array
+          title: Compensate
+          description: 'other joints on the same body, e.g. the swing hip: their torques are taken off
+            (SIMBICON''s stance hip)'
+        target:
+          anyOf:
+          - type: number
+          - type: string
+          title: Target
+          description: world pitch (rad)
+          default: 0.0
+        kp:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kp
+          description: N m/rad
+          default: 300.0
+        kd:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kd
+          description: N m s/rad
+          default: 30.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - body
+      - joint
+      title: Attitude
+      description: 'A servo of a body''s world pitch, tau_b = kp (target - pitch) - kd pitch_rate, applied
+        through `joint`
+
+        (whose parent is that body) as its reaction: tau_joint = -tau_b - the torques of `compensate`.'
+    Balance:
+      properties:
+        cd:
+          anyOf:
+          - type: number
+          - type: string
+          title: Cd
+          description: gain on the distance d (rad/m)
+          default: 0.0
+        cv:
+          anyOf:
+          - type: number
+          - type: string
+          title: Cv
+          description: gain on the velocity v (rad s/m)
+          default: 0.0
+        reference:
+          type: string
+          title: Reference
+          description: the body whose frame origin d is measured from (the stance foot)
+      additionalProperties: false
+      type: object
+      required:
+      - reference
+      title: Balance
+      description: 'SIMBICON''s balance feedback, added to a PD target: cd d + cv v, with d = com_x -
+        x(reference)
+
+        (the horizontal distance from the stance ankle to the centre of mass, m) and v = com_vx (m/s).'
     Body:
       properties:
         name:
@@ -681,6 +763,104 @@ components:
       - position
       title: ContactPoint
       description: A point of a body that can touch the ground (plane y = 0).
+    ControlGraphSpec:
+      properties:
+        kind:
+          type: string
+          const: control_graph
+          title: Kind
+        model:
+          anyOf:
+          - type: string
+          - $ref: '#/components/schemas/Model'
+          description: 'a built-in model''s name (GET /api/models) or a whole model inline; default: the
+            preset''s model when `graph` names a preset'
+          default: raibert_hopper
+        graph:
+          $ref: '#/components/schemas/Graph'
+          description: 'the graph inline, or a preset''s name: raibert_hopper, simbicon_walk'
+        parameters:
+          additionalProperties:
+            type: number
+          type: object
+          title: Parameters
+          description: override graph numbers by name (see solver_state.parameters of a result for all
+            the names)
+        initial_state:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Initial State
+          description: the state at t = 0; default the graph's initial
+        q0:
+          anyOf:
+          - additionalProperties:
+              type: number
+            type: object
+          - items:
+              type: number
+            type: array
+          - type: 'null'
+          title: Q0
+          description: initial coordinates (m, rad)
+        v0:
+          anyOf:
+          - additionalProperties:
+              type: number
+            type: object
+          - items:
+              type: number
+            type: array
+          - type: 'null'
+          title: V0
+          description: initial velocities (m/s, rad/s)
+        pushes:
+          items:
+            $ref: '#/components/schemas/PushSpec'
+          type: array
+          maxItems: 16
+          title: Pushes
+        duration:
+          type: number
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: simulated time (s)
+          default: 5.0
+        dt:
+          type: number
+          maximum: 0.01
+          minimum: 1.0e-05
+          title: Dt
+          description: time step (s)
+          default: 0.001
+        integrator:
+          type: string
+          enum:
+          - rk4
+          - euler
+          title: Integrator
+          default: rk4
+        ground:
+          anyOf:
+          - $ref: '#/components/schemas/GroundContact'
+          - type: 'null'
+          description: ground contact; default the model's own
+        output_every:
+          anyOf:
+          - type: integer
+            maximum: 1000000.0
+            minimum: 1.0
+          - type: 'null'
+          title: Output Every
+          description: 'keep every k-th step in the Motion (and the last); default: at most 2001 samples'
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      - graph
+      title: ControlGraphSpec
+      description: 'Simulate a figure under a control graph: states with PD, attitude, thrust and foot-placement
+        laws.'
     DisplayModel:
       properties:
         name:
@@ -860,6 +1040,64 @@ components:
       additionalProperties: false
       type: object
       title: Fluid
+    FootPlacement:
+      properties:
+        type:
+          type: string
+          const: foot_placement
+          title: Type
+        joint:
+          type: string
+          title: Joint
+        foot:
+          type: string
+          title: Foot
+        speed:
+          anyOf:
+          - type: number
+          - type: string
+          title: Speed
+          description: commanded forward speed (m/s)
+          default: 0.0
+        stance_time:
+          anyOf:
+          - type: number
+          - type: string
+          title: Stance Time
+          description: T_s, the expected stance duration (s)
+          default: 0.2
+        gain:
+          anyOf:
+          - type: number
+          - type: string
+          title: Gain
+          description: k (s)
+          default: 0.05
+        kp:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kp
+          description: N m/rad
+          default: 100.0
+        kd:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kd
+          description: N m s/rad
+          default: 5.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - joint
+      - foot
+      title: FootPlacement
+      description: 'Raibert''s foot placement: put the foot x_f = v T_s / 2 + k (v - speed) ahead of the
+        hip (v = com_vx),
+
+        servoing the leg''s world angle (from the hip to the foot) through `joint`.'
     Formation:
       properties:
         type:
@@ -984,6 +1222,43 @@ components:
       - size
       title: Geometry
       description: One visual shape attached to a body, posed in the body's frame.
+    Graph:
+      properties:
+        parameters:
+          additionalProperties:
+            type: number
+          type: object
+          title: Parameters
+          description: named numbers the expressions use; with every number of a law, what `tune` can
+            optimize
+        memory:
+          additionalProperties:
+            type: number
+          type: object
+          maxProperties: 16
+          title: Memory
+          description: named values the transitions set (their `set`) and expressions read, with initial
+            values; e.g. the last stance duration
+        initial:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Initial
+          description: the state at t = 0; default the first
+        states:
+          items:
+            $ref: '#/components/schemas/State'
+          type: array
+          maxItems: 64
+          minItems: 1
+          title: States
+      additionalProperties: false
+      type: object
+      required:
+      - states
+      title: Graph
+      description: States, one active at a time, each with its laws; the active state switches on its
+        transitions.
     GroundContact:
       properties:
         stiffness:
@@ -1970,6 +2245,57 @@ components:
         + phase_j),
 
         followed by a joint PD servo. A scalar applies to every joint.'
+    PD:
+      properties:
+        type:
+          type: string
+          const: pd
+          title: Type
+        joint:
+          type: string
+          title: Joint
+        target:
+          anyOf:
+          - type: number
+          - type: string
+          title: Target
+          description: rad (m for a slider)
+          default: 0.0
+        kp:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kp
+          description: N m/rad (N/m)
+          default: 300.0
+        kd:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kd
+          description: N m s/rad (N s/m)
+          default: 30.0
+        frame:
+          type: string
+          enum:
+          - joint
+          - world
+          title: Frame
+          default: joint
+        balance:
+          anyOf:
+          - $ref: '#/components/schemas/Balance'
+          - type: 'null'
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - joint
+      title: PD
+      description: 'tau = kp (target - angle) - kd rate at an actuated joint; frame world: angle is the
+        world pitch of the
+
+        body the joint moves (planar figures), so a swing hip holds its thigh against the vertical.'
     Particle:
       properties:
         type:
@@ -2139,6 +2465,42 @@ components:
       required:
       - iteration
       title: ProgressPublic
+    PushSpec:
+      properties:
+        body:
+          type: string
+          title: Body
+          description: a body of the model, e.g. 'torso'
+        force:
+          prefixItems:
+          - type: number
+          - type: number
+          - type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Force
+          description: '[fx, fy, fz] (N), world frame, y up'
+        start:
+          type: number
+          minimum: 0.0
+          title: Start
+          description: s
+        duration:
+          type: number
+          maximum: 10.0
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: s
+      additionalProperties: false
+      type: object
+      required:
+      - body
+      - force
+      - start
+      - duration
+      title: PushSpec
+      description: An external force on a body's centre of mass, world frame, during [start, start + duration).
     Rest:
       properties:
         command:
@@ -2446,6 +2808,44 @@ components:
       - wall_time_s
       title: SolverReport
       description: What the solver itself said. `status` comes from its return status.
+    State:
+      properties:
+        name:
+          type: string
+          maxLength: 64
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z_0-9]*$
+          title: Name
+        laws:
+          items:
+            oneOf:
+            - $ref: '#/components/schemas/PD'
+            - $ref: '#/components/schemas/Attitude'
+            - $ref: '#/components/schemas/Thrust'
+            - $ref: '#/components/schemas/FootPlacement'
+            discriminator:
+              propertyName: type
+              mapping:
+                attitude: '#/components/schemas/Attitude'
+                foot_placement: '#/components/schemas/FootPlacement'
+                pd: '#/components/schemas/PD'
+                thrust: '#/components/schemas/Thrust'
+          type: array
+          maxItems: 64
+          title: Laws
+          description: joints without a law are limp
+        transitions:
+          items:
+            $ref: '#/components/schemas/Transition'
+          type: array
+          maxItems: 32
+          title: Transitions
+          description: the first whose condition holds is taken
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      title: State
     TaskKind:
       properties:
         kind:
@@ -2468,6 +2868,29 @@ components:
       - description
       - spec_schema
       title: TaskKind
+    Thrust:
+      properties:
+        type:
+          type: string
+          const: thrust
+          title: Type
+        joint:
+          type: string
+          title: Joint
+        force:
+          anyOf:
+          - type: number
+          - type: string
+          title: Force
+          description: N (N m for a hinge)
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - joint
+      - force
+      title: Thrust
+      description: 'A force (or torque) straight at a joint: the hopper''s leg thrust.'
     TrackingSpec:
       properties:
         kind:
@@ -2537,6 +2960,33 @@ components:
       - objects
       title: TrackingSpec
       description: Objects follow invisible targets; the rules say how they keep together.
+    Transition:
+      properties:
+        to:
+          type: string
+          title: To
+        condition:
+          type: string
+          maxLength: 500
+          minLength: 1
+          title: Condition
+          description: e.g. 'contact(foot)', 'time > 0.3', 'rate(leg) >= 0'
+        set:
+          additionalProperties:
+            anyOf:
+            - type: number
+            - type: string
+          type: object
+          maxProperties: 16
+          title: Set
+          description: 'memories to set when this transition is taken, name -> value (e.g. {''stance_start'':
+            ''t''})'
+      additionalProperties: false
+      type: object
+      required:
+      - to
+      - condition
+      title: Transition
     TuneSpec:
       properties:
         kind:

@@ -16,7 +16,7 @@ EXPECTED = {  # name: (nq, nv, actuators)
     "double_pendulum": (2, 2, 2),
     "acrobot": (2, 2, 1),
     "luxo": (6, 6, 3),
-    "hopper": (5, 5, 2),
+    "hopper": (5, 5, 2), "raibert_hopper": (5, 5, 2),
     "biped": (9, 9, 6),
     "humanoid": (33, 27, 21),
     "swimmer": (7, 7, 4),

@@ -1,0 +1,51 @@
+"""Control graphs through a real server: a preset runs as a job; bad graphs are 422s naming the field."""
+
+import time
+
+import httpx
+
+from physanim.control.graph.presets import preset
+
+
+def wait_for(client: httpx.Client, job_id: str, timeout: float) -> dict:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        job = client.get(f"/api/jobs/{job_id}").json()
+        if job["status"] not in ("queued", "running"):
+            return job
+        time.sleep(0.1)
+    raise AssertionError(f"job {job_id} did not finish: {job}")
+
+
+def test_bad_graphs_are_422s_that_name_the_field(live_server) -> None:
+    unknown = preset("raibert_hopper")
+    unknown["states"][1]["transitions"][0]["to"] = "nowhere"
+    malformed = preset("raibert_hopper")
+    malformed["states"][2]["transitions"][0]["condition"] = "rate(leg) >= 0 and )"
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        response = client.post("/api/jobs", json={"kind": "control_graph", "graph": unknown})
+        assert response.status_code == 422
+        [detail] = response.json()["detail"]
+        assert detail["field"] == "graph.states.1.transitions.0.to"
+        assert "'nowhere' is not a state of this graph" in detail["msg"]
+        response = client.post("/api/jobs", json={"kind": "control_graph", "graph": malformed})
+        assert response.status_code == 422
+        [detail] = response.json()["detail"]
+        assert detail["field"] == "graph.states.2.transitions.0.condition"
+        assert detail["msg"] == "unexpected token ')' at column 20"
+        response = client.post("/api/jobs", json={"kind": "control_graph", "graph": "raibert_hopper",
+                                                  "parameters": {"sped": 1.0}})
+        assert response.status_code == 422 and "'sped' not a parameter" in response.json()["message"]
+
+
+def test_a_hopper_job_returns_its_motion_and_state_sequence(live_server) -> None:
+    spec = {"kind": "control_graph", "graph": "raibert_hopper", "duration": 3.0, "q0": {"base_y": 0.8},
+            "parameters": {"speed": 0.5}}
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        job = client.post("/api/jobs", json=spec).json()
+        assert wait_for(client, job["id"], timeout=180)["status"] == "succeeded"
+        motion = client.get(f"/api/jobs/{job['id']}/result").json()
+    state = motion["solver_state"]
+    assert len(state["state_index"]) == len(motion["times"]) == len(motion["forces"]["graph_state"])
+    assert {name for _, _, name in state["transitions"]} == set(state["graph_states"])
+    assert motion["coordinates"]["base_x"][-1] > 0.5  # it hopped forward
