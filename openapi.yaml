@@ -1259,6 +1259,75 @@ components:
       title: Graph
       description: States, one active at a time, each with its laws; the active state switches on its
         transitions.
+    GraphEdge:
+      properties:
+        source:
+          type: string
+          title: Source
+        target:
+          type: string
+          title: Target
+        condition:
+          type: string
+          title: Condition
+      type: object
+      required:
+      - source
+      - target
+      - condition
+      title: GraphEdge
+      description: 'A transition of a control graph: from a state to another when its condition holds.'
+    GraphSwitch:
+      properties:
+        time:
+          type: number
+          title: Time
+          description: s
+        source:
+          type: string
+          title: Source
+        target:
+          type: string
+          title: Target
+      type: object
+      required:
+      - time
+      - source
+      - target
+      title: GraphSwitch
+      description: A transition taken during the motion.
+    GraphTrace:
+      properties:
+        states:
+          items:
+            type: string
+          type: array
+          title: States
+        edges:
+          items:
+            $ref: '#/components/schemas/GraphEdge'
+          type: array
+          title: Edges
+        state_index:
+          items:
+            type: integer
+          type: array
+          title: State Index
+          description: the active state, an index into `states`, per sample
+        switches:
+          items:
+            $ref: '#/components/schemas/GraphSwitch'
+          type: array
+          title: Switches
+          description: every transition taken, in time order
+      type: object
+      required:
+      - states
+      - edges
+      - state_index
+      - switches
+      title: GraphTrace
+      description: A control graph and the path the motion took through it (for drawing and highlighting).
     GroundContact:
       properties:
         stiffness:
@@ -2055,6 +2124,11 @@ components:
             $ref: '#/components/schemas/ViolatedConstraint'
           type: array
           title: Violated Constraints
+        graph:
+          anyOf:
+          - $ref: '#/components/schemas/GraphTrace'
+          - type: 'null'
+          description: the control graph and its active state over time, for motions a control graph made
         solver_state:
           anyOf:
           - additionalProperties: true

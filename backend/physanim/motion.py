@@ -55,6 +55,31 @@ class ViolatedConstraint(BaseModel):
     size: float = Field(description="amount of violation, in the constraint's units")
 
 
+class GraphEdge(BaseModel):
+    """A transition of a control graph: from a state to another when its condition holds."""
+
+    source: str
+    target: str
+    condition: str
+
+
+class GraphSwitch(BaseModel):
+    """A transition taken during the motion."""
+
+    time: float = Field(description="s")
+    source: str
+    target: str
+
+
+class GraphTrace(BaseModel):
+    """A control graph and the path the motion took through it (for drawing and highlighting)."""
+
+    states: list[str]
+    edges: list[GraphEdge]
+    state_index: list[int] = Field(description="the active state, an index into `states`, per sample")
+    switches: list[GraphSwitch] = Field(description="every transition taken, in time order")
+
+
 class Motion(BaseModel):
     """The result of every task."""
 
@@ -68,6 +93,8 @@ class Motion(BaseModel):
     validity: dict[str, float] = Field(default_factory=dict, description="physical-consistency figures")
     handles: list[Handle] = Field(default_factory=list)
     violated_constraints: list[ViolatedConstraint] = Field(default_factory=list)
+    graph: GraphTrace | None = Field(default=None, description="the control graph and its active state over "
+                                     "time, for motions a control graph made")
     solver_state: dict[str, Any] | None = Field(
         default=None, description="what a later solve of the same structure warm-starts from "
                                   "(primal and dual values, and a key naming the structure)")

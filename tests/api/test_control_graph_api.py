@@ -45,7 +45,7 @@ def test_a_hopper_job_returns_its_motion_and_state_sequence(live_server) -> None
         job = client.post("/api/jobs", json=spec).json()
         assert wait_for(client, job["id"], timeout=180)["status"] == "succeeded"
         motion = client.get(f"/api/jobs/{job['id']}/result").json()
-    state = motion["solver_state"]
-    assert len(state["state_index"]) == len(motion["times"]) == len(motion["forces"]["graph_state"])
-    assert {name for _, _, name in state["transitions"]} == set(state["graph_states"])
+    graph = motion["graph"]
+    assert len(graph["state_index"]) == len(motion["times"])
+    assert {switch["target"] for switch in graph["switches"]} == set(graph["states"])
     assert motion["coordinates"]["base_x"][-1] > 0.5  # it hopped forward

@@ -6,9 +6,8 @@ The graph (control/graph/) is written as data or named as a preset ("raibert_hop
 into one step function rolled out in C (compile.py). Pushes are forces on a body over a time window.
 
 The Motion: coordinates, actuator forces, contact forces (contact:<point>:normal|tangent_x), body
-poses; the active state per sample as the series `graph_state` (its index) among the forces, and in
-solver_state {"graph_states": names, "state_index": per sample, "transitions": [[t, from, to], ...],
-"parameters": the flat parameter vector by name} (the fields a Motion will carry for graphs).
+poses; the graph (states, edges), the active state per sample and every transition taken in
+Motion.graph; in solver_state the flat parameter vector by name, {"parameters": {name: value}}.
 """
 
 from __future__ import annotations
@@ -24,7 +23,7 @@ from physanim.control.graph.compile import GraphRollout, Push, build_step, cache
 from physanim.control.graph.presets import PRESETS, preset
 from physanim.control.graph.schema import Graph, model_names, naming
 from physanim.models import GroundContact, Model, list_models, load_model
-from physanim.motion import Motion
+from physanim.motion import GraphEdge, GraphSwitch, GraphTrace, Motion
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
 from physanim.tasks._dynamics_common import (
     ModelRef,
@@ -217,14 +216,17 @@ def run(spec: ControlGraphSpec, *, report: ReportFn = no_report, should_stop: St
     return Z[:done + 1], Y[:done], status, message
 
 
-def state_record(spec: ControlGraphSpec, Z: np.ndarray, keep: np.ndarray) -> dict[str, Any]:
-    """The state sequence: names, the index per kept sample, and every transition [t, from, to] (s)."""
+def state_record(spec: ControlGraphSpec, Z: np.ndarray, keep: np.ndarray) -> GraphTrace:
+    """The graph and the state sequence: the index per kept sample, and every transition taken."""
     mode = np.rint(Z[:, spec.model.nq + spec.model.nv]).astype(int)
     names = [s.name for s in spec.graph.states]
     changes = np.flatnonzero(mode[1:] != mode[:-1])
     # z[k+1] holds the state the step from z[k] switched to, at the step's start time k dt
-    transitions = [[round(float(k * spec.dt), 9), names[mode[k]], names[mode[k + 1]]] for k in changes]
-    return {"graph_states": names, "state_index": mode[keep].tolist(), "transitions": transitions}
+    switches = [GraphSwitch(time=round(float(k * spec.dt), 9), source=names[mode[k]], target=names[mode[k + 1]])
+                for k in changes]
+    edges = [GraphEdge(source=state.name, target=t.to, condition=str(t.condition))
+             for state in spec.graph.states for t in state.transitions]
+    return GraphTrace(states=names, edges=edges, state_index=mode[keep].tolist(), switches=switches)
 
 
 def solve(spec: ControlGraphSpec, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
@@ -244,16 +246,16 @@ def solve(spec: ControlGraphSpec, *, report: ReportFn = no_report, should_stop: 
     series: dict[str, np.ndarray] = {a.name: U[:, k] * a.gear for k, a in enumerate(model.actuators)}
     series |= contact_series([c.name for c in names][:nc], F, model.planar)
     record = state_record(spec, Z, keep)
-    series["graph_state"] = np.array(record["state_index"], dtype=float)
     times = keep * spec.dt
     solver = step_report(f"control-graph-{spec.integrator}", status, steps, time.perf_counter() - started, message)
     solver.setup_s = setup
     normal = F[:, :, 1]
     validity = {"max_contact_normal_N": float(normal.max()) if normal.size else 0.0,
-                "transitions": float(len(record["transitions"]))}
+                "transitions": float(len(record.switches))}
     motion = articulated_motion("control_graph", model, times, Z[keep, :nq], series, solver, validity)
     pnames, pvalues = parameter_vector(spec)
-    motion.solver_state = {**record, "parameters": dict(zip(pnames, pvalues.tolist(), strict=True))}
+    motion.graph = record
+    motion.solver_state = {"parameters": dict(zip(pnames, pvalues.tolist(), strict=True))}
     return motion
 
 

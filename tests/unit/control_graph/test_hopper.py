@@ -62,13 +62,14 @@ def test_the_motion_carries_the_state_sequence() -> None:
     spec = parse_spec({"kind": "control_graph", "graph": "raibert_hopper", "duration": 2.0,
                        "q0": {"base_y": 0.8}, "output_every": 10})
     motion = solve(spec)
-    state = motion.solver_state
-    assert state["graph_states"] == ["flight", "touchdown", "compression", "thrust", "liftoff"]
-    assert len(state["state_index"]) == len(motion.times) == 201
-    assert motion.forces["graph_state"] == [float(i) for i in state["state_index"]]
-    order = [(a, b) for _, a, b in state["transitions"]]
+    graph = motion.graph
+    assert graph.states == ["flight", "touchdown", "compression", "thrust", "liftoff"]
+    assert len(graph.state_index) == len(motion.times) == 201
+    assert {(e.source, e.target) for e in graph.edges} >= {("flight", "touchdown"), ("liftoff", "flight")}
+    assert "parameters" in motion.solver_state
+    order = [(sw.source, sw.target) for sw in graph.switches]
     assert order[:5] == [("flight", "touchdown"), ("touchdown", "compression"), ("compression", "thrust"),
                          ("thrust", "liftoff"), ("liftoff", "flight")]
-    assert all(b > a for (a, *_), (b, *_) in zip(state["transitions"], state["transitions"][1:], strict=False))
+    assert all(b.time > a.time for a, b in zip(graph.switches, graph.switches[1:], strict=False))
     assert {"contact:foot:normal", "contact:foot:tangent_x", "hip_motor", "leg_thrust"} <= set(motion.forces)
-    assert state["parameters"]["speed"] == 0.0
+    assert motion.solver_state["parameters"]["speed"] == 0.0
