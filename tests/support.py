@@ -5,6 +5,7 @@ import socket
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -72,3 +73,37 @@ def stop_process(process: subprocess.Popen) -> None:
         except subprocess.TimeoutExpired:
             process.kill()
             process.wait()
+
+
+# -- following jobs over the API
+
+FINAL = ("succeeded", "infeasible", "failed", "cancelled")
+
+
+def read_events(url: str, timeout: float = 120) -> list[tuple[str, dict]]:
+    """All server-sent events of a job's stream, as (event name, data), until the server closes it."""
+    import json
+
+    events, kind = [], None
+    with httpx.stream("GET", url, timeout=timeout) as response:
+        assert response.status_code == 200
+        assert response.headers["content-type"].startswith("text/event-stream")
+        for line in response.iter_lines():
+            if line.startswith("event: "):
+                kind = line[len("event: "):]
+            elif line.startswith("data: "):
+                events.append((kind, json.loads(line[len("data: "):])))
+    return events
+
+
+def wait_for_job(client: httpx.Client, job_id: str, until: tuple[str, ...] | Callable[[dict], bool] = FINAL,
+                 timeout: float = 120) -> dict:
+    """Poll a job until its status is one of `until` (or `until(job)` holds); fail after `timeout` s."""
+    done = until if callable(until) else (lambda job: job["status"] in until)
+    deadline = time.monotonic() + timeout
+    while True:
+        job = client.get(f"/api/jobs/{job_id}").json()
+        if done(job):
+            return job
+        assert time.monotonic() < deadline, f"job {job_id} did not get there in {timeout} s: {job}"
+        time.sleep(0.05)

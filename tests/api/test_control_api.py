@@ -1,9 +1,10 @@
 """Tracking, tuning and locomotion through the API of a real server: jobs, progress, results, and bad specs."""
 
 import json
-import time
 
 import httpx
+from support import read_events
+from support import wait_for_job as wait_for
 
 TRACK = {"kind": "tracking", "duration": 1.0, "gravity": 0.0, "objects": [
     {"type": "particle", "name": "p", "mass": 1.0, "servo": {"kp": 40, "kd": 12},
@@ -13,25 +14,8 @@ SKILL = {"kind": "tune", "duration": 3.0, "processes": 2, "skill": {"velocities"
          "cma": {"generations": 3, "population": 6, "seed": 1}}
 
 
-def read_events(url: str, timeout: float) -> list[tuple[str, dict]]:
-    events, kind = [], None
-    with httpx.stream("GET", url, timeout=timeout) as response:
-        for line in response.iter_lines():
-            if line.startswith("event: "):
-                kind = line[len("event: "):]
-            elif line.startswith("data: "):
-                events.append((kind, json.loads(line[len("data: "):])))
-    return events
 
 
-def wait_for(client: httpx.Client, job_id: str, statuses: tuple[str, ...], timeout: float) -> dict:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        job = client.get(f"/api/jobs/{job_id}").json()
-        if job["status"] in statuses:
-            return job
-        time.sleep(0.1)
-    raise AssertionError(f"job {job_id} did not reach {statuses}: {job}")
 
 
 def test_a_tracking_job_reports_its_error_over_time(live_server) -> None:

@@ -1,20 +1,10 @@
 """Control graphs through a real server: a preset runs as a job; bad graphs are 422s naming the field."""
 
-import time
 
 import httpx
+from support import wait_for_job
 
 from physanim.control.graph.presets import preset
-
-
-def wait_for(client: httpx.Client, job_id: str, timeout: float) -> dict:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        job = client.get(f"/api/jobs/{job_id}").json()
-        if job["status"] not in ("queued", "running"):
-            return job
-        time.sleep(0.1)
-    raise AssertionError(f"job {job_id} did not finish: {job}")
 
 
 def test_bad_graphs_are_422s_that_name_the_field(live_server) -> None:
@@ -43,7 +33,7 @@ def test_a_hopper_job_returns_its_motion_and_state_sequence(live_server) -> None
             "parameters": {"speed": 0.5}}
     with httpx.Client(base_url=live_server.url, timeout=60) as client:
         job = client.post("/api/jobs", json=spec).json()
-        assert wait_for(client, job["id"], timeout=180)["status"] == "succeeded"
+        assert wait_for_job(client, job["id"], timeout=180)["status"] == "succeeded"
         motion = client.get(f"/api/jobs/{job['id']}/result").json()
     graph = motion["graph"]
     assert len(graph["state_index"]) == len(motion["times"])

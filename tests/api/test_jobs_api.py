@@ -1,39 +1,21 @@
 """The API over a real uvicorn server: submit, follow, fetch, cancel, restart, and bad input."""
 
-import json
 import time
 from pathlib import Path
 
 import httpx
 import numpy as np
 import pytest
+from support import read_events
+from support import wait_for_job as wait_for
 
 PARTICLE = {"kind": "particle", "mass": 2.0, "start": 0.0, "end": 1.5, "duration": 1.0, "steps": 80}
 # Big enough that IPOPT iterates for a while (the force bound makes it an interior-point solve).
 SLOW = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}
 
 
-def read_events(url: str, timeout: float = 60) -> list[tuple[str, dict]]:
-    events, kind = [], None
-    with httpx.stream("GET", url, timeout=timeout) as response:
-        assert response.status_code == 200
-        assert response.headers["content-type"].startswith("text/event-stream")
-        for line in response.iter_lines():
-            if line.startswith("event: "):
-                kind = line[len("event: "):]
-            elif line.startswith("data: "):
-                events.append((kind, json.loads(line[len("data: "):])))
-    return events
 
 
-def wait_for(client: httpx.Client, job_id: str, statuses: tuple[str, ...], timeout: float = 120) -> dict:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        job = client.get(f"/api/jobs/{job_id}").json()
-        if job["status"] in statuses:
-            return job
-        time.sleep(0.05)
-    raise AssertionError(f"job {job_id} did not reach {statuses}: {job}")
 
 
 def test_submit_follow_and_fetch(live_server) -> None:

@@ -1,13 +1,14 @@
 """The same behaviour from both engines: embedded (SQLite, a process per job) and rq (Redis
 queue, `physanim worker` processes, PostgreSQL store), over a real server."""
 
-import json
 import os
 import signal
 import time
 
 import httpx
 import pytest
+from support import read_events
+from support import wait_for_job as wait_for
 
 from physanim.jobs.store import JobStore
 
@@ -16,36 +17,19 @@ ITERATING = {"kind": "particle", "steps": 400, "end": 2.0, "duration": 2.0, "max
 SLOW = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}
 
 
-def wait_for(client: httpx.Client, job_id: str, test, timeout: float = 120) -> dict:  # noqa: ANN001
-    deadline = time.monotonic() + timeout
-    while True:
-        job = client.get(f"/api/jobs/{job_id}").json()
-        if test(job):
-            return job
-        assert time.monotonic() < deadline, f"timed out waiting on {job}"
-        time.sleep(0.05)
 
 
 def finished(job: dict) -> bool:
     return job["status"] not in ("queued", "running")
 
 
-def sse(url: str) -> list[tuple[str, dict]]:
-    events, kind = [], None
-    with httpx.stream("GET", url, timeout=120) as response:
-        for line in response.iter_lines():
-            if line.startswith("event: "):
-                kind = line[7:]
-            elif line.startswith("data: "):
-                events.append((kind, json.loads(line[6:])))
-    return events
 
 
 def test_progress_increases_then_one_final_status(deployment_factory) -> None:
     d = deployment_factory()
     with httpx.Client(base_url=d.url, timeout=60) as client:
         job = client.post("/api/jobs", json=ITERATING).json()
-        events = sse(f"{d.url}/api/jobs/{job['id']}/events")
+        events = read_events(f"{d.url}/api/jobs/{job['id']}/events")
     progress = [data for kind, data in events if kind == "progress"]
     assert len(progress) > 3
     assert [p["iteration"] for p in progress] == list(range(len(progress)))
