@@ -39,6 +39,8 @@ paths:
               - $ref: '#/components/schemas/TuneSpec'
               - $ref: '#/components/schemas/LocomotionSpec'
               - $ref: '#/components/schemas/ControlGraphSpec'
+              - $ref: '#/components/schemas/SpacetimeSpec'
+              - $ref: '#/components/schemas/JumpSpec'
               discriminator:
                 propertyName: kind
                 mapping:
@@ -50,6 +52,8 @@ paths:
                   tune: '#/components/schemas/TuneSpec'
                   locomotion: '#/components/schemas/LocomotionSpec'
                   control_graph: '#/components/schemas/ControlGraphSpec'
+                  spacetime: '#/components/schemas/SpacetimeSpec'
+                  jump: '#/components/schemas/JumpSpec'
               title: Spec
       responses:
         '202':
@@ -674,6 +678,37 @@ components:
       - geometry
       title: BodyDisplay
       description: The shapes of one body, as the page needs them.
+    BodyPoint:
+      properties:
+        body:
+          type: string
+          title: Body
+        point:
+          prefixItems:
+          - type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          - type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          - type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Point
+          description: in the body's frame (m)
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+      additionalProperties: false
+      type: object
+      required:
+      - body
+      title: BodyPoint
+      description: A point fixed in a body (offset in the body's frame, m).
     BodyTrack:
       properties:
         position:
@@ -732,6 +767,66 @@ components:
       additionalProperties: false
       type: object
       title: CMASettings
+    ComConstraint:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: com
+          title: Type
+        elastic:
+          type: boolean
+          title: Elastic
+          description: may be violated at a cost (then reported as infeasible)
+          default: false
+        at:
+          anyOf:
+          - type: string
+            maxLength: 80
+            minLength: 1
+          - type: number
+            maximum: 10000.0
+            minimum: 0.0
+          title: At
+        position:
+          additionalProperties:
+            type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          propertyNames:
+            enum:
+            - x
+            - y
+            - z
+          type: object
+          title: Position
+          description: world axis -> coordinate (m)
+        velocity:
+          additionalProperties:
+            type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          propertyNames:
+            enum:
+            - x
+            - y
+            - z
+          type: object
+          title: Velocity
+          description: world axis -> velocity (m/s)
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - at
+      title: ComConstraint
+      description: 'The centre of mass: position (m) and/or velocity (m/s) at an event.'
     ContactPoint:
       properties:
         name:
@@ -877,6 +972,33 @@ components:
       - bodies
       title: DisplayModel
       description: 'A model reduced to what a player needs to draw it: names and shapes, no dynamics.'
+    Durations:
+      properties:
+        takeoff:
+          type: number
+          maximum: 5.0
+          exclusiveMinimum: 0.05
+          title: Takeoff
+          description: 'first stance: crouch and push (s)'
+          default: 0.4
+        flight:
+          anyOf:
+          - type: number
+            maximum: 5.0
+            exclusiveMinimum: 0.05
+          - type: 'null'
+          title: Flight
+          description: each flight (s); default 0.25, over an obstacle 0.3 or more
+        landing:
+          type: number
+          maximum: 5.0
+          exclusiveMinimum: 0.05
+          title: Landing
+          description: each stance after a flight (s)
+          default: 0.4
+      additionalProperties: false
+      type: object
+      title: Durations
     EndEffector:
       properties:
         body:
@@ -1328,6 +1450,48 @@ components:
       - switches
       title: GraphTrace
       description: A control graph and the path the motion took through it (for drawing and highlighting).
+    GroundClearance:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: ground_clearance
+          title: Type
+        points:
+          anyOf:
+          - items:
+              type: string
+            type: array
+          - type: 'null'
+          title: Points
+          description: 'contact point names; default: all of the model''s'
+        bodies:
+          items:
+            $ref: '#/components/schemas/BodyPoint'
+          type: array
+          maxItems: 64
+          title: Bodies
+          description: more points, fixed in bodies, kept above the ground at every node
+        min_height:
+          type: number
+          maximum: 100.0
+          minimum: 0.0
+          title: Min Height
+          description: clearance (m)
+          default: 0.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: GroundClearance
+      description: 'No ground penetration: these points at least `min_height` above y = 0 wherever they
+        are not in contact.'
     GroundContact:
       properties:
         stiffness:
@@ -1363,6 +1527,31 @@ components:
       title: GroundContact
       description: 'The ground plane y = 0 used in simulation: a spring-damper pushing up, smoothed Coulomb
         friction.'
+    GuessSpec:
+      properties:
+        times:
+          items:
+            type: number
+          type: array
+          maxItems: 10000
+          minItems: 2
+          title: Times
+          description: s, strictly increasing
+        q:
+          additionalProperties:
+            items:
+              type: number
+            type: array
+          type: object
+          title: Q
+          description: coordinate name -> value at each time (rad or m)
+      additionalProperties: false
+      type: object
+      required:
+      - times
+      - q
+      title: GuessSpec
+      description: 'An initial guess: coordinates at increasing times (others start at 0).'
     HTTPValidationError:
       properties:
         detail:
@@ -1848,6 +2037,130 @@ components:
       - type
       title: Joint
       description: How a body moves relative to its parent.
+    JointLimits:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: joint_limits
+          title: Type
+        limits:
+          anyOf:
+          - additionalProperties:
+              prefixItems:
+              - type: number
+                maximum: 10000.0
+                minimum: -10000.0
+              - type: number
+                maximum: 10000.0
+                minimum: -10000.0
+              type: array
+              maxItems: 2
+              minItems: 2
+            type: object
+          - type: 'null'
+          title: Limits
+          description: 'coordinate -> [lower, upper] (rad or m); default: the model''s joint limits'
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: JointLimits
+      description: 'Coordinates within limits at every sample (bounds on the variables): the model''s,
+        or these.'
+    JumpSpec:
+      properties:
+        kind:
+          type: string
+          const: jump
+          title: Kind
+        model:
+          type: string
+          const: luxo
+          title: Model
+          description: the lamp
+          default: luxo
+        target:
+          $ref: '#/components/schemas/Target'
+        obstacle:
+          anyOf:
+          - $ref: '#/components/schemas/ObstacleSpec'
+          - type: 'null'
+        hops:
+          type: integer
+          maximum: 4.0
+          minimum: 1.0
+          title: Hops
+          description: jumps in a row; only the last landing is at the target
+          default: 1
+        durations:
+          $ref: '#/components/schemas/Durations'
+        free_durations:
+          type: boolean
+          title: Free Durations
+          description: durations free in [1/2, 2] x the given ones
+          default: false
+        time_weight:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: Time Weight
+          description: cost per second of motion when free
+          default: 1.0
+        base_mass_scale:
+          type: number
+          maximum: 4.0
+          minimum: 0.25
+          title: Base Mass Scale
+          description: factor on the base's mass and inertia
+          default: 1.0
+        torque_scale:
+          type: number
+          maximum: 10.0
+          exclusiveMinimum: 0.0
+          title: Torque Scale
+          description: factor on the model's torque limits
+          default: 1.0
+        transcription:
+          type: string
+          enum:
+          - finite_differences
+          - hermite_simpson
+          title: Transcription
+          default: hermite_simpson
+        steps:
+          type: integer
+          maximum: 600.0
+          minimum: 12.0
+          title: Steps
+          description: time steps (intervals) in all, shared by duration
+          default: 40
+        max_iterations:
+          type: integer
+          maximum: 5000.0
+          minimum: 1.0
+          title: Max Iterations
+          description: IPOPT iteration limit
+          default: 500
+        warm_start:
+          anyOf:
+          - type: string
+            maxLength: 64
+          - type: 'null'
+          title: Warm Start
+          description: id of an earlier jump job to start from
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      title: JumpSpec
+      description: A Luxo jump to `target.x`.
     Keyframe:
       properties:
         time:
@@ -2205,6 +2518,37 @@ components:
       - velocity
       - duration
       title: MoveForward
+    Objective:
+      properties:
+        type:
+          type: string
+          enum:
+          - torque_squared
+          - mechanical_power
+          - torque_smoothness
+          - duration
+          - contact_force_squared
+          title: Type
+        weight:
+          type: number
+          maximum: 100000000.0
+          minimum: 0.0
+          title: Weight
+          description: weight of the term (dimensionless)
+          default: 1.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: Objective
+      description: 'One weighted term of the cost (each a time integral, so grids of any size compare).
+
+
+        torque_squared: int |u|^2 dt ("as lazy as possible", N^2 m^2 s); mechanical_power:
+
+        int sum_j (u_j qdot_j)^2 dt (W^2 s, smooth); torque_smoothness: int |du/dt|^2 dt;
+
+        duration: the total time (s); contact_force_squared: int |f_contact|^2 dt (N^2 s).'
     ObjectiveTerm:
       properties:
         type:
@@ -2269,6 +2613,101 @@ components:
         effort: mean squared applied torque (N^2 m^2); reach: squared distance of the centre of mass
 
         from `target` at the end (m^2); upright: mean squared deviation of `coordinate` from value.'
+    Obstacle:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: obstacle
+          title: Type
+        x_min:
+          type: number
+          maximum: 10000.0
+          minimum: -10000.0
+          title: X Min
+          description: near edge (m)
+        x_max:
+          type: number
+          maximum: 10000.0
+          minimum: -10000.0
+          title: X Max
+          description: far edge (m)
+        height:
+          type: number
+          maximum: 100.0
+          minimum: 0.0
+          title: Height
+          description: height of the box (m)
+        points:
+          anyOf:
+          - items:
+              type: string
+            type: array
+          - type: 'null'
+          title: Points
+          description: 'contact point names; default: all of the model''s'
+        bodies:
+          items:
+            $ref: '#/components/schemas/BodyPoint'
+          type: array
+          maxItems: 64
+          title: Bodies
+          description: more points, fixed in bodies
+        smoothing:
+          type: number
+          maximum: 1.0
+          exclusiveMinimum: 0.0
+          title: Smoothing
+          description: width of the logistic edges (m)
+          default: 0.005
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - x_min
+      - x_max
+      - height
+      title: Obstacle
+      description: 'A box on the floor from x_min to x_max, `height` tall, that these points pass over.
+
+
+        Smooth: each point stays above height * s(x), with s a product of two logistic steps of
+
+        width `smoothing`, about 1 over the box and 0 away from it.'
+    ObstacleSpec:
+      properties:
+        height:
+          type: number
+          maximum: 0.5
+          exclusiveMinimum: 0.0
+          title: Height
+          description: height of the box to clear (m)
+        x:
+          anyOf:
+          - type: number
+            maximum: 1.5
+            minimum: -1.5
+          - type: 'null'
+          title: X
+          description: its centre (m); default half-way
+        width:
+          type: number
+          maximum: 0.5
+          exclusiveMinimum: 0.0
+          title: Width
+          description: its extent along x (m)
+          default: 0.04
+      additionalProperties: false
+      type: object
+      required:
+      - height
+      title: ObstacleSpec
     OscillatorSpec:
       properties:
         type:
@@ -2516,6 +2955,239 @@ components:
       - kind
       title: ParticleSpec
       description: A 1D particle from `start` to `end` in `duration`, minimizing the sum of squared forces.
+    Periodic:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: periodic
+          title: Type
+        coordinates:
+          anyOf:
+          - items:
+              type: string
+            type: array
+          - type: 'null'
+          title: Coordinates
+          description: 'default: all coordinates'
+        velocities:
+          type: boolean
+          title: Velocities
+          description: also v(end) = v(start)
+          default: true
+        offsets:
+          additionalProperties:
+            type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          type: object
+          title: Offsets
+          description: coordinate -> q(end) - q(start) (m or rad)
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: Periodic
+      description: 'The motion ends where it started: q(end) - q(start) = offset for these coordinates,
+        and velocities equal.'
+    Phase:
+      properties:
+        name:
+          type: string
+          maxLength: 40
+          minLength: 1
+          pattern: ^[A-Za-z_][A-Za-z0-9_-]*$
+          title: Name
+        contacts:
+          items:
+            type: string
+          type: array
+          title: Contacts
+          description: contact points held on the ground; [] is flight
+        steps:
+          type: integer
+          maximum: 2000.0
+          minimum: 1.0
+          title: Steps
+          description: time steps (intervals) in this phase
+        duration:
+          anyOf:
+          - type: number
+            maximum: 1000.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Duration
+          description: 's; None: free within the bounds'
+        min_duration:
+          anyOf:
+          - type: number
+            maximum: 1000.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Min Duration
+          description: s, for a free duration
+        max_duration:
+          anyOf:
+          - type: number
+            maximum: 1000.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Max Duration
+          description: s, for a free duration
+        impact:
+          type: boolean
+          title: Impact
+          description: 'touching down into this phase is a perfectly inelastic impact; false: the points
+            must arrive at rest (a soft landing)'
+          default: true
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      - steps
+      title: Phase
+      description: 'An interval of the contact schedule: which contact points are on the ground (none:
+        flight).'
+    PointConstraint:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: point
+          title: Type
+        elastic:
+          type: boolean
+          title: Elastic
+          description: may be violated at a cost (then reported as infeasible)
+          default: false
+        body:
+          type: string
+          title: Body
+        point:
+          prefixItems:
+          - type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          - type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          - type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Point
+          description: the point in the body's frame (m)
+          default:
+          - 0.0
+          - 0.0
+          - 0.0
+        at:
+          anyOf:
+          - type: string
+            maxLength: 80
+            minLength: 1
+          - type: number
+            maximum: 10000.0
+            minimum: 0.0
+          title: At
+        position:
+          additionalProperties:
+            type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          propertyNames:
+            enum:
+            - x
+            - y
+            - z
+          type: object
+          title: Position
+          description: world axis -> coordinate (m)
+        velocity:
+          additionalProperties:
+            type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          propertyNames:
+            enum:
+            - x
+            - y
+            - z
+          type: object
+          title: Velocity
+          description: world axis -> velocity (m/s)
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - body
+      - at
+      title: PointConstraint
+      description: Position (m) and/or velocity (m/s) in the world of a point fixed in a body, at an event.
+    PoseConstraint:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: pose
+          title: Type
+        elastic:
+          type: boolean
+          title: Elastic
+          description: may be violated at a cost (then reported as infeasible)
+          default: false
+        at:
+          anyOf:
+          - type: string
+            maxLength: 80
+            minLength: 1
+          - type: number
+            maximum: 10000.0
+            minimum: 0.0
+          title: At
+        q:
+          additionalProperties:
+            type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          type: object
+          title: Q
+          description: coordinate name -> value (rad or m)
+        v:
+          additionalProperties:
+            type: number
+            maximum: 10000.0
+            minimum: -10000.0
+          type: object
+          title: V
+          description: velocity name -> value (rad/s or m/s)
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - at
+      title: PoseConstraint
+      description: Generalized coordinates (rad or m) and velocities (rad/s or m/s) at an event.
     ProgressPublic:
       properties:
         iteration:
@@ -2882,6 +3554,106 @@ components:
       - wall_time_s
       title: SolverReport
       description: What the solver itself said. `status` comes from its return status.
+    SpacetimeSpec:
+      properties:
+        kind:
+          type: string
+          const: spacetime
+          title: Kind
+        model:
+          anyOf:
+          - type: string
+          - $ref: '#/components/schemas/Model'
+          title: Model
+          description: a built-in model's name, or a model given inline
+        phases:
+          items:
+            $ref: '#/components/schemas/Phase'
+          type: array
+          maxItems: 32
+          minItems: 1
+          title: Phases
+          description: the contact schedule, in order
+        constraints:
+          items:
+            oneOf:
+            - $ref: '#/components/schemas/PoseConstraint'
+            - $ref: '#/components/schemas/PointConstraint'
+            - $ref: '#/components/schemas/ComConstraint'
+            - $ref: '#/components/schemas/JointLimits'
+            - $ref: '#/components/schemas/VelocityLimits'
+            - $ref: '#/components/schemas/TorqueLimits'
+            - $ref: '#/components/schemas/GroundClearance'
+            - $ref: '#/components/schemas/Obstacle'
+            - $ref: '#/components/schemas/Periodic'
+            discriminator:
+              propertyName: type
+              mapping:
+                com: '#/components/schemas/ComConstraint'
+                ground_clearance: '#/components/schemas/GroundClearance'
+                joint_limits: '#/components/schemas/JointLimits'
+                obstacle: '#/components/schemas/Obstacle'
+                periodic: '#/components/schemas/Periodic'
+                point: '#/components/schemas/PointConstraint'
+                pose: '#/components/schemas/PoseConstraint'
+                torque_limits: '#/components/schemas/TorqueLimits'
+                velocity_limits: '#/components/schemas/VelocityLimits'
+          type: array
+          maxItems: 200
+          title: Constraints
+        objectives:
+          items:
+            $ref: '#/components/schemas/Objective'
+          type: array
+          maxItems: 16
+          title: Objectives
+        friction:
+          anyOf:
+          - type: number
+            maximum: 10.0
+            minimum: 0.0
+          - type: 'null'
+          title: Friction
+          description: Coulomb coefficient of contacts
+        transcription:
+          type: string
+          enum:
+          - finite_differences
+          - hermite_simpson
+          title: Transcription
+          default: hermite_simpson
+        solver:
+          type: string
+          enum:
+          - ipopt
+          - seed-sqp
+          title: Solver
+          default: ipopt
+        max_iterations:
+          type: integer
+          maximum: 5000.0
+          minimum: 1.0
+          title: Max Iterations
+          default: 500
+        guess:
+          anyOf:
+          - $ref: '#/components/schemas/GuessSpec'
+          - type: 'null'
+        warm_start:
+          anyOf:
+          - type: string
+            maxLength: 64
+          - type: 'null'
+          title: Warm Start
+          description: id of an earlier job of this structure
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      - model
+      - phases
+      title: SpacetimeSpec
+      description: A spacetime-constraints problem and how to solve it.
     State:
       properties:
         name:
@@ -2920,6 +3692,18 @@ components:
       required:
       - name
       title: State
+    Target:
+      properties:
+        x:
+          type: number
+          maximum: 1.5
+          minimum: -1.5
+          title: X
+          description: where the base lands on the floor (m)
+          default: 0.3
+      additionalProperties: false
+      type: object
+      title: Target
     TaskKind:
       properties:
         kind:
@@ -2965,6 +3749,55 @@ components:
       - force
       title: Thrust
       description: 'A force (or torque) straight at a joint: the hopper''s leg thrust.'
+    TorqueLimits:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: torque_limits
+          title: Type
+        elastic:
+          type: boolean
+          title: Elastic
+          description: rows with a penalized overshoot instead of hard bounds
+          default: false
+        limits:
+          anyOf:
+          - additionalProperties:
+              prefixItems:
+              - type: number
+                maximum: 10000.0
+                minimum: -10000.0
+              - type: number
+                maximum: 10000.0
+                minimum: -10000.0
+              type: array
+              maxItems: 2
+              minItems: 2
+            type: object
+          - type: 'null'
+          title: Limits
+          description: 'actuator -> [lower, upper] (N m or N); default: the model''s actuator limits'
+        scale:
+          type: number
+          maximum: 1000.0
+          exclusiveMinimum: 0.0
+          title: Scale
+          description: factor on every limit (dimensionless)
+          default: 1.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: TorqueLimits
+      description: 'Actuator controls within limits at every sample (bounds): the model''s, scaled, or
+        these.'
     TrackingSpec:
       properties:
         kind:
@@ -3285,6 +4118,35 @@ components:
       - message
       - detail
       title: ValidationErrorPublic
+    VelocityLimits:
+      properties:
+        name:
+          anyOf:
+          - type: string
+            maxLength: 80
+          - type: 'null'
+          title: Name
+          description: name of the constraint in reports
+        type:
+          type: string
+          const: velocity_limits
+          title: Type
+        limits:
+          additionalProperties:
+            type: number
+            maximum: 10000.0
+            exclusiveMinimum: 0.0
+          type: object
+          title: Limits
+          description: velocity name -> max speed
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - limits
+      title: VelocityLimits
+      description: '|v| at most these speeds at every node (a motor''s top speed): velocity name -> limit
+        (rad/s or m/s).'
     ViolatedConstraint:
       properties:
         name:

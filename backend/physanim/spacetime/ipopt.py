@@ -2,6 +2,9 @@
 
 CasADi swallows exceptions and signals raised inside callbacks, so stopping works the way IPOPT
 allows it: the iteration callback returns nonzero and IPOPT ends with User_Requested_Stop.
+
+Each iteration reports the objective, the primal infeasibility (largest constraint violation) and,
+in the message, IPOPT's own dual infeasibility (scaled, as IPOPT prints it).
 """
 
 import time
@@ -36,6 +39,7 @@ class _IterationCallback(ca.Callback):
         self._np = int(nlp.p.numel())
         self._lbg = nlp.lbg
         self._ubg = nlp.ubg
+        self.solver: ca.Function | None = None  # set once built: its stats() carry IPOPT's own figures
         self.report: ReportFn = no_report
         self.should_stop: StopFn = never_stop
         self.iteration = 0
@@ -60,25 +64,38 @@ class _IterationCallback(ca.Callback):
     def eval(self, arg: list[Any]) -> list[Any]:
         g = np.asarray(arg[2]).ravel()
         violation = float(np.max(bound_violation(g, self._lbg, self._ubg), initial=0.0))
-        self.report(Progress(iteration=self.iteration, objective=float(arg[1]), constraint_violation=violation))
+        dual = float("nan")
+        if self.solver is not None:
+            dual = self.solver.stats().get("iterations", {}).get("inf_du", [dual])[-1]
+        self.report(Progress(iteration=self.iteration, objective=float(arg[1]), constraint_violation=violation,
+                             message=f"primal infeasibility {violation:.3e}, dual infeasibility {dual:.3e}"))
         self.iteration += 1
         return [1 if self.should_stop() else 0]
 
 
 class IpoptSolver:
-    """An IPOPT solver built once for a problem structure; solve() may be called many times."""
+    """An IPOPT solver built once for a problem structure; solve() may be called many times.
 
-    def __init__(self, nlp: NLP, options: dict[str, Any] | None = None):
+    `derivatives` may give IPOPT's functions ready-made, for instance compiled per node kind
+    (see spacetime/structured.py): {"oracle": {"x", "p", "f", "g"} expressions, "grad_f",
+    "jac_g", "hess_lag": casadi Functions with nlpsol's signatures}. By default CasADi derives
+    them from the NLP's expressions.
+    """
+
+    def __init__(self, nlp: NLP, options: dict[str, Any] | None = None, derivatives: dict[str, Any] | None = None):
         self.nlp = nlp
         self._callback = _IterationCallback(nlp)
         ipopt = {"print_level": 0, "sb": "yes", "tol": 1e-10}
         ipopt.update(options or {})
+        derivatives = dict(derivatives or {})
+        oracle = derivatives.pop("oracle", {"x": nlp.x, "p": nlp.p, "f": nlp.f, "g": nlp.g})
         self._solver = ca.nlpsol(
             "ipopt",
             "ipopt",
-            {"x": nlp.x, "p": nlp.p, "f": nlp.f, "g": nlp.g},
-            {"ipopt": ipopt, "print_time": False, "iteration_callback": self._callback},
+            oracle,
+            {"ipopt": ipopt, "print_time": False, "iteration_callback": self._callback, **derivatives},
         )
+        self._callback.solver = self._solver
 
     def solve(
         self,

@@ -13,7 +13,18 @@ from pydantic import Field, TypeAdapter
 
 from physanim.motion import Motion
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
-from physanim.tasks import control_graph, hybrid, inverse, locomotion, particle, simulate, tracking, tune
+from physanim.tasks import (
+    control_graph,
+    hybrid,
+    inverse,
+    jump,
+    locomotion,
+    particle,
+    simulate,
+    spacetime,
+    tracking,
+    tune,
+)
 
 # kind -> task module. Register a new kind here: one import above, one line below.
 TASKS: dict[str, ModuleType] = {
@@ -21,6 +32,7 @@ TASKS: dict[str, ModuleType] = {
     "simulate": simulate, "inverse": inverse, "hybrid": hybrid,
     "tracking": tracking, "tune": tune, "locomotion": locomotion,
     "control_graph": control_graph,
+    "spacetime": spacetime, "jump": jump,
 }
 
 TaskSpec = Annotated[Union[tuple(m.Spec for m in TASKS.values())], Field(discriminator="kind")]  # noqa: UP007

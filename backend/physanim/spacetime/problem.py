@@ -1,0 +1,242 @@
+"""A spacetime problem, declared once and apart from any transcription (Witkin & Kass 1988).
+
+The model; a contact schedule of phases (stance, flight, stance, ...), each with its number of
+time steps and a duration given or free within bounds; named constraints over the interval;
+weighted objectives. A transcription (spacetime/transcription) turns it into an NLP.
+
+Per solve, a problem gives its values: the parameter vector (targets, heights, friction,
+weights) and bounds (durations, joint and torque limits). Everything else is its structure,
+hashed into `structure_key`: problems with equal keys share one built solver.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from physanim.models.schema import Model
+from physanim.spacetime.constraints import (
+    Constraint,
+    GroundClearance,
+    Obstacle,
+    Periodic,
+    PointConstraint,
+    PoseConstraint,
+    TorqueLimits,
+)
+
+_STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
+ObjectiveKind = Literal["torque_squared", "mechanical_power", "torque_smoothness", "duration", "contact_force_squared"]
+
+
+class Phase(BaseModel):
+    """An interval of the contact schedule: which contact points are on the ground (none: flight)."""
+
+    model_config = _STRICT
+
+    name: str = Field(min_length=1, max_length=40, pattern=r"^[A-Za-z_][A-Za-z0-9_-]*$")
+    contacts: list[str] = Field(default_factory=list, description="contact points held on the ground; [] is flight")
+    steps: int = Field(ge=1, le=2000, description="time steps (intervals) in this phase")
+    duration: float | None = Field(default=None, gt=0.0, le=1e3, description="s; None: free within the bounds")
+    min_duration: float | None = Field(default=None, gt=0.0, le=1e3, description="s, for a free duration")
+    max_duration: float | None = Field(default=None, gt=0.0, le=1e3, description="s, for a free duration")
+    impact: bool = Field(default=True, description="touching down into this phase is a perfectly inelastic impact; "
+                                                   "false: the points must arrive at rest (a soft landing)")
+
+    @model_validator(mode="after")
+    def _duration_given_or_bounded(self) -> Phase:
+        if self.duration is None and (self.min_duration is None or self.max_duration is None):
+            raise ValueError(f"phase {self.name}: give a duration, or min_duration and max_duration for a free one")
+        if self.duration is None and self.min_duration > self.max_duration:  # type: ignore[operator]
+            raise ValueError(f"phase {self.name}: min_duration is above max_duration")
+        return self
+
+    @property
+    def free(self) -> bool:
+        return self.duration is None
+
+    def nominal_duration(self) -> float:
+        """The given duration, or the middle of the bounds (initial guess of a free one)."""
+        return self.duration if self.duration is not None else 0.5 * (self.min_duration + self.max_duration)  # type: ignore[operator]
+
+    def bounds(self) -> tuple[float, float]:
+        return (self.duration, self.duration) if self.duration is not None else (self.min_duration, self.max_duration)  # type: ignore[return-value]
+
+
+class Objective(BaseModel):
+    """One weighted term of the cost (each a time integral, so grids of any size compare).
+
+    torque_squared: int |u|^2 dt ("as lazy as possible", N^2 m^2 s); mechanical_power:
+    int sum_j (u_j qdot_j)^2 dt (W^2 s, smooth); torque_smoothness: int |du/dt|^2 dt;
+    duration: the total time (s); contact_force_squared: int |f_contact|^2 dt (N^2 s).
+    """
+
+    model_config = _STRICT
+
+    type: ObjectiveKind
+    weight: float = Field(default=1.0, ge=0.0, le=1e8, description="weight of the term (dimensionless)")
+
+
+@dataclass(frozen=True)
+class NodeRef:
+    """A knot of the schedule: knot `knot` (0..steps) of phase `phase`."""
+
+    phase: int
+    knot: int
+
+
+class Problem(BaseModel):
+    """The declared problem: model, schedule, constraints, objectives."""
+
+    model_config = _STRICT
+
+    model: Model
+    phases: list[Phase] = Field(min_length=1, max_length=32)
+    constraints: list[Constraint] = Field(default_factory=list, max_length=200)
+    objectives: list[Objective] = Field(default_factory=lambda: [Objective(type="torque_squared")], max_length=16)
+    friction: float | None = Field(default=None, ge=0.0, le=10.0,
+                                   description="Coulomb coefficient of stance contacts; default: the model's ground")
+    elastic_weight: float = Field(default=1e3, gt=0.0, le=1e8,
+                                  description="cost per unit of violation of an elastic constraint")
+
+    @model_validator(mode="after")
+    def _names_exist(self) -> Problem:
+        check_problem(self)
+        return self
+
+    # --- derived views -----------------------------------------------------------------------
+
+    @property
+    def mu(self) -> float:
+        return self.model.ground.friction if self.friction is None else self.friction
+
+    def phase_index(self, name: str) -> int:
+        return next(i for i, p in enumerate(self.phases) if p.name == name)
+
+    def resolve(self, at: str | float) -> NodeRef:
+        """The knot of an event ("start", "end", "<phase>.start", "<phase>.end", or a time in s)."""
+        if isinstance(at, str):
+            if at == "start":
+                return NodeRef(0, 0)
+            if at == "end":
+                return NodeRef(len(self.phases) - 1, self.phases[-1].steps)
+            phase, _, where = at.rpartition(".")
+            i = self.phase_index(phase)
+            return NodeRef(i, 0 if where == "start" else self.phases[i].steps)
+        best: tuple[float, int, int] | None = None
+        t0 = 0.0
+        for i, p in enumerate(self.phases):  # the nearest knot at the nominal durations; a phase's start wins ties
+            h = p.nominal_duration() / p.steps
+            for k in range(p.steps + (1 if i == len(self.phases) - 1 else 0)):
+                d = abs(t0 + k * h - at)
+                if best is None or d < best[0] - 1e-12:
+                    best = (d, i, k)
+            t0 += p.nominal_duration()
+        assert best is not None
+        return NodeRef(best[1], best[2])
+
+    def nominal_times(self) -> list[float]:
+        """Start time of each phase, and the end, at the nominal durations."""
+        out = [0.0]
+        for p in self.phases:
+            out.append(out[-1] + p.nominal_duration())
+        return out
+
+    def parameters(self) -> list[float]:
+        """The parameter vector: friction, objective weights, the elastic weight, given phase durations,
+        then each constraint's values in order."""
+        values = [self.mu] + [o.weight for o in self.objectives] + [self.elastic_weight]
+        values += [p.duration for p in self.phases if not p.free]
+        for c in self.constraints:
+            values += declared_values(self, c)
+        return values
+
+    def structure(self) -> dict:
+        return {
+            "model": self.model.model_dump(mode="json"),
+            "phases": [{"name": p.name, "contacts": p.contacts, "steps": p.steps, "impact": p.impact, "free": p.free}
+                       for p in self.phases],
+            "constraints": [c.structure() | {"node": _node(self, c)} for c in self.constraints],
+            "objectives": [o.type for o in self.objectives],
+        }
+
+    def structure_key(self, transcription: str) -> str:
+        text = json.dumps({"problem": self.structure(), "transcription": transcription}, sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
+def torque_limits(problem: Problem, c: TorqueLimits) -> dict[str, tuple[float, float]]:
+    """actuator -> (lower, upper) of a torque_limits declaration, scaled (N m or N)."""
+    given = c.limits if c.limits is not None else {a.name: (a.lower, a.upper) for a in problem.model.actuators}
+    return {name: (c.scale * lo, c.scale * hi) for name, (lo, hi) in given.items()}
+
+
+def declared_values(problem: Problem, c: Constraint) -> list[float]:
+    """A declaration's parameters; elastic torque limits are rows, so their limits are parameters too."""
+    if isinstance(c, TorqueLimits) and c.elastic:
+        return [v for name in sorted(torque_limits(problem, c)) for v in torque_limits(problem, c)[name]]
+    return c.values()
+
+
+def _node(problem: Problem, c: Constraint) -> list[int] | None:
+    at = getattr(c, "at", None)
+    if at is None:
+        return None
+    ref = problem.resolve(at)
+    return [ref.phase, ref.knot]
+
+
+def check_problem(problem: Problem) -> None:
+    """Every name a declaration uses exists in the model or the schedule; defaults filled in."""
+    model = problem.model
+    if model.nq != model.nv or any(b.joint.type in ("ball", "free") for b in model.bodies):
+        raise ValueError("spacetime problems need q' = v: planar, revolute, prismatic and fixed joints only")
+    contacts = [c.name for b in model.bodies for c in b.contacts]
+    names = [p.name for p in problem.phases]
+    if len(set(names)) != len(names):
+        raise ValueError(f"phase names must differ: {names}")
+    for p in problem.phases:
+        unknown = set(p.contacts) - set(contacts)
+        if unknown:
+            raise ValueError(f"phase {p.name}: no contact points named {sorted(unknown)}; the model has {contacts}")
+    coordinates, velocities = model.coordinate_names(), model.velocity_names()
+    bodies, actuators = [b.name for b in model.bodies], [a.name for a in model.actuators]
+    for k, c in enumerate(problem.constraints):
+        where = f"constraints[{k}] ({c.type})"
+        at = getattr(c, "at", None)
+        if isinstance(at, str) and at not in ("start", "end"):
+            phase, _, edge = at.rpartition(".")
+            if phase not in names or edge not in ("start", "end"):
+                raise ValueError(f"{where}: at '{at}' is not an event; use start, end, or <phase>.start/.end "
+                                 f"with a phase of {names}")
+        if isinstance(c, PoseConstraint):
+            _known(where, "coordinate", c.q, coordinates)
+            _known(where, "velocity", c.v, velocities)
+        if isinstance(c, PointConstraint):
+            _known(where, "body", [c.body], bodies)
+        if c.type == "joint_limits":
+            _known(where, "coordinate", c.limits or {}, coordinates)
+        if c.type == "velocity_limits":
+            _known(where, "velocity", c.limits, velocities)
+        if c.type == "torque_limits":
+            _known(where, "actuator", c.limits or {}, actuators)
+        if isinstance(c, (GroundClearance, Obstacle)):
+            if c.points is None:
+                c.points = list(contacts)
+            _known(where, "contact point", c.points, contacts)
+            _known(where, "body", [b.body for b in c.bodies], bodies)
+        if isinstance(c, Periodic):
+            if c.coordinates is None:
+                c.coordinates = list(coordinates)
+            _known(where, "coordinate", c.coordinates, coordinates)
+            _known(where, "coordinate", c.offsets, c.coordinates)
+
+
+def _known(where: str, what: str, given: object, known: list[str]) -> None:
+    unknown = sorted(set(given) - set(known))  # type: ignore[call-overload]
+    if unknown:
+        raise ValueError(f"{where}: no {what} named {unknown}; known: {known}")

@@ -1,0 +1,194 @@
+"""Solving a declared problem: its transcription and solvers built once per structure, then
+solved with this problem's values (parameters and bounds), cold or warm-started.
+
+A warm start is the `solver_state` of an earlier solution of the same structure: its primal
+and dual values seed IPOPT (warm_start_init_point; smaller bound pushes or a small initial
+barrier made it slower on the jump), so moving a target re-solves in fewer iterations.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import OrderedDict
+from dataclasses import dataclass, replace
+from typing import Any, Literal
+
+import numpy as np
+
+from physanim.motion import ViolatedConstraint
+from physanim.progress import ReportFn, StopFn, never_stop, no_report
+from physanim.spacetime.bounds import variable_bounds
+from physanim.spacetime.ipopt import IpoptSolver
+from physanim.spacetime.nlp import SolveResult, violated_constraints
+from physanim.spacetime.problem import Problem
+from physanim.spacetime.sqp import SeedSQP, SeedSQPError
+from physanim.spacetime.structured import structured_derivatives
+from physanim.spacetime.transcription import Guess, Transcribed, TranscriptionName, default_guess, transcribe
+
+SolverName = Literal["ipopt", "seed-sqp"]
+COLD_OPTIONS = {"tol": 1e-8, "acceptable_tol": 1e-6, "constr_viol_tol": 1e-9, "mu_strategy": "adaptive",
+         "mumps_pivot_order": 0}  # AMD: fewer iterations and faster factorizations than the default here
+WARM_OPTIONS = COLD_OPTIONS | {"warm_start_init_point": "yes"}
+_CACHE_SIZE = 8
+
+
+class Prepared:
+    """One structure's transcription and its solvers (each built on first use, per iteration limit)."""
+
+    def __init__(self, tr: Transcribed):
+        self.transcribed = tr
+        self._ipopt: dict[tuple[bool, int], IpoptSolver] = {}
+        self._sqp: SeedSQP | None = None
+        self._derivatives: dict | None = None
+
+    def ipopt(self, warm: bool, max_iterations: int = 500) -> IpoptSolver:
+        if (warm, max_iterations) not in self._ipopt:
+            options = (WARM_OPTIONS if warm else COLD_OPTIONS) | {"max_iter": max_iterations}
+            if self._derivatives is None:
+                self._derivatives = structured_derivatives(self.transcribed.nlp, self.transcribed.groups)
+            self._ipopt[warm, max_iterations] = IpoptSolver(self.transcribed.nlp, options, self._derivatives)
+        return self._ipopt[warm, max_iterations]
+
+    def sqp(self) -> SeedSQP:
+        if self._sqp is None:
+            self._sqp = SeedSQP(self.transcribed.nlp)
+        return self._sqp
+
+
+_prepared: OrderedDict[tuple, Prepared] = OrderedDict()
+
+
+def prepare(problem: Problem, transcription: TranscriptionName = "hermite_simpson", solver: SolverName = "ipopt",
+            max_iterations: int = 500) -> Prepared:
+    """The built transcription and solver(s) of this problem's structure, cached in this process."""
+    key = problem.structure_key(transcription)
+    if key in _prepared:
+        _prepared.move_to_end(key)
+    else:
+        _prepared[key] = Prepared(transcribe(problem, transcription))
+        if len(_prepared) > _CACHE_SIZE:
+            _prepared.popitem(last=False)
+    prepared = _prepared[key]
+    if solver == "ipopt":  # both: the first solve is cold, re-solves after an edit are warm
+        prepared.ipopt(False, max_iterations)
+        prepared.ipopt(True, max_iterations)
+    else:
+        prepared.sqp()
+    return prepared
+
+
+@dataclass
+class Solution:
+    """A solved (or not) problem: the solver's result and the motion read off it."""
+
+    problem: Problem
+    transcribed: Transcribed
+    result: SolveResult
+    t: np.ndarray  # (S,) sample times (s), a phase boundary repeated where the transcription has it twice
+    phase: np.ndarray  # (S,) phase index of each sample
+    knot: np.ndarray  # (S,) position of each sample in its phase (knots 0 .. steps; midpoints k + 1/2)
+    repeats: np.ndarray  # (S,) True where a sample repeats the previous one's instant (a phase's first node)
+    q: np.ndarray  # (S, nq)
+    v: np.ndarray  # (S, nv)
+    a: np.ndarray  # (S, nv)
+    u: np.ndarray  # (S, nu) actuator controls (N m or N)
+    force: np.ndarray  # (S, n_contacts, 3) ground force on each contact point (N), world frame
+    durations: np.ndarray  # (n_phases,) s
+    violated: list[ViolatedConstraint]
+    warm_started: bool
+
+    def solver_state(self) -> dict[str, Any]:
+        r = self.result
+        return {"structure": self.transcribed.key, "transcription": self.transcribed.method,
+                "warm_started": self.warm_started,
+                "x": r.x.tolist(), "lam_x": r.lam_x.tolist(), "lam_g": r.lam_g.tolist()}
+
+    def unique(self) -> np.ndarray:
+        """Indices of the samples with each time once (at a repeated boundary, the later phase's)."""
+        keep = np.ones(self.t.size, dtype=bool)
+        keep[:-1] = ~self.repeats[1:]
+        return np.flatnonzero(keep)
+
+    def block(self, name: str) -> np.ndarray:
+        """The values of constraint block `name` at the solution (empty if the problem has none)."""
+        for b in self.transcribed.nlp.blocks:
+            if b.name == name:
+                return self.result.g[b.start:b.stop]
+        return np.zeros(0)
+
+
+def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simpson", solver: SolverName = "ipopt",
+          guess: Guess | None = None, warm_start: dict[str, Any] | None = None, max_iterations: int = 500,
+          report: ReportFn = no_report, should_stop: StopFn = never_stop) -> Solution:
+    """Solve the problem; a warm start of a different structure is ignored (solved cold)."""
+    started = time.perf_counter()
+    prepared = prepare(problem, transcription, solver, max_iterations)
+    setup = time.perf_counter() - started
+    tr = prepared.transcribed
+    p = np.array(problem.parameters(), dtype=float)
+    lbx, ubx = variable_bounds(problem, tr)
+    warm = warm_start is not None and warm_start.get("structure") == tr.key and len(warm_start["x"]) == lbx.size
+    x0 = np.asarray(warm_start["x"], float) if warm else tr.pack(guess or default_guess(problem))
+    if solver == "seed-sqp":
+        refusal = sqp_refusal(problem)
+        if refusal:
+            raise SeedSQPError(refusal)
+        result = prepared.sqp().solve(x0=x0, p=p, report=report, should_stop=should_stop)
+    else:
+        ipopt = prepared.ipopt(warm, max_iterations)
+        x0 = np.clip(x0, lbx, ubx)
+        result = ipopt.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, report=report, should_stop=should_stop,
+                             lam_x0=np.asarray(warm_start["lam_x"], float) if warm else None,
+                             lam_g0=np.asarray(warm_start["lam_g"], float) if warm else None)
+    return _solution(problem, tr, replace(result, setup_s=setup), p, lbx, ubx, warm)
+
+
+def _solution(problem: Problem, tr: Transcribed, result: SolveResult, p: np.ndarray, lbx: np.ndarray,
+              ubx: np.ndarray, warm: bool) -> Solution:
+    t, q, v, a, u, force = (np.asarray(z) for z in tr.trajectory(result.x, p))
+    nc = force.shape[0] // 3
+    violated = []
+    if result.status != "succeeded":
+        nlp = replace(tr.nlp, blocks=tr.timed_blocks(result.x, p))
+        violated = violated_constraints(nlp, result.g, result.x, lbx, ubx)
+        for item in violated:
+            if item.time is not None and not np.isfinite(item.time):
+                item.time = None
+    stretched = elastic_violations(tr, result.x, p)
+    if stretched and result.status == "succeeded":  # the best compromise misses an elastic constraint
+        result = replace(result, status="infeasible",
+                         return_status=f"{result.return_status}; elastic constraints violated")
+    violated = sorted(stretched + violated, key=lambda v: -v.size)[:20]
+    nodes = [tr.nodes[s] for s in tr.samples]
+    return Solution(problem=problem, transcribed=tr, result=result, t=t.ravel(),
+                    phase=np.array([n.phase for n in nodes]), knot=np.array([n.knot for n in nodes]),
+                    repeats=np.array([n.same_time_as_previous for n in nodes], dtype=bool),
+                    q=q.T, v=v.T, a=a.T, u=u.T, force=force.T.reshape(t.size, nc, 3),
+                    durations=np.asarray(tr.durations(result.x, p)).ravel(), violated=violated, warm_started=warm)
+
+
+def elastic_violations(tr: Transcribed, x: np.ndarray, p: np.ndarray, tol: float = 1e-6) -> list[ViolatedConstraint]:
+    """The elastic rows whose slack the solution uses: by name, time and size."""
+    if not tr.elastic:
+        return []
+    times = np.asarray(tr.node_times(x, p)).ravel()
+    out = []
+    for row in tr.elastic:
+        size = float(np.sum(x[row.index]))
+        if size > tol:
+            out.append(ViolatedConstraint(name=f"{row.block} {row.label}", size=size,
+                                          time=None if row.node is None else float(times[row.node])))
+    return sorted(out, key=lambda v: -v.size)
+
+
+def sqp_refusal(problem: Problem) -> str | None:
+    """Why the seed's SQP (equality constraints, no bounds) cannot take this problem, or None."""
+    if any(p.free for p in problem.phases):
+        return "seed-sqp needs every phase duration given (a free duration has bounds); use ipopt"
+    if any(p.contacts for p in problem.phases):
+        return "seed-sqp handles equality constraints only, and contact has inequalities (friction); use ipopt"
+    kinds = sorted({c.type for c in problem.constraints} & {"joint_limits", "torque_limits", "ground_clearance",
+                                                             "obstacle"})
+    if kinds:
+        return f"seed-sqp handles equality constraints only, not {', '.join(kinds)}; use ipopt"
+    return None

@@ -1,0 +1,127 @@
+"""Constraints and objectives written once over nodes, whatever the transcription.
+
+- the equations of motion at every node: inverse_dynamics(q, v, a, f_contact) = B u (the model's
+  passive joint forces included), so no mass matrix is inverted and contact forces enter as
+  external forces on the bodies;
+- the declared constraints at their events (pose, point, centre of mass, periodicity) or over
+  the interval (ground clearance, obstacle);
+- the weighted objective.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from physanim.spacetime.constraints import AXES
+from physanim.spacetime.problem import NodeRef, Problem, declared_values, torque_limits
+from physanim.spacetime.terms import ModelTerms
+from physanim.spacetime.transcription.base import Elastic, Node, Parameters, Rows
+
+INF = float("inf")
+
+
+def add_dynamics(rows: Rows, terms: ModelTerms, nodes: list[Node]) -> None:
+    for k, n in enumerate(nodes):
+        if n.a is None:
+            continue
+        wrench = terms.contact_wrench(n.q, n.forces) if n.forces else ca.SX.zeros(6, len(terms.bodies))
+        residual = terms.inverse_dynamics(n.q, n.v, n.a, wrench) - ca.mtimes(terms.B, n.u)
+        rows.add("dynamics", residual, node=k, labels=terms.velocities)
+
+
+def add_declared(rows: Rows, terms: ModelTerms, problem: Problem, params: Parameters, nodes: list[Node],
+                 event_node: dict[NodeRef, int], elastic: Elastic) -> None:
+    """The declared constraints, each taking its values from the parameter vector in order."""
+    for c in problem.constraints:
+        values = params.take(len(declared_values(problem, c)))
+        name = c.label()
+        at = getattr(c, "at", None)
+        k = event_node[problem.resolve(at)] if at is not None else None
+        n = nodes[k] if k is not None else None
+
+        def equal(expr: ca.SX, label: str, c=c, name=name, k=k) -> None:  # noqa: ANN001 (c bound per loop)
+            slack = elastic.equality(name, label, k) if getattr(c, "elastic", False) else 0
+            rows.add(name, expr + slack, node=k, labels=[label])
+
+        if c.type == "pose":
+            j = 0
+            for coord in sorted(c.q):
+                equal(n.q[terms.coordinates.index(coord)] - values[j], coord)
+                j += 1
+            for vel in sorted(c.v):
+                equal(n.event_velocity[terms.velocities.index(vel)] - values[j], vel + "'")
+                j += 1
+        elif c.type in ("point", "com"):
+            f = terms.com if c.type == "com" else terms.point(c.body, c.point)
+            position, velocity = f(n.q, n.event_velocity)
+            j = 0
+            for axis in sorted(c.position):
+                equal(position[AXES[axis]] - values[j], axis)
+                j += 1
+            for axis in sorted(c.velocity):
+                equal(velocity[AXES[axis]] - values[j], axis + "'")
+                j += 1
+        elif c.type == "torque_limits" and c.elastic:
+            limits = sorted(torque_limits(problem, c))
+            for k2, n2 in enumerate(nodes):
+                if n2.u is None:
+                    continue
+                for j, actuator in enumerate(limits):
+                    u = n2.u[terms.actuators.index(actuator)]
+                    s = elastic.slack(name, actuator, k2, 2)
+                    rows.add(name, ca.vertcat(values[2 * j + 1] - u + s[0], u - values[2 * j] + s[1]), 0.0, INF,
+                             node=k2, labels=[actuator] * 2)
+        elif c.type in ("ground_clearance", "obstacle"):
+            for k2, n2 in enumerate(nodes):
+                if n2.a is None:
+                    continue
+                position = terms.contact(n2.q, ca.SX.zeros(terms.nv))[0]
+                points = [(pt, position[:, terms.contacts.index(pt)]) for pt in c.points if pt not in n2.pinned]
+                points += [(b.label(), terms.point(b.body, b.point)(n2.q, n2.v)[0]) for b in c.bodies]
+                for label, p in points:
+                    if c.type == "ground_clearance":
+                        rows.add(name, p[1] - values[0], 0.0, INF, node=k2, labels=[label])
+                    else:
+                        x0, x1, height, eps = (values[i] for i in range(4))
+                        bump = 1 / (1 + ca.exp((x0 - p[0]) / eps)) / (1 + ca.exp((p[0] - x1) / eps))
+                        rows.add(name, p[1] - height * bump, 0.0, INF, node=k2, labels=[label])
+        elif c.type == "velocity_limits":
+            for k2, n2 in enumerate(nodes):
+                if n2.a is None:
+                    continue
+                for j, name_v in enumerate(sorted(c.limits)):
+                    v = n2.v[terms.velocities.index(name_v)]
+                    rows.add(name, ca.vertcat(values[j] - v, values[j] + v), 0.0, INF, node=k2, labels=[name_v] * 2)
+        elif c.type == "periodic":
+            first, last = nodes[event_node[problem.resolve("start")]], nodes[event_node[problem.resolve("end")]]
+            for j, coord in enumerate(c.coordinates):
+                i = terms.coordinates.index(coord)
+                rows.add(name, last.q[i] - first.q[i] - values[j], labels=[coord])
+            if c.velocities:
+                for coord in c.coordinates:
+                    i = terms.coordinates.index(coord)
+                    rows.add(name, last.event_velocity[i] - first.event_velocity[i], labels=[coord + "'"])
+        # joint_limits and torque_limits are bounds on the variables (see bounds.py)
+
+
+def objective(problem: Problem, terms: ModelTerms, weights: ca.SX, nodes: list[Node], durations: ca.SX,
+              elastic: Elastic, elastic_weight: ca.SX) -> ca.SX:
+    """The weighted sum of the declared terms (weights: their parameters, in order), and the elastic penalty."""
+    timed = [n for n in nodes if n.u is not None]
+    total = ca.SX(0)
+    for w, term in zip(ca.vertsplit(weights), problem.objectives, strict=True):
+        if term.type == "torque_squared":
+            value = sum(n.weight * ca.sumsqr(n.u) for n in timed)
+        elif term.type == "mechanical_power":
+            value = sum(n.weight * ca.sumsqr(n.u * terms.actuator_velocity(n.v)) for n in timed)
+        elif term.type == "contact_force_squared":
+            value = sum(n.weight * sum(ca.sumsqr(f) for f in n.forces.values()) for n in timed if n.forces)
+        elif term.type == "torque_smoothness":
+            value = ca.SX(0)
+            for a, b in zip(timed, timed[1:], strict=False):
+                if not b.same_time_as_previous:
+                    value += ca.sumsqr(b.u - a.u) / (b.t - a.t)
+        else:  # duration
+            value = ca.sum1(durations)
+        total += w * value
+    return total + elastic_weight * elastic.cost()

@@ -1,0 +1,150 @@
+"""The seed's transcription: samples q_j at the knots, velocities and accelerations by finite
+differences, the equations of motion at every knot.
+
+  v_j = (q_{j+1} - q_{j-1}) / (h_l + h_r),   a_j = 2 / (h_l + h_r) ((q_{j+1} - q_j) / h_r - (q_j - q_{j-1}) / h_l)
+
+with h_l, h_r the steps left and right of knot j (phases may have different steps). The first
+and last knots need two ghost samples q_{-1} and q_{K}; as in the seed, a velocity given at the
+start or the end is the one-sided difference to its ghost ((q_0 - q_{-1}) / h: at rest before
+the interval), so the particle declared here is exactly the seed's problem.
+
+Contact: a point is held at its landing spot (height 0, tangential position fixed) at every knot
+of its stance, and also at the knot just after lift-off: it lifts off at rest, as in continuous
+time (otherwise one knot's unbounded contact force could launch the figure, an impulse no floor
+gives). Touchdown is an inelastic impact, which finite differences spread over the first stance
+knot; a phase with `impact: false` holds the knot before touchdown too (a soft landing). Ghosts
+next to a stance are held (at rest before and after the interval).
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from physanim.spacetime.nlp import NLP
+from physanim.spacetime.problem import NodeRef, Problem
+from physanim.spacetime.terms import ModelTerms, model_terms
+from physanim.spacetime.transcription import assemble
+from physanim.spacetime.transcription.base import (
+    Elastic,
+    Node,
+    Parameters,
+    Rows,
+    Transcribed,
+    Variables,
+    contact_forces,
+    edges_per_point,
+    tangential_axes,
+    tangential_groups,
+)
+from physanim.spacetime.transcription.guess import pack_finite_differences
+
+
+def transcribe(problem: Problem, key: str) -> Transcribed:
+    terms = model_terms(problem.model)
+    phases = problem.phases
+    last = len(phases) - 1
+    refs = [(i, k) for i, p in enumerate(phases) for k in range(p.steps + (1 if i == last else 0))]
+    K = len(refs)
+    var, params, rows = Variables(), Parameters(len(problem.parameters())), Rows()
+    Q = var.add("q", terms.nq, K + 2)  # column j + 1 is knot j; columns 0 and K + 1 are the ghosts
+    U = var.add("u", terms.nu, K)
+    mu, weights, rho = params.take(1), params.take(len(problem.objectives)), params.take(1)
+    elastic = Elastic(var)
+    T = params.durations(var, phases)
+
+    # which contact points push at each knot: those of every phase the knot belongs to
+    in_contact = []
+    for i, k in refs:
+        points = set(phases[i].contacts) | (set(phases[i - 1].contacts) if k == 0 and i > 0 else set())
+        in_contact.append([c for c in terms.contacts if c in points])
+    k_edges = edges_per_point(terms)
+    F = var.add("contact_force", k_edges * sum(len(c) for c in in_contact))
+    pinned = _pinned(terms.contacts, in_contact, [not phases[i].impact for i, _ in refs])
+
+    h = [T[i] / phases[i].steps for i, _ in refs[:-1]]  # interval j (knot j to j + 1) lies in knot j's phase
+    t = [ca.SX(0)]
+    for hj in h:
+        t.append(t[-1] + hj)
+    nodes: list[Node] = [Node(0, -1, -h[0], Q[:, 0], ca.SX.zeros(terms.nv), None, None, {}, ca.SX(0), pinned[0])]
+    offset = 0
+    for j, (i, k) in enumerate(refs):
+        hl, hr = (h[j - 1] if j > 0 else h[0]), (h[j] if j < K - 1 else h[-1])
+        q_prev, q, q_next = Q[:, j], Q[:, j + 1], Q[:, j + 2]
+        v = (q_next - q_prev) / (hl + hr)
+        a = 2 / (hl + hr) * ((q_next - q) / hr - (q - q_prev) / hl)
+        v_event = (q - q_prev) / hl if j == 0 else (q_next - q) / hr if j == K - 1 else None
+        size = k_edges * len(in_contact[j])
+        forces = contact_forces(terms, in_contact[j], F[offset: offset + size], mu) if size else {}
+        offset += size
+        nodes.append(Node(i, k, t[j], q, v, a, U[:, j], forces, (hl + hr) / 2, pinned[j + 1], v_event))
+    nodes.append(Node(last, phases[last].steps + 1, t[-1] + h[-1], Q[:, K + 1], ca.SX.zeros(terms.nv), None, None,
+                      {}, ca.SX(0), pinned[K + 1]))
+
+    _hold_contacts(rows, terms, nodes)
+    assemble.add_dynamics(rows, terms, nodes)
+    event_node = {NodeRef(i, k): j + 1 for j, (i, k) in enumerate(refs)}
+    for i in range(last):  # a phase's end is the next phase's start
+        event_node[NodeRef(i, phases[i].steps)] = event_node[NodeRef(i + 1, 0)]
+    assemble.add_declared(rows, terms, problem, params, nodes, event_node, elastic)
+    params.done()
+    f = assemble.objective(problem, terms, weights, nodes, T, elastic, rho)
+    g, lbg, ubg, blocks, block_nodes = rows.build()
+    x = var.vector()
+    nlp = NLP(x=x, p=params.p, f=f, g=g, lbg=lbg, ubg=ubg, blocks=blocks, variables=dict(var.slices))
+    samples = list(range(1, K + 1))
+    return Transcribed(
+        key=key, method="finite_differences", nlp=nlp, nodes=nodes, samples=samples,
+        trajectory=_trajectory(x, params.p, terms, [nodes[s] for s in samples]),
+        node_times=ca.Function("node_times", [x, params.p], [ca.vertcat(*[n.t for n in nodes])]),
+        durations=ca.Function("durations", [x, params.p], [T]),
+        block_nodes=block_nodes, q_index=var.index("q"), u_index=var.index("u"),
+        edge_index=np.arange(var.slices["contact_force"].start, var.slices["contact_force"].stop),
+        duration_index=var.index("duration").ravel(),
+        groups=rows.groups, elastic=elastic.rows,
+        pack=lambda guess: pack_finite_differences(var, terms, problem, refs, in_contact, guess),
+    )
+
+
+def _pinned(contacts: list[str], in_contact: list[list[str]], soft: list[bool]) -> list[tuple[str, ...]]:
+    """Points held on the ground at each node (ghost, knots, ghost): stance knots and their neighbours."""
+    K = len(in_contact)
+    held: list[set[str]] = [set() for _ in range(K + 2)]
+    for j, points in enumerate(in_contact):
+        for c in points:
+            # knot j is node j + 1; the next node is held too (lift-off at rest), the previous one when
+            # it is the ghost before the start (at rest before the interval) or the landing is soft
+            before = j == 0 or (soft[j] and c not in in_contact[j - 1])
+            for node in (j, j + 1, j + 2) if before else (j + 1, j + 2):
+                held[node].add(c)
+    return [tuple(c for c in contacts if c in s) for s in held]
+
+
+def _hold_contacts(rows: Rows, terms: ModelTerms, nodes: list[Node]) -> None:
+    """Height 0 at every held node; the tangential position of each rigid group fixed from the node
+    after the one where its first point was first held (that node chooses the landing spot)."""
+    anchor: dict[str, int] = {}
+    for k, n in enumerate(nodes):
+        position = terms.contact(n.q, ca.SX.zeros(terms.nv))[0] if n.pinned else None
+        for point in n.pinned:
+            rows.add("contact_height", position[1, terms.contacts.index(point)], node=k, labels=[point])
+        for group in tangential_groups(terms, list(n.pinned)):
+            held = [c for c in group if c in anchor]
+            if not held:
+                continue
+            point = min(held, key=lambda c: anchor[c])  # the point held longest carries the group
+            i = terms.contacts.index(point)
+            ref = terms.contact(nodes[anchor[point]].q, ca.SX.zeros(terms.nv))[0]
+            for axis in tangential_axes(terms):
+                rows.add("contact_slip", position[axis, i] - ref[axis, i], node=k, labels=[f"{point}.{'xyz'[axis]}"])
+        anchor = {c: anchor.get(c, k) for c in n.pinned}
+
+
+def _trajectory(x: ca.SX, p: ca.SX, terms: ModelTerms, samples: list[Node]) -> ca.Function:
+    zeros3 = ca.SX.zeros(3)
+    force = ca.horzcat(*[ca.vertcat(*[s.forces.get(c, zeros3) for c in terms.contacts]) for s in samples]) \
+        if terms.contacts else ca.SX(0, len(samples))
+    return ca.Function("trajectory", [x, p], [
+        ca.horzcat(*[s.t for s in samples]), ca.horzcat(*[s.q for s in samples]),
+        ca.horzcat(*[s.v for s in samples]), ca.horzcat(*[s.a for s in samples]),
+        ca.horzcat(*[s.u for s in samples]), force], ["x", "p"], ["t", "q", "v", "a", "u", "force"])

@@ -1,0 +1,48 @@
+"""The Luxo jump over a live server: submit, follow, fetch the Motion, and re-solve warm-started
+from the previous job after moving the target (what the page does when the marker is dragged)."""
+
+import httpx
+from support import read_events
+from support import wait_for_job as wait_for
+
+JUMP = {"kind": "jump", "model": "luxo", "target": {"x": 0.3}}
+
+
+def test_submit_a_jump_follow_it_and_re_solve_warm(live_server) -> None:
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        response = client.post("/api/jobs", json=JUMP)
+        assert response.status_code == 202
+        first = response.json()
+        events = read_events(f"{live_server.url}/api/jobs/{first['id']}/events", timeout=300)
+        progress = [d for k, d in events if k == "progress"]
+        assert events[-1][0] == "status" and events[-1][1]["status"] == "succeeded", events[-1]
+        assert progress and "dual infeasibility" in progress[-1]["message"]
+        assert progress[-1]["constraint_violation"] < 1e-6
+        motion = client.get(f"/api/jobs/{first['id']}/result").json()
+        assert motion["kind"] == "jump" and motion["solver"]["status"] == "succeeded"
+        (handle,) = motion["handles"]
+        assert handle["bind"] == {"x": "target.x"} and handle["position"][0] == 0.3
+        assert {"ankle_motor", "heel.fy", "toe.fx"} <= set(motion["forces"])
+        assert motion["validity"]["resimulated_flight_landing_error_m"] < 0.01
+        assert motion["solver_state"]["structure"] and not motion["solver_state"]["warm_started"]
+
+        moved = {**JUMP, "target": {"x": 0.4}}
+        ids = [client.post("/api/jobs", json={**moved, "warm_start": first["id"]}).json()["id"],
+               client.post("/api/jobs", json=moved).json()["id"]]
+        for job_id in ids:
+            job = wait_for(client, job_id, ("succeeded", "infeasible", "failed"), timeout=300)
+            assert job["status"] == "succeeded", job
+        warm, cold = (client.get(f"/api/jobs/{job_id}/result").json() for job_id in ids)
+        assert warm["solver_state"]["warm_started"] and not cold["solver_state"]["warm_started"]
+        assert warm["solver_state"]["structure"] == motion["solver_state"]["structure"]
+        assert warm["solver"]["iterations"] < cold["solver"]["iterations"]
+        assert warm["handles"][0]["position"][0] == 0.4
+
+
+def test_bad_jump_specs_name_the_field(live_server) -> None:
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        response = client.post("/api/jobs", json={**JUMP, "target": {"x": 9.0}})
+        assert response.status_code == 422
+        assert "target.x" in [d["field"] for d in response.json()["detail"]]
+        response = client.post("/api/jobs", json={**JUMP, "model": "pendulum"})
+        assert response.status_code == 422 and "model" in [d["field"] for d in response.json()["detail"]]
