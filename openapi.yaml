@@ -177,45 +177,6 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
-  /api/jobs/{job_id}/result:
-    get:
-      tags:
-      - jobs
-      summary: Job Result
-      description: 'The Motion of a finished job (also of an infeasible one: its last iterate).'
-      operationId: jobs-result
-      parameters:
-      - name: job_id
-        in: path
-        required: true
-        schema:
-          type: string
-          title: Job Id
-      responses:
-        '200':
-          description: the Motion
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/Motion'
-        '404':
-          description: no such job
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/ErrorPublic'
-        '409':
-          description: not finished yet
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/ErrorPublic'
-        '422':
-          description: Validation Error
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/HTTPValidationError'
   /api/jobs/{job_id}/events:
     get:
       tags:
@@ -248,6 +209,58 @@ paths:
             text/event-stream: {}
         '404':
           description: no such job
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /api/jobs/{job_id}/result:
+    get:
+      tags:
+      - jobs
+      summary: Job Result
+      description: 'The Motion of a finished job (also of an infeasible one: its last iterate).'
+      operationId: jobs-result
+      parameters:
+      - name: job_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Job Id
+      - name: format
+        in: query
+        required: false
+        schema:
+          enum:
+          - json
+          - packed
+          type: string
+          description: 'json: the Motion as stored; packed: its number series as binary arrays'
+          default: json
+          title: Format
+        description: 'json: the Motion as stored; packed: its number series as binary arrays'
+      responses:
+        '200':
+          description: the Motion (JSON), or packed with format=packed
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Motion'
+            application/vnd.physanim.motion-packed: {}
+        '404':
+          description: no such job
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '409':
+          description: not finished yet
           content:
             application/json:
               schema:

@@ -1,6 +1,8 @@
 // The server's REST + SSE API, and nothing else. Errors come back as ApiError carrying the
 // HTTP status and the server's body, so the spec editor can show 422 details by field.
 
+import { PACKED_MEDIA_TYPE, unpackMotion } from './packed.js';
+
 export class ApiError extends Error {
   constructor(status, body, fallback) {
     super(describe(status, body, fallback));
@@ -15,6 +17,47 @@ function describe(status, body, fallback) {
   if (body && typeof body.detail === 'string') return body.detail;
   if (body && Array.isArray(body.detail)) return body.detail.map((d) => `${d.field ?? (d.loc ?? []).join('.')}: ${d.msg}`).join('; ');
   return `${fallback} (HTTP ${status})`;
+}
+
+async function send(method, url, body) {
+  try {
+    return await fetch(url, {
+      method,
+      headers: body === undefined ? {} : { 'Content-Type': 'application/json' },
+      body: body === undefined ? undefined : JSON.stringify(body),
+    });
+  } catch (err) {
+    throw new ApiError(0, null, `cannot reach the server at ${url}: ${err.message}`);
+  }
+}
+
+async function failure(res, method, url) {
+  const text = await res.text();
+  let data = null;
+  try { data = text ? JSON.parse(text) : null; } catch { data = { message: text }; }
+  return new ApiError(res.status, data, `${method} ${url} failed`);
+}
+
+// A job's Motion: packed when the server offers it (format=packed), JSON otherwise (a server
+// without the packed route ignores the parameter and answers JSON). /?format=json asks for JSON.
+const FORMAT = typeof location !== 'undefined' && new URLSearchParams(location.search).get('format') === 'json' ? 'json' : 'packed';
+async function motion(id) {
+  const url = `/api/jobs/${encodeURIComponent(id)}/result?format=${FORMAT}`;
+  const res = await send('GET', url);
+  if (!res.ok) throw await failure(res, 'GET', url);
+  if ((res.headers.get('Content-Type') ?? '').startsWith(PACKED_MEDIA_TYPE)) return unpackMotion(await res.arrayBuffer());
+  return JSON.parse(await res.text());
+}
+
+// The list of models, as [{name, description}], whatever shape the server lists them in; null
+// when this server has no /api/models.
+async function models() {
+  const res = await send('GET', '/api/models');
+  if (res.status === 404 || res.status === 405) return null;
+  if (!res.ok) throw await failure(res, 'GET', '/api/models');
+  const body = await res.json();
+  const list = Array.isArray(body) ? body : body?.data ?? body?.models ?? [];
+  return list.map((m) => (typeof m === 'string' ? { name: m, description: '' } : { ...m, name: m.name, description: m.description ?? '' }));
 }
 
 async function request(method, url, body) {
@@ -40,7 +83,17 @@ export const api = {
   submit: (spec) => request('POST', '/api/jobs', spec),
   job: (id) => request('GET', `/api/jobs/${encodeURIComponent(id)}`),
   jobs: (offset = 0, limit = 20) => request('GET', `/api/jobs?offset=${offset}&limit=${limit}`),
-  result: (id) => request('GET', `/api/jobs/${encodeURIComponent(id)}/result`),
+  result: motion,
+  // The stored JSON text of a result, exactly as the server keeps it (for exporting).
+  resultText: async (id) => {
+    const url = `/api/jobs/${encodeURIComponent(id)}/result`;
+    const res = await send('GET', url);
+    if (!res.ok) throw await failure(res, 'GET', url);
+    return res.text();
+  },
+  tasks: () => request('GET', '/api/tasks'),
+  models,
+  model: (name) => request('GET', `/api/models/${encodeURIComponent(name)}`),
   cancel: (id) => request('POST', `/api/jobs/${encodeURIComponent(id)}/cancel`),
 
   // Follows a job's events: onProgress(progress) per `progress` event, onJob(job) for a

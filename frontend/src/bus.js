@@ -10,6 +10,11 @@
 //   time: t                             the playhead moved (seconds)
 //   playing: bool                       play / pause
 //   handle-drag: {name, position}       a handle is being dragged (not yet committed)
+//   job-finished: job                   a job reached a final status
+//   compare: {motion, job} | null       the motion shown beside / as a ghost of the current one
+//   model-detail: model | null          the full model of the current motion (GET /api/models/{name})
+//   settings: settings                  playback settings changed (speed, loop)
+//   error: {code, message}              something to tell in the job panel
 
 export function createBus() {
   const listeners = new Map();

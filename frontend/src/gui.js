@@ -1,21 +1,43 @@
-// lil-gui bound to one plain settings object (time scale, loop, view toggles) plus a few
-// actions. Other modules read `settings` directly; nothing is copied.
+// lil-gui bound to one plain settings object (time scale, loop, view toggles, compare mode, warm
+// start) plus actions. Other modules read `settings` directly; nothing is copied. The trail
+// folder lists the current motion's bodies, each with a checkbox.
 
 import GUI from 'lil-gui';
 
 export function createGui(el, { settings, actions }) {
   const gui = new GUI({ container: el, title: 'Playback & view' });
-  gui.add(settings, 'timeScale', 0.05, 2, 0.05).name('time scale');
-  gui.add(settings, 'loop').name('loop');
+  gui.add(settings, 'timeScale', 0.05, 2, 0.05).name('speed').onChange(actions.settingsChanged);
+  gui.add(settings, 'loop').name('loop').onChange(actions.settingsChanged);
   gui.add(actions, 'stepBack').name('◀ previous sample');
   gui.add(actions, 'stepForward').name('next sample ▶');
   const view = gui.addFolder('View');
   view.add(settings, 'shadows').name('shadows').onChange(actions.setShadows);
   view.add(settings, 'grid').name('grid').onChange(actions.setGrid);
-  view.add(settings, 'trails').name('body paths').onChange(actions.setTrails);
+  view.add(settings, 'trails').name('trails').onChange(actions.setTrails);
+  view.add(settings, 'arrows').name('contact forces').onChange(actions.setArrows);
+  view.add(settings, 'compare', { off: 'off', ghost: 'ghost', 'side by side': 'beside' }).name('compare').onChange(actions.setCompare);
   view.add(actions, 'frame').name('frame the motion (F)');
+  const trails = gui.addFolder('Trails of bodies').close();
+  let trailControllers = [];
   const edit = gui.addFolder('Edit');
+  edit.add(settings, 'warmStart').name('warm-start re-solves');
   edit.add(actions, 'undo').name('undo (Ctrl+Z)');
   edit.add(actions, 'redo').name('redo (Ctrl+Shift+Z)');
-  return gui;
+  const save = gui.addFolder('Export');
+  save.add(actions, 'exportGltf').name('glTF (.gltf)');
+  save.add(actions, 'exportJson').name('Motion (.json)');
+  save.add(actions, 'screenshot').name('screenshot (.png)');
+
+  return {
+    gui,
+    // Shows settings changed elsewhere (the timeline's speed and loop, a comparison picked from
+    // the jobs); lil-gui's listen() would poll them every frame instead.
+    refresh() { for (const c of gui.controllersRecursive()) c.updateDisplay(); },
+    // names: every body of the motion; chosen: those with a trail now.
+    setTrailBodies(names, chosen) {
+      for (const c of trailControllers) c.destroy();
+      const picks = Object.fromEntries(names.map((n) => [n, chosen.includes(n)]));
+      trailControllers = names.map((n) => trails.add(picks, n).onChange(() => actions.setTrailBodies(names.filter((m) => picks[m]))));
+    },
+  };
 }

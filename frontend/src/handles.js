@@ -40,10 +40,7 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
   root.name = 'handles';
   scene.add(root);
 
-  const gizmo = new TransformControls(camera, renderer.domElement);
-  gizmo.setSpace('world');
-  gizmo.setSize(0.9);
-  scene.add(gizmo.getHelper());
+  let gizmo = null; // made when the first handle is selected: building it is a third of the page's start-up
 
   let handles = [];           // the Motion's handle descriptions
   const markers = new Map();  // name -> marker group
@@ -62,8 +59,9 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
   function select(name) {
     const h = handles.find((x) => x.name === name);
     const m = markers.get(name);
-    if (!h || !m) { gizmo.detach(); selected = null; return; }
+    if (!h || !m) { gizmo?.detach(); selected = null; return; }
     selected = name;
+    gizmo ??= makeGizmo();
     gizmo.attach(m);
     gizmo.showX = 'x' in h.bind;
     gizmo.showY = 'y' in h.bind;
@@ -92,7 +90,7 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
     handles = list;
     if (key !== layoutKey) {
       layoutKey = key;
-      gizmo.detach();
+      gizmo?.detach();
       for (const m of markers.values()) {
         root.remove(m);
         m.traverse((o) => { o.geometry?.dispose(); o.material?.dispose(); });
@@ -112,37 +110,44 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
     select(keep ?? null);
   }
 
-  gizmo.addEventListener('change', () => requestRender());
-  gizmo.addEventListener('dragging-changed', (e) => { orbit.enabled = !e.value; });
-  gizmo.addEventListener('mouseDown', () => {
-    const m = markers.get(selected);
-    dragStart = m ? m.position.clone() : null;
-  });
-  gizmo.addEventListener('objectChange', () => {
-    const h = handles.find((x) => x.name === selected);
-    const m = markers.get(selected);
-    if (!h || !m || !dragStart) return;
-    for (const axis of AXES) if (!(axis in h.bind)) m.position[axis] = dragStart[axis]; // unbound axes stay put
-    setLabel(h.name);
-    bus.emit('handle-drag', { name: h.name, position: m.position.toArray() });
-  });
-  gizmo.addEventListener('mouseUp', () => {
-    const h = handles.find((x) => x.name === selected);
-    const m = markers.get(selected);
-    const start = dragStart;
-    dragStart = null;
-    if (!h || !m || !start || m.position.distanceTo(start) < 1e-9) return;
-    const values = {};
-    for (const [axis, path] of Object.entries(h.bind)) values[path] = Number(m.position[axis].toFixed(DECIMALS));
-    commit(values, `move ${h.name}`);
-  });
+  function makeGizmo() {
+    const gizmo = new TransformControls(camera, renderer.domElement);
+    gizmo.setSpace('world');
+    gizmo.setSize(0.9);
+    scene.add(gizmo.getHelper());
+    gizmo.addEventListener('change', () => requestRender());
+    gizmo.addEventListener('dragging-changed', (e) => { orbit.enabled = !e.value; });
+    gizmo.addEventListener('mouseDown', () => {
+      const m = markers.get(selected);
+      dragStart = m ? m.position.clone() : null;
+    });
+    gizmo.addEventListener('objectChange', () => {
+      const h = handles.find((x) => x.name === selected);
+      const m = markers.get(selected);
+      if (!h || !m || !dragStart) return;
+      for (const axis of AXES) if (!(axis in h.bind)) m.position[axis] = dragStart[axis]; // unbound axes stay put
+      setLabel(h.name);
+      bus.emit('handle-drag', { name: h.name, position: m.position.toArray() });
+    });
+    gizmo.addEventListener('mouseUp', () => {
+      const h = handles.find((x) => x.name === selected);
+      const m = markers.get(selected);
+      const start = dragStart;
+      dragStart = null;
+      if (!h || !m || !start || m.position.distanceTo(start) < 1e-9) return;
+      const values = {};
+      for (const [axis, path] of Object.entries(h.bind)) values[path] = Number(m.position[axis].toFixed(DECIMALS));
+      commit(values, `move ${h.name}`);
+    });
+    return gizmo;
+  }
 
   // Clicking a marker (press and release without moving) selects it for the gizmo.
   const raycaster = new THREE.Raycaster();
   let press = null;
   renderer.domElement.addEventListener('pointerdown', (e) => { press = { x: e.clientX, y: e.clientY }; });
   renderer.domElement.addEventListener('pointerup', (e) => {
-    if (!press || Math.hypot(e.clientX - press.x, e.clientY - press.y) > 4 || gizmo.dragging) return;
+    if (!press || Math.hypot(e.clientX - press.x, e.clientY - press.y) > 4 || gizmo?.dragging) return;
     press = null;
     const rect = renderer.domElement.getBoundingClientRect();
     const ndc = new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1);
@@ -154,7 +159,7 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
   // Where the gizmo's arrow for `axis` ('X', 'Y' or 'Z') is on screen, on its positive side:
   // the centre of the invisible picker mesh that TransformControls raycasts against.
   function gizmoArrowWorld(axis = 'X') {
-    if (!selected) return null;
+    if (!selected || !gizmo) return null;
     const helper = gizmo.getHelper();
     helper.updateMatrixWorld(true);
     const dir = new THREE.Vector3(axis === 'X' ? 1 : 0, axis === 'Y' ? 1 : 0, axis === 'Z' ? 1 : 0);
@@ -171,7 +176,7 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
   return {
     setHandles, syncToSpec, select, gizmoArrowWorld,
     get selected() { return selected; },
-    get dragging() { return gizmo.dragging; },
+    get dragging() { return Boolean(gizmo?.dragging); },
     positions: () => Object.fromEntries([...markers].map(([n, m]) => [n, m.position.toArray()])),
   };
 }

@@ -1,9 +1,11 @@
-// The jobs panel: Solve and Cancel, the current job's status with live solver progress (from
-// the job's server-sent events), the solver's own report once it is done, any error in words,
-// and the most recent jobs. One job is current at a time: solving again cancels the previous
-// one if it is still running, and late events of a superseded job are ignored.
+// The job panel: Solve and Cancel, the current job's status with live solver progress (from
+// the job's server-sent events: iteration, objective, constraint violation, and a chart of
+// them), the solver's own report once it is done, and any error in words. One job is current
+// at a time: solving again cancels the previous one if it is still running, and late events of
+// a superseded job are ignored. (The history of jobs is history.js.)
 
 import { api, ApiError, hasResult, isFinished } from './api.js';
+import { createProgressChart } from './progresschart.js';
 
 const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const num = (v, digits = 4) => (v == null || !Number.isFinite(v) ? '–' : Math.abs(v) >= 1e5 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(2) : Number(v.toPrecision(digits)).toString());
@@ -16,10 +18,10 @@ const STATUS_WORDS = {
   infeasible: 'The solver stopped without satisfying every constraint; playing its last iterate.',
   failed: 'The job failed.',
   cancelled: 'Cancelled.',
-  rejected: 'The server refused the spec (see the editor).',
+  rejected: 'The server refused the spec (see the task panel).',
 };
 
-export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
+export function createJobsPanel(el, { bus, onSolve }) {
   el.innerHTML = `
     <div class="row solve-row">
       <button class="primary" data-act="solve" title="submit the spec (Ctrl+Enter in the editor)">Solve</button>
@@ -28,9 +30,9 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
     </div>
     <div class="status-text">Nothing solved yet.</div>
     <div class="progress" hidden></div>
+    <div class="progress-chart" hidden></div>
     <div class="solver-report" hidden></div>
-    <div class="job-error" role="alert" hidden></div>
-    <details class="history"><summary>Recent jobs</summary><ol class="history-list"></ol></details>`;
+    <div class="job-error" role="alert" hidden></div>`;
   const $ = (s) => el.querySelector(s);
   const badge = $('.status-badge');
   const cancelBtn = $('[data-act=cancel]');
@@ -38,6 +40,7 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
   let current = null;     // the current job (latest known JSON)
   let stopFollow = null;
   let submissions = 0;    // a later Solve supersedes an earlier one still being submitted
+  const chart = createProgressChart($('.progress-chart'));
 
   function setStatus(status, words) {
     badge.dataset.status = status;
@@ -50,8 +53,9 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
     const box = $('.progress');
     if (!p) { box.hidden = true; return; }
     box.hidden = false;
-    box.innerHTML = `iteration <b>${p.iteration ?? '–'}</b> · objective <b>${num(p.objective)}</b> · violation <b>${num(p.constraint_violation)}</b>`
-      + (p.message ? `<div class="muted">${esc(p.message)}</div>` : '');
+    const warm = current?.spec?.warm_start ? `<div class="muted warm">warm start from job ${esc(String(current.spec.warm_start).slice(0, 8))}</div>` : '';
+    box.innerHTML = `iteration <b class="p-iteration">${p.iteration ?? '–'}</b> · objective <b class="p-objective">${num(p.objective)}</b> · violation <b class="p-violation">${num(p.constraint_violation)}</b>`
+      + (p.message ? `<div class="muted">${esc(p.message)}</div>` : '') + warm;
   }
 
   function showError(err) {
@@ -92,7 +96,7 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
 
   async function finished(job) {
     update(job);
-    refreshHistory();
+    bus.emit('job-finished', job);
     if (!hasResult(job.status)) return;
     try {
       const motion = await api.result(job.id);
@@ -113,6 +117,7 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
     bus.emit('spec-errors', null);
     showError(null);
     showProgress(null);
+    chart.reset();
     setStatus('submitting');
     const submission = ++submissions;
     let job;
@@ -133,39 +138,22 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
       if (!isFinished(job.status)) api.cancel(job.id).catch(() => {});
       return job;
     }
-    update(job);
-    if (isFinished(job.status)) { finished(job); return job; }
-    const id = job.id;
-    stopFollow = api.follow(id, {
-      onProgress: (p) => { if (current?.id === id) update({ ...current, status: 'running', progress: p }); },
-      onJob: (j) => { if (current?.id === id) update(j); },
-      onStatus: (j) => { if (current?.id === id) finished(j); },
-    });
+    track(job);
     return job;
   }
 
-  async function refreshHistory() {
-    try {
-      const { data } = await api.jobs(0, 8);
-      $('.history-list').innerHTML = data.map((j) => `
-        <li><button class="link" data-id="${esc(j.id)}" ${hasResult(j.status) ? '' : 'disabled'}>
-          <span class="status-dot" data-status="${esc(j.status)}"></span>${esc(j.kind)} · ${esc(j.status)}
-          <span class="muted">${esc(j.id.slice(0, 8))} · ${esc((j.created_at ?? '').slice(11, 19))}</span></button></li>`).join('');
-    } catch { /* the list is a convenience; the current job's panel says what matters */ }
+  // Shows the job and follows its events until it has finished (then fetches its Motion).
+  function track(job) {
+    update(job);
+    if (isFinished(job.status)) { finished(job); return; }
+    const id = job.id;
+    stopFollow = api.follow(id, {
+      onProgress: (p) => { if (current?.id === id) { chart.add(p); update({ ...current, status: 'running', progress: p }); } },
+      onJob: (j) => { if (current?.id === id) update(j); },
+      onStatus: (j) => { if (current?.id === id) finished(j); },
+    });
   }
 
-  $('.history-list').addEventListener('click', async (e) => {
-    const id = e.target.closest('button[data-id]')?.dataset.id;
-    if (!id) return;
-    try {
-      const [job, motion] = await Promise.all([api.job(id), api.result(id)]);
-      stopFollow?.();
-      update(job);
-      onLoadJob(job, motion);
-    } catch (err) {
-      showError({ code: 'load', message: `could not load job ${id}: ${err.message}` });
-    }
-  });
   $('[data-act=solve]').addEventListener('click', () => onSolve());
   cancelBtn.addEventListener('click', async () => {
     if (!current) return;
@@ -179,7 +167,21 @@ export function createJobsPanel(el, { bus, onSolve, onLoadJob }) {
     }
   });
   bus.on('motion', ({ motion }) => showReport(motion));
-  refreshHistory();
 
-  return { solve, setStatus, showError, refreshHistory, get current() { return current; } };
+  // A job opened from the history (its motion at hand) or from a URL (follow: still going, or
+  // its motion to fetch) becomes the current one.
+  function show(job) {
+    stopFollow?.();
+    stopFollow = null;
+    chart.reset();
+    update(job);
+  }
+  function follow(job) {
+    stopFollow?.();
+    stopFollow = null;
+    chart.reset();
+    track(job);
+  }
+
+  return { solve, show, follow, setStatus, showError, get current() { return current; }, get progressPoints() { return chart.length; } };
 }

@@ -23,12 +23,12 @@ function fieldOf(d) {
 
 export function createSpecEditor(el, { onSolve, defaultSpec }) {
   el.innerHTML = `
-    <div class="panel-title">Task spec <span class="hint">JSON, sent as is to POST /api/jobs</span></div>
+    <div class="hint">JSON, sent as is to POST /api/jobs; Ctrl+Enter or Solve sends it</div>
     <textarea class="spec-text" spellcheck="false" aria-label="task spec (JSON)"></textarea>
     <div class="spec-errors" role="alert" hidden></div>
     <div class="row">
       <button data-act="format" title="re-indent the JSON">Format</button>
-      <button data-act="reset" title="put back the default particle spec">Default</button>
+      <button data-act="reset" title="put back this kind's default spec">Default</button>
     </div>`;
   const text = el.querySelector('.spec-text');
   const errors = el.querySelector('.spec-errors');
@@ -67,7 +67,11 @@ export function createSpecEditor(el, { onSolve, defaultSpec }) {
     if (r.error) showErrors({ title: 'Cannot format', message: r.error });
     else { text.value = JSON.stringify(r.spec, null, 2); showErrors(null); }
   });
-  el.querySelector('[data-act=reset]').addEventListener('click', () => { text.value = JSON.stringify(defaultSpec, null, 2); showErrors(null); });
+  el.querySelector('[data-act=reset]').addEventListener('click', () => {
+    const spec = typeof defaultSpec === 'function' ? defaultSpec() : defaultSpec;
+    text.value = JSON.stringify(spec, null, 2);
+    showErrors(null);
+  });
   // Ctrl+Enter solves from the editor; the textarea keeps its own Ctrl+Z for typing.
   text.addEventListener('keydown', (e) => {
     if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); onSolve(); }

@@ -1,8 +1,12 @@
-// Play, pause, single-step and scrub. The timeline owns the playhead: it advances it while
-// playing (as a viewport animator, so frames stop when playback stops) and announces every
-// move on the bus as `time`; the viewport and the plots follow.
+// Play, pause, single-step, scrub, speed and loop. The timeline owns the playhead: it advances
+// it while playing (as a viewport animator, so frames stop when playback stops) and announces
+// every move on the bus as `time`; the viewport and the plots follow. Under the scrubber, the
+// spec's phases (phasestrip.js) on the same time axis.
 
 import { sampleIndex, sampleSeries, timeRange } from './playback.js';
+import { createPhaseStrip } from './phasestrip.js';
+
+const SPEEDS = [0.1, 0.25, 0.5, 1, 2];
 
 // Inline SVG: icon glyphs are missing from many system fonts (and from headless Chromium's).
 const ICON = {
@@ -14,7 +18,7 @@ const ICON = {
 
 const fmt = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(2) : v.toFixed(3)) : '–');
 
-export function createTimeline(el, { bus, viewport, settings }) {
+export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () => {} }) {
   el.innerHTML = `
     <div class="timeline-row">
       <button class="icon" data-act="back" title="previous sample (,)" aria-label="previous sample">${ICON.back}</button>
@@ -22,12 +26,40 @@ export function createTimeline(el, { bus, viewport, settings }) {
       <button class="icon" data-act="fwd" title="next sample (.)" aria-label="next sample">${ICON.fwd}</button>
       <input class="scrub" type="range" min="0" max="1" step="any" value="0" aria-label="time" disabled>
       <span class="time-readout">t = – s</span>
+      <select class="speed" aria-label="playback speed" title="playback speed">${SPEEDS.map((v) => `<option value="${v}">${v}×</option>`).join('')}</select>
+      <label class="loop" title="loop playback"><input type="checkbox" aria-label="loop"> loop</label>
     </div>
+    <div class="phase-row"><div class="phase-track"></div></div>
     <div class="sample-readout"></div>`;
   const playBtn = el.querySelector('[data-act=play]');
   const slider = el.querySelector('.scrub');
   const readout = el.querySelector('.time-readout');
   const values = el.querySelector('.sample-readout');
+  const speed = el.querySelector('.speed');
+  const loop = el.querySelector('.loop input');
+  const strip = createPhaseStrip(el.querySelector('.phase-track'), { onCommit: onPhaseEdit });
+  // The strip lies under the scrubber's track, so a phase boundary and the playhead line up.
+  const phaseRow = el.querySelector('.phase-row');
+  function alignStrip() {
+    const row = el.getBoundingClientRect();
+    const r = slider.getBoundingClientRect();
+    phaseRow.style.paddingLeft = `${r.left - row.left}px`;
+    phaseRow.style.paddingRight = `${row.right - r.right}px`;
+  }
+  new ResizeObserver(alignStrip).observe(el);
+  // The controls show the shared settings (lil-gui edits the same object).
+  function showSettings() {
+    if (!SPEEDS.includes(settings.timeScale)) {
+      speed.querySelector('.custom')?.remove();
+      speed.insertAdjacentHTML('beforeend', `<option class="custom" value="${settings.timeScale}">${settings.timeScale}×</option>`);
+    }
+    speed.value = String(settings.timeScale);
+    loop.checked = settings.loop;
+  }
+  speed.addEventListener('change', () => { settings.timeScale = Number(speed.value); bus.emit('settings', settings); });
+  loop.addEventListener('change', () => { settings.loop = loop.checked; bus.emit('settings', settings); });
+  bus.on('settings', showSettings);
+  showSettings();
 
   let motion = null;
   let range = { start: 0, end: 0 };
@@ -35,11 +67,19 @@ export function createTimeline(el, { bus, viewport, settings }) {
   let playing = false;
   let stopAnimator = null;
 
+  let valuesAt = -Infinity;
   function showValues() {
     if (!motion) { values.textContent = ''; return; }
+    // While playing, a few times a second is enough to read them (each update is a layout).
+    const now = performance.now();
+    if (playing && now - valuesAt < 100) return;
+    valuesAt = now;
     const i = sampleIndex(motion.times, time);
-    const part = (obj) => Object.entries(obj ?? {}).map(([k, v]) => `${k} = ${fmt(sampleSeries(motion.times, v, time))}`);
-    values.textContent = [`sample ${i + 1}/${motion.times.length}`, ...part(motion.coordinates), ...part(motion.forces)].join('   ');
+    // The first few series only: this runs every frame, and the plots' legends show them all.
+    const series = [...Object.entries(motion.coordinates ?? {}), ...Object.entries(motion.forces ?? {})];
+    const shown = series.slice(0, 10).map(([k, v]) => `${k} = ${fmt(sampleSeries(motion.times, v, time))}`);
+    if (series.length > 10) shown.push(`… ${series.length - 10} more in the plots`);
+    values.textContent = [`sample ${i + 1}/${motion.times.length}`, ...shown].join('   ');
   }
 
   function setTime(t) {
@@ -77,6 +117,7 @@ export function createTimeline(el, { bus, viewport, settings }) {
     stopAnimator = null;
     playBtn.innerHTML = ICON.play;
     playBtn.setAttribute('aria-label', 'play');
+    showValues(); // the values at the time it stopped, not the last few-times-a-second ones
     bus.emit('playing', false);
   }
 
@@ -91,6 +132,7 @@ export function createTimeline(el, { bus, viewport, settings }) {
   function setMotion(m) {
     motion = m;
     range = timeRange(m);
+    strip.set(strip.phases, range);
     slider.min = String(range.start);
     slider.max = String(range.end);
     slider.disabled = false;
@@ -104,7 +146,9 @@ export function createTimeline(el, { bus, viewport, settings }) {
   slider.addEventListener('input', () => { pause(); setTime(Number(slider.value)); });
 
   return {
-    setMotion, setTime, play, pause, step,
+    setMotion, setTime, play, pause, step, showSettings,
+    setPhases: (phases) => strip.set(phases, range),
+    get phaseStrip() { return strip; },
     toggle: () => (playing ? pause() : play()),
     get time() { return time; },
     get playing() { return playing; },

@@ -1,47 +1,28 @@
-// The 3D view: scene, lights with shadows, floor and grid, the bodies of the current Motion,
-// and the render loop. Rendering is on demand: requestRender() draws one frame; animators
-// (playback while playing) keep frames coming only as long as they ask for them.
+// The 3D view: scene, lights with shadows, the floor and its grid (floor.js), the current
+// Motion and another to compare it with as layers (layer.js), a pose preview, the camera and its
+// framing; frames are drawn on demand by renderloop.js.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { CSS2DRenderer } from 'three/addons/renderers/CSS2DRenderer.js';
-import { buildBodies, disposeBodies, bodyRadius } from './bodies.js';
-import { createPlayer, motionToClip } from './playback.js';
+import { bodyRadius, buildBodies, disposeBodies } from './bodies.js';
+import { createLayer, ghostly } from './layer.js';
+import { createGround } from './floor.js';
+import { createRenderLoop } from './renderloop.js';
+import { isSoftwareRenderer } from './resolution.js';
 
 const BACKGROUND = 0x14171c;
 
-// A lit, shadow-receiving floor with 10 cm and 1 m grid lines, anti-aliased with screen-space
-// derivatives and faded out where the cells get smaller than a few pixels.
-function gridFloorMaterial(uniforms) {
-  const material = new THREE.MeshStandardMaterial({ color: 0x1a1d23, roughness: 0.95 });
-  material.onBeforeCompile = (shader) => {
-    Object.assign(shader.uniforms, uniforms);
-    shader.vertexShader = shader.vertexShader
-      .replace('#include <common>', '#include <common>\nvarying vec3 vGridPos;')
-      .replace('#include <begin_vertex>', '#include <begin_vertex>\nvGridPos = (modelMatrix * vec4(transformed, 1.0)).xyz;');
-    shader.fragmentShader = shader.fragmentShader
-      .replace('#include <common>', `#include <common>
-        varying vec3 vGridPos;
-        uniform float uGridOpacity;
-        uniform vec3 uGridMinor;
-        uniform vec3 uGridMajor;
-        float gridLine(vec2 p, float spacing) {
-          vec2 q = p / spacing;
-          vec2 w = fwidth(q);
-          vec2 g = abs(fract(q - 0.5) - 0.5) / max(w, vec2(1e-4));
-          return (1.0 - min(min(g.x, g.y), 1.0)) * (1.0 - smoothstep(0.12, 0.4, max(w.x, w.y)));
-        }`)
-      .replace('#include <color_fragment>', `#include <color_fragment>
-        diffuseColor.rgb = mix(diffuseColor.rgb, uGridMinor, uGridOpacity * gridLine(vGridPos.xz, 0.1));
-        diffuseColor.rgb = mix(diffuseColor.rgb, uGridMajor, uGridOpacity * gridLine(vGridPos.xz, 1.0));`);
-  };
-  return material;
-}
-
 export function createViewport(container) {
-  // preserveDrawingBuffer lets a test (or a "save image" button) read the canvas back.
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+  // preserveDrawingBuffer lets a test (or a "save image" button) read the canvas back, and lets
+  // a frame redraw only part of it. A software renderer pays for MSAA on every pixel: there the
+  // edges go unsmoothed (?aa=1 smooths them anyway).
+  const params = new URLSearchParams(location.search);
+  const software = isSoftwareRenderer();
+  const antialias = !software || params.get('aa') === '1';
+  const renderer = new THREE.WebGLRenderer({ antialias, preserveDrawingBuffer: true });
+  const fullRatio = Math.min(window.devicePixelRatio, 2);
+  renderer.setPixelRatio(fullRatio);
   renderer.shadowMap.enabled = true;
   renderer.shadowMap.type = THREE.PCFShadowMap;
   renderer.domElement.className = 'viewport-canvas';
@@ -68,83 +49,42 @@ export function createViewport(container) {
   sun.shadow.mapSize.set(1024, 1024); // enough for a figure-sized scene; software WebGL pays per texel
   sun.shadow.bias = -0.0005;
   scene.add(sun, sun.target);
+  const { ground, setGrid } = createGround(scene);
 
-  // The grid is drawn by the floor's own shader rather than with GridHelper lines: lines that
-  // pass behind the camera vanish in some software renderers (SwiftShader), triangles do not.
-  const gridUniforms = {
-    uGridOpacity: { value: 1 },
-    uGridMinor: { value: new THREE.Color(0x2f3540) },
-    uGridMajor: { value: new THREE.Color(0x4a5362) },
-  };
-  const floor = new THREE.Mesh(new THREE.PlaneGeometry(400, 400), gridFloorMaterial(gridUniforms));
-  floor.rotation.x = -Math.PI / 2;
-  floor.receiveShadow = true;
-  const ground = new THREE.Group();
-  ground.add(floor);
-  scene.add(ground);
-
+  const loop = createRenderLoop({
+    container, renderer, scene, camera, labels, software, params, fullRatio, sun, ground,
+    moving: () => [current?.bodies, current?.arrowsGroup, compare?.bodies, compare?.arrowsGroup],
+  });
+  const { requestRender, addAnimator, stats } = loop;
   const orbit = new OrbitControls(camera, renderer.domElement);
   orbit.addEventListener('change', () => requestRender());
 
-  // --- render on demand -------------------------------------------------------------------
-  const animators = new Set();
-  const stats = { framesRendered: 0 };
-  let scheduled = false;
-  let lastNow = null;
-
-  function requestRender() {
-    if (scheduled) return;
-    scheduled = true;
-    requestAnimationFrame(frame);
-  }
-
-  function frame(now) {
-    scheduled = false;
-    const dt = lastNow === null ? 0 : Math.min((now - lastNow) / 1000, 0.25); // no leap after a hidden tab
-    for (const step of [...animators]) step(dt);
-    renderer.render(scene, camera);
-    labels.render(scene, camera);
-    stats.framesRendered += 1;
-    if (animators.size) { lastNow = now; requestRender(); } else { lastNow = null; }
-  }
-
-  // An animator is called with dt (s) once per frame until removed; returns the remover.
-  function addAnimator(step) {
-    animators.add(step);
-    requestRender();
-    return () => animators.delete(step);
-  }
-
-  function resize() {
-    const { clientWidth: w, clientHeight: h } = container;
-    if (w === 0 || h === 0) return;
-    renderer.setSize(w, h);
-    labels.setSize(w, h);
-    camera.aspect = w / h;
-    camera.updateProjectionMatrix();
-    requestRender();
-  }
-  new ResizeObserver(resize).observe(container);
-  resize();
-
-  // --- the current Motion -----------------------------------------------------------------
-  let bodies = null;
+  // --- the current Motion, and one to compare it with ---------------------------------------
+  let current = null;        // layer of the current motion
+  let compare = null;        // layer of the compared motion (ghost or beside)
+  let compareMode = 'off';
   let modelKey = null;
   let characterKey = null;
-  let player = null;
   let sceneRadius = 1;
   let framed = false;
-  let current = null;
+  let trailChoice = null;    // names of bodies with trails; null: the default choice
+  let contactDetail = null;  // full model (contact points in body frames), when the server gives it
+  let time = 0;
+  let trailsOn = true;
+  let arrowsOn = true;
 
   // Bounds of everything the motion visits (all samples of all bodies, plus its handles).
-  function motionBounds(motion) {
+  function motionBounds(motion, offset = [0, 0, 0]) {
     const box = new THREE.Box3();
     const radius = new Map((motion.model?.bodies ?? []).map((b) => [b.name, bodyRadius(b)]));
     const p = new THREE.Vector3();
+    const shift = new THREE.Vector3().fromArray(offset);
     for (const [name, track] of Object.entries(motion.bodies ?? {})) {
       const r = radius.get(name) ?? 0;
-      for (const xyz of track.position) {
-        p.fromArray(xyz);
+      // a stride keeps this quick on long motions; the radius covers the samples skipped
+      const stride = Math.max(1, Math.floor(track.position.length / 400));
+      for (let i = 0; i < track.position.length; i += stride) {
+        p.fromArray(track.position[i]).add(shift);
         box.expandByPoint(p.clone().addScalar(r)).expandByPoint(p.clone().addScalar(-r));
       }
     }
@@ -172,7 +112,7 @@ export function createViewport(container) {
 
   function placeLights(box) {
     const center = box.getCenter(new THREE.Vector3());
-    const r = Math.max(sceneRadius, 0.5) * 2;
+    const r = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 0.5) * 2;
     sun.position.copy(center).add(new THREE.Vector3(0.6, 1.6, 1.0).multiplyScalar(r));
     sun.target.position.copy(center);
     const cam = sun.shadow.camera;
@@ -185,48 +125,101 @@ export function createViewport(container) {
 
   frameBounds(new THREE.Box3(new THREE.Vector3(-0.5, 0, -0.3), new THREE.Vector3(1.5, 0.5, 0.3))); // until a motion comes
 
+  // Few bodies: every trail; a figure: the root and the extremities' first two (feet, say)
+  // would be a guess, so only the first body. The page offers the rest to pick.
+  const defaultTrails = (motion) => {
+    const names = Object.keys(motion.bodies ?? {});
+    return names.length <= 4 ? names : names.slice(0, 1);
+  };
+  const trailNames = (motion) => (trailChoice ?? defaultTrails(motion)).filter((n) => n in (motion.bodies ?? {}));
+  const arrowLength = () => Math.max(sceneRadius * 0.5, 0.15);
+
+  function updateScene() {
+    const boxes = [current && motionBounds(current.motion), compare && motionBounds(compare.motion, compare.group.position.toArray())].filter(Boolean);
+    if (!boxes.length) return;
+    const box = boxes.reduce((a, b) => a.union(b));
+    ground.position.y = Math.min(0, box.min.y); // the floor stays at y = 0 unless something goes below it
+    placeLights(box);
+  }
+
   function setMotion(motion) {
-    current = motion;
     const key = JSON.stringify(motion.model ?? null);
-    if (key !== modelKey) {
-      if (bodies) { scene.remove(bodies); disposeBodies(bodies); }
-      bodies = buildBodies(motion.model);
-      scene.add(bodies);
-      modelKey = key;
-    }
+    const reuse = key === modelKey ? current?.bodies : null;
+    current?.dispose({ keepBodies: Boolean(reuse) });
+    modelKey = key;
+    current = createLayer(scene, motion, { bodies: reuse, modelDetail: contactDetail });
     // A new character deserves a new view; an edit of the same one keeps the camera still
     // (its shapes may change size with the spec, as the particle's radius does).
     const character = JSON.stringify([motion.model?.name, (motion.model?.bodies ?? []).map((b) => b.name)]);
-    if (character !== characterKey) { characterKey = character; framed = false; }
-    player?.dispose();
-    player = createPlayer(bodies, motionToClip(motion));
-    setTrails(motion);
-    const box = motionBounds(motion);
-    // The floor stays at y = 0 unless something goes below it.
-    ground.position.y = Math.min(0, box.min.y);
-    if (!framed) { frameBounds(box); framed = true; }
-    placeLights(box);
+    if (character !== characterKey) { characterKey = character; framed = false; trailChoice = null; }
+    if (!framed) { frameBounds(motionBounds(motion)); framed = true; }
+    current.setTrailBodies(trailNames(motion));
+    current.setContacts(contactDetail, arrowLength());
+    current.trails.visible = trailsOn;
+    current.arrowsGroup.visible = arrowsOn;
+    if (compare) setCompare(compare.motion, compareMode);
+    updateScene();
+    current.seek(time);
     requestRender();
   }
 
-  // The path of every body over the whole motion, faint, so a still frame shows where it goes.
-  const trails = new THREE.Group();
-  trails.name = 'trails';
-  scene.add(trails);
-  function setTrails(motion) {
-    for (const line of trails.children) { line.geometry.dispose(); line.material.dispose(); }
-    trails.clear();
-    const colors = new Map((motion.model?.bodies ?? []).map((b) => [b.name, b.geometry?.[0]?.color ?? '#8aa4c8']));
-    for (const [name, track] of Object.entries(motion.bodies ?? {})) {
-      if (track.position.length < 2) continue;
-      const geometry = new THREE.BufferGeometry().setAttribute('position', new THREE.Float32BufferAttribute(track.position.flat(), 3));
-      const material = new THREE.LineBasicMaterial({ color: colors.get(name), transparent: true, opacity: 0.45 });
-      trails.add(new THREE.Line(geometry, material));
-    }
+  // Side by side: the other motion moved along the horizontal axis the motions extend least in,
+  // by that extent plus a margin, so the two never overlap.
+  function besideOffset(a, b) {
+    const box = motionBounds(a).union(motionBounds(b));
+    const size = box.getSize(new THREE.Vector3());
+    const axis = size.z <= size.x ? 'z' : 'x';
+    const gap = Math.max(size[axis] * 1.3, 0.25 * Math.max(size.x, size.z), 0.3);
+    return axis === 'z' ? [0, 0, -gap] : [gap, 0, 0];
   }
 
+  function setCompare(motion, mode = 'ghost') {
+    compare?.dispose();
+    compare = null;
+    compareMode = mode;
+    if (motion && mode !== 'off') {
+      const offset = mode === 'beside' && current ? besideOffset(current.motion, motion) : [0, 0, 0];
+      compare = createLayer(scene, motion, { ghost: true, offset, modelDetail: contactDetail });
+      compare.setTrailBodies(trailNames(motion));
+      compare.setContacts(contactDetail, arrowLength());
+      compare.trails.visible = trailsOn;
+      compare.arrowsGroup.visible = arrowsOn;
+      compare.seek(time);
+    }
+    updateScene();
+    requestRender();
+  }
+
+  // A small step forward (playing, stepping, scrubbing on) redraws only where things moved; a
+  // step back shortens the trails everywhere, and a leap draws a long stretch of them: all of it.
   function seek(t) {
-    player?.seek(t);
+    const step = t - time;
+    time = t;
+    current?.seek(t);
+    compare?.seek(t);
+    requestRender({ partial: step >= 0 && step <= 0.25 });
+  }
+
+  // A still pose (from the pose sliders) drawn as a ghost of the current character.
+  let preview = null;
+  function setPosePreview(poses) {
+    if (!poses || !current) {
+      if (preview) { scene.remove(preview); disposeBodies(preview); preview = null; requestRender(); }
+      return;
+    }
+    if (!preview) {
+      preview = buildBodies(current.motion.model);
+      preview.name = 'pose-preview';
+      ghostly(preview, 0.5);
+      scene.add(preview);
+    }
+    for (const node of preview.children) {
+      const pose = poses[node.userData.body];
+      if (!pose) continue;
+      node.position.fromArray(pose.position);
+      const [w, x, y, z] = pose.quaternion;
+      node.quaternion.set(x, y, z, w);
+    }
     requestRender();
   }
 
@@ -239,13 +232,31 @@ export function createViewport(container) {
 
   return {
     scene, camera, renderer, orbit, stats,
-    requestRender, addAnimator, setMotion, seek, project,
-    reframe: () => { if (current) frameBounds(motionBounds(current)); requestRender(); },
+    requestRender, addAnimator, setMotion, setCompare, seek, project, setPosePreview,
+    renderNow: loop.renderNow,
+    reframe: () => { if (current) frameBounds(motionBounds(current.motion)); requestRender(); },
     get sceneRadius() { return sceneRadius; },
-    get bodies() { return bodies; },
+    get bodies() { return current?.bodies ?? null; },
+    get current() { return current; },
+    get compare() { return compare; },
+    get trailBodies() { return current ? trailNames(current.motion) : []; },
+    setTrailBodies(names) {
+      trailChoice = [...names];
+      current?.setTrailBodies(trailNames(current.motion));
+      compare?.setTrailBodies(trailNames(compare.motion));
+      seek(time);
+    },
+    // The full model of the current character (contact points in body frames), if the server has it.
+    setModelDetail(detail) {
+      contactDetail = detail;
+      current?.setContacts(detail, arrowLength());
+      compare?.setContacts(detail, arrowLength());
+      seek(time);
+    },
     setShadows(on) { renderer.shadowMap.enabled = on; scene.traverse((o) => { if (o.material) o.material.needsUpdate = true; }); requestRender(); },
-    setGrid(on) { gridUniforms.uGridOpacity.value = on ? 1 : 0; requestRender(); },
-    setTrails(on) { trails.visible = on; requestRender(); },
+    setGrid(on) { setGrid(on); requestRender(); },
+    setTrails(on) { trailsOn = on; for (const l of [current, compare]) if (l) l.trails.visible = on; requestRender(); },
+    setArrows(on) { arrowsOn = on; for (const l of [current, compare]) if (l) l.arrowsGroup.visible = on; requestRender(); },
     // A sentence over the view (e.g. "Solving…" before the first motion); '' hides it.
     setHint(text) { hint.textContent = text; hint.hidden = !text; },
   };

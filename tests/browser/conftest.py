@@ -46,9 +46,17 @@ def base_url(physanim_server) -> str:
 
 @pytest.fixture
 def console_errors(page):
-    """Console errors and uncaught exceptions of the page, collected while the test runs."""
+    """Console errors and uncaught exceptions of the page, collected while the test runs. Chromium
+    logs every refused request too ("Failed to load resource"); those carry their URL, so a test
+    can allow the ones it provokes on purpose (a 422 for an invalid spec) and nothing else."""
     errors: list[str] = []
-    page.on("console", lambda m: errors.append(f"console: {m.text}") if m.type == "error" else None)
+
+    def on_console(m):
+        if m.type == "error":
+            url = (m.location or {}).get("url", "")
+            errors.append(f"console: {m.text}" + (f" [{url}]" if url else ""))
+
+    page.on("console", on_console)
     page.on("pageerror", lambda e: errors.append(f"pageerror: {e}"))
     return errors
 

@@ -100,4 +100,27 @@ def test_an_articulated_motion_plays_with_the_same_player(page: Page, physanim_s
     page.evaluate(f"physanim.seek({DURATION / 2})")
     page.wait_for_timeout(100)
     page.locator(".app").screenshot(path=str(artifacts / "articulated.png"))
+
+    # Trails of chosen bodies: all three at first (a small figure); unticking one removes its trail.
+    trails = "physanim.viewport.current.trails.children.map((l) => l.userData.body)"
+    assert sorted(set(page.evaluate(trails))) == sorted(motion["bodies"])
+    page.locator("#gui .lil-title", has_text="Trails of bodies").click()
+    page.locator("#gui .lil-controller", has_text="base").get_by_role("checkbox").uncheck()
+    assert sorted(set(page.evaluate(trails))) == ["lower.link", "upper link"]
+
+    # The plots' cursor is the timeline's: pressing on a plot scrubs to that time.
+    plot = page.locator("[data-plot=coordinates] .u-over").bounding_box()
+    page.mouse.click(plot["x"] + plot["width"] * 0.25, plot["y"] + plot["height"] / 2)
+    assert abs(page.evaluate("physanim.state.time") - DURATION * 0.25) < 0.05 * DURATION
+    assert not page.evaluate("physanim.state.playing")
+
+    # Orbit: dragging on the empty view turns the camera about its target.
+    view = page.locator("#viewport canvas").bounding_box()
+    before = page.evaluate("physanim.viewport.camera.position.toArray()")
+    page.mouse.move(view["x"] + 60, view["y"] + 60)
+    page.mouse.down()
+    page.mouse.move(view["x"] + 160, view["y"] + 80, steps=5)
+    page.mouse.up()
+    after = page.evaluate("physanim.viewport.camera.position.toArray()")
+    assert max(abs(a - b) for a, b in zip(after, before, strict=True)) > 0.05
     assert console_errors == []

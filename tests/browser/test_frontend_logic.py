@@ -1,22 +1,103 @@
-"""The page's pure modules (playback: Motion -> keyframe tracks; spec paths; commands), run by
-node's own test runner so they stay plain ES modules with no test framework to install."""
+"""The page's pure modules, run by node: its own test files (node's test runner, no framework to
+install), and two cross-checks against the server's code: the page's forward kinematics (pose
+previews) against physanim.dynamics.body_poses on the built-in models, and the page's reading of
+a packed Motion against the Motion it was packed from."""
 
+import json
+import math
+import re
 import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
+from studio_page import synthetic_motion
+
+from physanim.api.routes.packed import pack_motion, unpack_motion
+from physanim.dynamics import body_poses
+from physanim.models import list_models, load_model
 
 FRONTEND = Path(__file__).resolve().parents[2] / "frontend"
+SCRIPT = Path(__file__).resolve().parent / "page_logic.mjs"
 
 
-def test_frontend_node_tests():
-    node = shutil.which("node")
-    if node is None:
+@pytest.fixture(scope="module")
+def node() -> str:
+    found = shutil.which("node")
+    if found is None:
         pytest.skip("node is not installed")
     if not (FRONTEND / "node_modules" / "three").is_dir():
         pytest.fail("frontend/node_modules is missing: run `npm ci` in frontend/")
+    return found
+
+
+def run_page(node: str, *args: str) -> dict:
+    run = subprocess.run([node, str(SCRIPT), *args], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr[-3000:]
+    return json.loads(run.stdout)
+
+
+def test_frontend_node_tests(node):
     files = sorted(str(p.relative_to(FRONTEND)) for p in (FRONTEND / "tests").glob("*.test.js"))
     assert files, "no frontend tests found"
     run = subprocess.run([node, "--test", *files], cwd=FRONTEND, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout[-6000:] + run.stderr[-2000:]
+
+
+def random_configuration(model, rng: np.random.Generator) -> np.ndarray:
+    q = []
+    for b in model.bodies:
+        j = b.joint
+        if j.type in ("revolute", "prismatic"):
+            q.append(rng.uniform(-1.2, 1.2))
+        elif j.type == "planar":
+            q += [rng.uniform(-1, 1), rng.uniform(0, 1), rng.uniform(-math.pi, math.pi)]
+        elif j.type in ("ball", "free"):
+            quat = rng.normal(size=4)
+            q += ([rng.uniform(-1, 1), rng.uniform(0, 1), rng.uniform(-1, 1)] if j.type == "free" else []) \
+                + list(quat / np.linalg.norm(quat))
+    return np.array(q)
+
+
+@pytest.mark.parametrize("name", list_models())
+def test_page_kinematics_agree_with_the_servers_body_poses(node, tmp_path, name):
+    model = load_model(name)
+    rng = np.random.default_rng(7)
+    samples = np.array([random_configuration(model, rng) for _ in range(5)])
+    (tmp_path / "model.json").write_text(model.model_dump_json())
+    (tmp_path / "q.json").write_text(json.dumps(samples.tolist()))
+    page = run_page(node, "poses", str(tmp_path / "model.json"), str(tmp_path / "q.json"))
+    assert page["names"] == model.coordinate_names()
+    expected = body_poses(model, samples)
+    for k, poses in enumerate(page["poses"]):
+        for body, (position, quaternion) in expected.items():
+            assert np.allclose(poses[body]["position"], position[k], atol=1e-9), (name, body, k)
+            q_page, q_server = np.array(poses[body]["quaternion"]), quaternion[k]
+            assert min(np.abs(q_page - q_server).max(), np.abs(q_page + q_server).max()) < 1e-9, (name, body, k)
+
+
+def test_a_packed_motion_reads_back_as_the_motion_in_the_page_and_in_python(node, tmp_path):
+    motion = synthetic_motion()
+    data = pack_motion(motion)
+    (tmp_path / "m.packed").write_bytes(data)
+    expected = {k: v for k, v in motion.items() if k != "solver_state"}
+    for read in (run_page(node, "unpack", str(tmp_path / "m.packed")), unpack_motion(data)):
+        assert read.keys() == expected.keys()
+        assert read["times"] == expected["times"] and read["coordinates"] == expected["coordinates"]  # float64: exact
+        for name in ("handles", "model", "solver", "validity", "kind"):
+            assert read[name] == expected[name]
+        assert np.allclose(read["bodies"]["a"]["position"], expected["bodies"]["a"]["position"], rtol=1e-7, atol=1e-7)
+        assert np.allclose(read["forces"]["f"], expected["forces"]["f"], rtol=1e-7)
+        assert np.allclose(read["contacts"]["toe"]["position"], expected["contacts"]["toe"]["position"], atol=1e-7)
+        assert read["contacts"]["toe"]["body"] == "a"
+    assert len(data) < len(json.dumps(expected)) / 2
+
+
+def test_the_page_preloads_every_module_it_starts_with():
+    html = (FRONTEND / "index.html").read_text()
+    preloaded = set(re.findall(r'<link rel="modulepreload" href="([^"]+)">', html))
+    sources = {f"/src/{p.name}" for p in (FRONTEND / "src").glob("*.js")} - {"/src/main.js"}
+    assert {p for p in preloaded if p.startswith("/src/")} == sources
+    for href in preloaded:
+        assert (FRONTEND / href.lstrip("/")).is_file(), href

@@ -1,131 +1,97 @@
-"""The studio page with the particle, in real Chromium against a live server.
-
-What a person would check: the page solves and draws the particle, plays it, and dragging the
-end marker's arrow with the mouse re-solves and plays a motion that ends where it was dropped.
-"""
+"""A person's path through the studio with the particle, in real Chromium against a live server:
+load, solve, watch progress, play, scrub, speed, single-step, drag the end marker with the mouse,
+see the new motion end where it was dropped (and the old one as a ghost), undo, redo; and an
+invalid field explained next to the field."""
 
 import json
-import urllib.request
 
 from playwright.sync_api import Page, expect
-
-SOLVE_TIMEOUT_MS = 60_000
-
-# Pixel statistics of the viewport canvas (the renderer keeps its drawing buffer), and the
-# colour around one page point.
-CANVAS_STATS_JS = """(point) => {
-  const c = document.querySelector('#viewport canvas');
-  const t = document.createElement('canvas');
-  t.width = c.width; t.height = c.height;
-  const g = t.getContext('2d');
-  g.drawImage(c, 0, 0);
-  const data = g.getImageData(0, 0, c.width, c.height).data;
-  const colors = new Set();
-  for (let i = 0; i < data.length; i += 4 * 7) colors.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
-  let around = null;
-  if (point) {
-    const r = c.getBoundingClientRect();
-    const x = Math.round((point.x - r.left) * c.width / r.width);
-    const y = Math.round((point.y - r.top) * c.height / r.height);
-    const p = g.getImageData(x - 2, y - 2, 5, 5).data;
-    around = [];
-    for (let i = 0; i < p.length; i += 4) around.push([p[i], p[i + 1], p[i + 2]]);
-  }
-  return { width: c.width, height: c.height, distinct: colors.size, around,
-           corner: Array.from(g.getImageData(2, 2, 1, 1).data.slice(0, 3)) };
-}"""
+from studio_page import CANVAS_STATS_JS, chroma, get_json, hex_rgb, state, unexpected, wait_for_new_motion
 
 
-def wait_for_new_motion(page: Page, previous_job_id: str | None) -> dict:
-    """Waits until the page plays the result of a job other than `previous_job_id`; returns that job."""
-    page.wait_for_function(
-        """(prev) => { const s = window.physanim?.state;
-             return s && s.job && s.motionJobId === s.jobId && s.jobId !== prev; }""",
-        arg=previous_job_id, timeout=SOLVE_TIMEOUT_MS)
-    return page.evaluate("physanim.state.job")
+def particle_x(page: Page) -> float:
+    return page.evaluate("physanim.bodyPosition('particle')[0]")
 
 
-def state(page: Page, expr: str):
-    return page.evaluate(f"physanim.state.{expr}")
+def test_particle_path_solve_play_scrub_drag_undo(page: Page, physanim_server, console_errors, artifacts):
+    page.goto("/?autosolve=0")
+    # The kinds come from GET /api/tasks; the form is generated from the particle's schema.
+    expect(page.get_by_label("task kind")).to_have_value("particle")
+    expect(page.locator("[data-field=mass] label")).to_contain_text("kg")
+    expect(page.locator("[data-field=max_force] input")).to_have_attribute("placeholder", "none")
+    expect(page.locator(".status-text")).to_contain_text("Press Solve")
 
-
-def server_job(base: str, job_id: str) -> dict:
-    with urllib.request.urlopen(f"{base}/api/jobs/{job_id}", timeout=10) as r:
-        return json.load(r)
-
-
-def hex_rgb(color: str) -> tuple[int, int, int]:
-    return tuple(int(color[i:i + 2], 16) for i in (1, 3, 5))
-
-
-def chroma(rgb) -> tuple[float, float, float]:
-    total = sum(rgb) or 1
-    return tuple(c / total for c in rgb)
-
-
-def test_particle_page_solves_plays_and_resolves_after_a_drag(page: Page, physanim_server, console_errors, artifacts):
-    page.goto("/")
-
-    # On load the page solves the default spec once.
-    first = wait_for_new_motion(page, None)
-    assert first["status"] == "succeeded", first
-    expect(page.locator(".status-badge")).to_have_text("succeeded")
-    expect(page.locator(".status-text")).to_contain_text("Solved")
-    expect(page.locator(".solver-report")).to_contain_text("iterations")
-    expect(page.locator(".solver-report")).to_contain_text("objective")
-
-    # The Solve button submits a new job for the spec in the editor.
+    # Solve, and the solver's progress arrives from the job's events.
     page.get_by_role("button", name="Solve", exact=True).click()
-    job = wait_for_new_motion(page, first["id"])
-    assert job["status"] == "succeeded"
-    motion = state(page, "motion")
-    spec = state(page, "spec")
-    assert motion["kind"] == "particle"
+    job = wait_for_new_motion(page, None)
+    assert job["status"] == "succeeded", job
+    expect(page.locator(".status-badge")).to_have_text("succeeded")
+    expect(page.locator(".progress")).to_contain_text("iteration")
+    assert page.evaluate("physanim.state.job.progress.iteration") >= 1
+    expect(page.locator(".progress-chart canvas")).to_have_count(1)
+    expect(page.locator(".solver-report")).to_contain_text("objective")
+    motion, spec = state(page, "motion"), state(page, "spec")
     assert abs(motion["coordinates"]["x"][-1] - spec["end"]) < 1e-6
     assert [h["name"] for h in motion["handles"]] == ["start", "end"]
+    # the URL now reopens this result
+    assert page.evaluate("location.search") == f"?job={job['id']}"
 
-    # The canvas has drawn something, and the particle is where the page says it is.
+    # The canvas shows the sphere where the page says the particle is.
     page.evaluate(f"physanim.seek({motion['times'][-1] / 2})")
-    page.wait_for_function("physanim.state.framesRendered > 0")
     page.wait_for_timeout(100)
     particle = page.evaluate("physanim.bodyPosition('particle')")
-    assert abs(particle[0] - spec["start"] - (spec["end"] - spec["start"]) / 2) < 0.1 * abs(spec["end"] - spec["start"])
+    assert abs(particle[0] - (spec["start"] + spec["end"]) / 2) < 0.1
     stats = page.evaluate(CANVAS_STATS_JS, page.evaluate(f"physanim.project({json.dumps(particle)})"))
-    assert stats["width"] > 300 and stats["height"] > 200
-    assert stats["distinct"] > 50, stats  # not a uniform fill: floor, grid, lights, the sphere
+    assert stats["width"] > 300 and stats["distinct"] > 50, stats
     sphere = chroma(hex_rgb(motion["model"]["bodies"][0]["geometry"][0]["color"]))
-    near = [max(abs(a - b) for a, b in zip(chroma(p), sphere, strict=True)) < 0.08 and sum(p) > 120
-            for p in stats["around"]]
-    assert any(near), f"no pixel of the sphere's colour at the particle: {stats['around']}"
+    assert any(max(abs(a - b) for a, b in zip(chroma(p), sphere, strict=True)) < 0.08 and sum(p) > 120
+               for p in stats["around"]), f"no pixel of the sphere's colour at the particle: {stats['around']}"
     page.locator(".app").screenshot(path=str(artifacts / "particle-solved.png"))
 
-    # Frames advance while playing, and the particle moves on screen (counted, not timed:
-    # software WebGL on a busy machine may draw only a few frames a second) ...
-    page.evaluate("physanim.play()")
-    f0, t0 = state(page, "framesRendered"), state(page, "time")
-    x0 = page.evaluate("physanim.project(physanim.bodyPosition('particle')).x")
+    # Play: frames advance and the particle moves (counted, not timed) ...
+    page.evaluate("physanim.seek(0)")
+    page.get_by_role("button", name="play", exact=True).click()
+    f0 = state(page, "framesRendered")
+    x0 = particle_x(page)
     page.wait_for_function("f0 => physanim.state.framesRendered >= f0 + 5", arg=f0, timeout=20_000)
-    t1 = state(page, "time")
-    x1 = page.evaluate("physanim.project(physanim.bodyPosition('particle')).x")
-    assert state(page, "playing")
-    assert t1 != t0 and x1 != x0
-    # ... and stop when nothing moves (render on demand, no busy loop).
-    page.evaluate("physanim.pause()")
+    assert state(page, "playing") and particle_x(page) != x0
+    # ... and stop when paused (render on demand, no busy loop).
+    page.get_by_role("button", name="pause", exact=True).click()
     page.wait_for_timeout(200)
     idle = state(page, "framesRendered")
     page.wait_for_timeout(500)
     assert state(page, "framesRendered") - idle <= 1
 
+    # Scrub with the mouse: press on the scrubber and drag to three quarters of its track.
+    box = page.locator(".scrub").bounding_box()
+    y = box["y"] + box["height"] / 2
+    page.mouse.move(box["x"] + 10, y)
+    page.mouse.down()
+    page.mouse.move(box["x"] + box["width"] * 0.5, y, steps=5)
+    page.mouse.move(box["x"] + box["width"] * 0.75, y, steps=5)
+    page.mouse.up()
+    t = state(page, "time")
+    assert 0.6 < t / motion["times"][-1] < 0.9, t
+    assert not state(page, "playing")
+    i = max(k for k, tk in enumerate(motion["times"]) if tk <= t)
+    assert motion["coordinates"]["x"][i] - 1e-6 <= particle_x(page) <= motion["coordinates"]["x"][i + 1] + 1e-6
+    # Single-step: the next sample exactly; speed and loop are the timeline's controls.
+    page.get_by_role("button", name="next sample", exact=True).click()
+    assert state(page, "time") == motion["times"][i + 1]
+    page.get_by_label("playback speed").select_option("0.5")
+    assert page.evaluate("physanim.settings.timeScale") == 0.5
+    page.locator("#timeline").get_by_label("loop").uncheck()
+    assert page.evaluate("physanim.settings.loop") is False
+
     # Drag the end marker's X arrow along +x with real mouse events.
     old_end = spec["end"]
-    assert page.evaluate("physanim.handlePositions().end[0]") == old_end
     page.evaluate("physanim.seek(0)")
     arrow = page.evaluate("physanim.gizmoArrow('X')")
     assert arrow is not None, "the end handle has no gizmo"
     page.mouse.move(arrow["x"], arrow["y"])
     page.mouse.down()
-    for i in range(1, 16):
-        page.mouse.move(arrow["x"] + 8 * i, arrow["y"])
+    for k in range(1, 16):
+        page.mouse.move(arrow["x"] + 8 * k, arrow["y"])
     page.locator(".app").screenshot(path=str(artifacts / "particle-dragging.png"))
     page.mouse.up()
 
@@ -135,55 +101,83 @@ def test_particle_page_solves_plays_and_resolves_after_a_drag(page: Page, physan
     new_end = sent["end"]
     assert new_end > old_end + 0.05, (old_end, new_end)
     assert sent["start"] == spec["start"]  # only the bound field changed
-    assert server_job(physanim_server.url, dragged["id"])["spec"]["end"] == new_end
+    assert "warm_start" not in sent         # the particle's schema has no warm_start field
+    assert get_json(f"{physanim_server.url}/api/jobs/{dragged['id']}")["spec"]["end"] == new_end
     motion = state(page, "motion")
-    assert abs(motion["coordinates"]["x"][-1] - new_end) < 1e-6
-    assert abs(motion["coordinates"]["x"][-1] - old_end) > 0.05
+    assert abs(motion["coordinates"]["x"][-1] - new_end) < 1e-6   # ends at the new target
     assert abs(motion["bodies"]["particle"]["position"][-1][0] - new_end) < 1e-6
     assert page.evaluate("physanim.handlePositions().end[0]") == new_end
-    expect(page.locator(".spec-text")).to_have_value(json.dumps(sent, indent=2))
+    expect(page.locator("[data-field=end] input")).to_have_value(str(new_end))
     assert state(page, "playing"), "the new motion plays"
-    page.wait_for_timeout(300)
-    page.locator(".app").screenshot(path=str(artifacts / "particle-after-drag.png"))
 
-    # Ctrl+Z undoes the drag: the old end comes back and is solved again.
-    page.mouse.click(5, 5)  # focus the page, not the editor
+    # Before and after: the motion before the drag, as a ghost, then side by side.
+    compare = page.locator("#gui .lil-controller", has_text="compare").locator("select")
+    compare.select_option("ghost")
+    ghost_end = page.evaluate("physanim.viewport.compare.motion.coordinates.x.at(-1)")
+    assert abs(ghost_end - old_end) < 1e-6
+    assert page.evaluate("physanim.viewport.compare.group.position.toArray()") == [0, 0, 0]
+    compare.select_option("side by side")
+    assert page.evaluate("physanim.viewport.compare.group.position.z") < 0
+    expect(page.locator("#plots")).to_contain_text("x (compared)")
+    page.evaluate(f"physanim.seek({motion['times'][-1] * 0.6})")
+    page.wait_for_timeout(200)
+    page.locator(".app").screenshot(path=str(artifacts / "particle-after-drag-beside.png"))
+    compare.select_option("off")
+    assert page.evaluate("physanim.viewport.compare") is None
+
+    # Ctrl+Z undoes the drag: the old end comes back and is solved again; Ctrl+Shift+Z redoes it.
+    page.mouse.click(5, 5)  # focus the page, not a field
     page.keyboard.press("Control+z")
     undone = wait_for_new_motion(page, dragged["id"])
-    assert undone["status"] == "succeeded"
     assert state(page, "lastSubmittedSpec")["end"] == old_end
     assert abs(state(page, "motion")["coordinates"]["x"][-1] - old_end) < 1e-6
+    page.keyboard.press("Control+Shift+z")
+    wait_for_new_motion(page, undone["id"])
+    assert abs(state(page, "motion")["coordinates"]["x"][-1] - new_end) < 1e-6
 
-    assert console_errors == []
+    assert unexpected(console_errors) == []
 
 
-def test_invalid_spec_is_explained_next_to_the_editor(page: Page, physanim_server, console_errors, artifacts):
+def test_an_invalid_field_is_explained_next_to_it(page: Page, physanim_server, console_errors, artifacts):
     page.goto("/?autosolve=0")
-    expect(page.locator(".status-text")).to_contain_text("Press Solve")
-    editor = page.locator(".spec-text")
-    errors = page.locator(".spec-errors")
+    mass = page.locator("[data-field=mass]")
+    expect(mass).to_be_visible()
 
-    # Not JSON: said here, nothing sent.
-    editor.fill('{"kind": "particle", "mass": }')
-    page.get_by_role("button", name="Solve", exact=True).click()
-    expect(errors).to_be_visible()
-    expect(errors).to_contain_text("not valid JSON")
+    # Text that is no number is refused here, next to the field; nothing is sent.
+    mass.locator("input").fill("heavy")
+    mass.locator("input").press("Enter")
+    expect(mass.locator(".field-error")).to_have_text('"heavy" is not a number')
     assert state(page, "jobId") is None
 
-    # JSON the server refuses: its 422 details, by field, in words.
-    editor.fill(json.dumps({"kind": "particle", "mass": -1.0, "start": 0.0, "end": 1.0}))
-    page.get_by_role("button", name="Solve", exact=True).click()
-    expect(errors).to_contain_text("mass")
+    # A number the server refuses: its 422 in words, next to the field, and the field marked.
+    mass.locator("input").fill("-1")
+    mass.locator("input").press("Enter")
     expect(page.locator(".status-badge")).to_have_text("rejected")
-    page.locator(".app").screenshot(path=str(artifacts / "particle-422.png"))
+    expect(mass.locator(".field-error")).to_contain_text("must be greater than 0")
+    expect(mass.locator("input")).to_have_attribute("aria-invalid", "true")
+    expect(page.locator("[data-field=end] .field-error")).to_be_hidden()
+    page.locator(".app").screenshot(path=str(artifacts / "particle-422-form.png"))
 
-    # Fixed, it solves and the message goes away.
-    editor.fill(json.dumps({"kind": "particle", "mass": 2.0, "start": 0.0, "end": 0.5, "steps": 40}))
-    page.get_by_role("button", name="Solve", exact=True).click()
+    # Undo puts back the valid mass; it solves and the message goes away.
+    page.mouse.click(5, 5)
+    page.keyboard.press("Control+z")
     job = wait_for_new_motion(page, None)
     assert job["status"] == "succeeded"
-    expect(errors).to_be_hidden()
-    assert abs(state(page, "motion")["coordinates"]["x"][-1] - 0.5) < 1e-6
-    # A 422 is a response the page expects, but Chromium logs every failed request; only
-    # errors of the page's own code count here.
-    assert [e for e in console_errors if "422" not in e] == []
+    expect(mass.locator(".field-error")).to_be_hidden()
+    expect(mass.locator("input")).to_have_value("1")
+
+    # The raw JSON: not JSON is said there; a spec the server refuses, field by field.
+    page.get_by_role("tab", name="JSON").click()
+    editor = page.locator(".spec-text")
+    editor.fill('{"kind": "particle", "mass": }')
+    page.get_by_role("button", name="Solve", exact=True).click()
+    expect(page.locator(".spec-errors")).to_contain_text("not valid JSON")
+    editor.fill(json.dumps({"kind": "particle", "mass": 1.0, "steps": 2, "teleport": True}))
+    page.get_by_role("button", name="Solve", exact=True).click()
+    expect(page.locator(".spec-errors")).to_contain_text("steps")
+    expect(page.locator(".spec-errors")).to_contain_text("teleport")
+    page.get_by_role("tab", name="Form").click()
+    expect(page.locator("[data-field=steps] .field-error")).to_contain_text("greater than or equal to 3")
+    expect(page.locator(".form-errors")).to_contain_text("teleport: is not a field of this spec")
+    # A 422 is a response the page expects; Chromium logs it as a failed request all the same.
+    assert unexpected(console_errors, allowed=("422",)) == []

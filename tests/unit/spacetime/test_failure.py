@@ -35,3 +35,13 @@ def test_the_iteration_limit_says_so() -> None:
     assert motion.violated_constraints  # where the last iterate stands
     status, error = job_outcome(motion)
     assert status == "failed" and error["code"] == "iteration_limit"
+
+
+def test_the_grid_step_ignores_rounding_gaps_where_phases_meet() -> None:
+    """A take-off of 0.484 s put two boundary samples 1e-17 s apart; that is not a step of the grid."""
+    import numpy as np
+
+    from physanim.spacetime.validity import _grid_step
+
+    t = np.concatenate([np.linspace(0.0, 0.484, 12), np.linspace(0.484 + 1e-17, 1.0, 9)])
+    assert _grid_step(t) == pytest.approx(0.484 / 11, rel=1e-12)  # the finer of the two phases' steps

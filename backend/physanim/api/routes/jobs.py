@@ -6,12 +6,11 @@ from collections.abc import AsyncIterator
 
 from fastapi import APIRouter, Body, Header, Query, Request
 from fastapi.concurrency import run_in_threadpool
-from fastapi.responses import Response, StreamingResponse
+from fastapi.responses import StreamingResponse
 
 from physanim.api import services
 from physanim.api.deps import EngineDep, StoreDep
 from physanim.api.schemas import ErrorPublic, JobPublic, JobsPublic, ValidationErrorPublic
-from physanim.motion import Motion
 from physanim.tasks import TaskSpec
 
 router = APIRouter(prefix="/jobs", tags=["jobs"])
@@ -45,14 +44,6 @@ def get_job(store: StoreDep, job_id: str) -> JobPublic:
 def cancel_job(store: StoreDep, engine: EngineDep, job_id: str) -> JobPublic:
     """Cancel a queued job at once, or stop a running one (stop flag, then kill after a grace period)."""
     return JobPublic.of(services.cancel_job(store, engine, job_id))
-
-
-@router.get("/{job_id}/result", operation_id="jobs-result",
-            responses={200: {"model": Motion, "description": "the Motion"}, **NOT_FOUND,
-                       409: {"model": ErrorPublic, "description": "not finished yet"}})
-def job_result(store: StoreDep, job_id: str) -> Response:
-    """The Motion of a finished job (also of an infeasible one: its last iterate)."""
-    return Response(services.job_result(store, job_id), media_type="application/json")
 
 
 @router.get("/{job_id}/events", operation_id="jobs-events", responses={

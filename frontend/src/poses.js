@@ -1,0 +1,79 @@
+// Where a spec keeps keyframe poses (joint coordinates a motion must pass through), found from
+// the kind's form model so the pose sliders work for any kind that has them. Pure. A pose is:
+//   1. an object whose name says pose or keyframe, with number values by coordinate name
+//      ("pose": {"knee": 0.4}; a dict, or fixed number fields);
+//   2. in a list whose name says pose or keyframe, each item an object holding such an object
+//      (its field named like pose, q, coordinates, angles or joints, else its first dict of
+//      numbers) and optionally a time ("time", "t" or "at", s).
+// Searched at the top of the spec and one object below it.
+
+import { childNode, isNumeric } from './schemaform.js';
+import { sampleSeries } from './playback.js';
+
+const saysPose = (k) => /pose|keyframe/i.test(k);
+const POSE_KEYS = /^(pose|q|coordinates|angles|joints|values)$/i;
+const TIME_KEYS = ['time', 't', 'at'];
+const join = (path, key) => (path === '' ? String(key) : `${path}.${key}`);
+const QUATERNION = /_q[wxyz]$/; // a ball or free joint's quaternion: not a slider's business
+
+const numbersObject = (n) => n?.type === 'object' && (isNumeric(n.values) || (n.fields.length > 0 && n.fields.every(isNumeric)));
+
+function poseOf(node, path, value, label, time = null, timePath = null) {
+  return { label, path, node, time, timePath, keys: Object.keys(value ?? {}), fixed: node.fields.filter(isNumeric).map((f) => f.key), open: isNumeric(node.values) };
+}
+
+// [{label, path, node, time, timePath, keys, fixed, open}] for every pose in the spec.
+export function findPoses(model, spec) {
+  if (!model || model.type !== 'object') return [];
+  const out = [];
+  const levels = [{ node: model, path: '', value: spec }];
+  for (const f of model.fields) if (f.type === 'object' && spec?.[f.key] && !saysPose(f.key)) levels.push({ node: f, path: f.key, value: spec[f.key] });
+  for (const { node, path, value } of levels) {
+    for (const f of node.fields) {
+      if (!saysPose(f.key)) continue;
+      const p = join(path, f.key);
+      const v = value?.[f.key];
+      if (numbersObject(f) && v && typeof v === 'object') out.push(poseOf(f, p, v, f.label));
+      if (f.type === 'array' && f.items?.type === 'object' && Array.isArray(v)) {
+        const item = f.items;
+        const inner = item.fields.find((x) => numbersObject(x) && POSE_KEYS.test(x.key)) ?? item.fields.find(numbersObject);
+        if (!inner) continue;
+        const tk = TIME_KEYS.find((k) => item.fields.some((x) => x.key === k && isNumeric(x)));
+        v.forEach((it, i) => {
+          const time = tk && typeof it?.[tk] === 'number' ? it[tk] : null;
+          const label = `${f.label} ${i + 1}${time === null ? '' : ` at ${time} s`}`;
+          out.push(poseOf(inner, join(join(p, i), inner.key), it?.[inner.key], label, time, tk ? join(join(p, i), tk) : null));
+        });
+      }
+    }
+  }
+  return out;
+}
+
+// The coordinates a pose's sliders offer: its own keys and fixed fields, and (for an open dict)
+// every coordinate of the motion that is not a quaternion component.
+export function poseCoordinates(pose, motion) {
+  const names = [...pose.fixed, ...pose.keys.filter((k) => !pose.fixed.includes(k))];
+  if (pose.open) for (const n of Object.keys(motion?.coordinates ?? {})) if (!names.includes(n) && !QUATERNION.test(n)) names.push(n);
+  return names;
+}
+
+// A slider's range for one coordinate: the schema's bounds, else the joint's limits in the full
+// model, else a turn either way for an angle, a metre either way of the current value for a length.
+export function sliderRange(pose, name, value, detail) {
+  const node = childNode(pose.node, name);
+  if (node?.min !== undefined && node?.max !== undefined) return [node.min, node.max];
+  const joint = detail?.bodies?.map((b) => b.joint).find((j) => (j?.name ?? '') === name);
+  if (joint && joint.lower != null && joint.upper != null) return [joint.lower, joint.upper];
+  if (joint?.type === 'prismatic' || /_(x|y|z)$/.test(name)) return [value - 1, value + 1];
+  return [-Math.PI, Math.PI];
+}
+
+// The value a slider starts at: the spec's, else the motion's at the pose's time (or its start).
+export function poseValue(spec, pose, name, motion) {
+  const own = pose.path.split('.').reduce((v, k) => (v == null ? undefined : v[k]), spec)?.[name];
+  if (typeof own === 'number') return own;
+  const series = motion?.coordinates?.[name];
+  if (series?.length) return sampleSeries(motion.times, series, pose.time ?? motion.times[0]);
+  return 0;
+}

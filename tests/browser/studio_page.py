@@ -1,0 +1,134 @@
+"""What the studio's browser tests share: waiting for motions, reading the page's state, the
+server's jobs, pixels of the canvas, and glTF files read back in plain Python."""
+
+import base64
+import json
+import struct
+import time
+import urllib.request
+
+import numpy as np
+from playwright.sync_api import Page
+
+SOLVE_TIMEOUT_MS = 60_000
+
+# Pixel statistics of the viewport canvas (the renderer keeps its drawing buffer), and the
+# colour around one page point.
+CANVAS_STATS_JS = """(point) => {
+  const c = document.querySelector('#viewport canvas');
+  const t = document.createElement('canvas');
+  t.width = c.width; t.height = c.height;
+  const g = t.getContext('2d');
+  g.drawImage(c, 0, 0);
+  const data = g.getImageData(0, 0, c.width, c.height).data;
+  const colors = new Set();
+  for (let i = 0; i < data.length; i += 4 * 7) colors.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+  let around = null;
+  if (point) {
+    const r = c.getBoundingClientRect();
+    const x = Math.round((point.x - r.left) * c.width / r.width);
+    const y = Math.round((point.y - r.top) * c.height / r.height);
+    const p = g.getImageData(x - 2, y - 2, 5, 5).data;
+    around = [];
+    for (let i = 0; i < p.length; i += 4) around.push([p[i], p[i + 1], p[i + 2]]);
+  }
+  return { width: c.width, height: c.height, distinct: colors.size, around };
+}"""
+
+
+def wait_for_new_motion(page: Page, previous_job_id: str | None, timeout: int = SOLVE_TIMEOUT_MS) -> dict:
+    """Waits until the page plays the result of a job other than `previous_job_id`; returns that job."""
+    page.wait_for_function(
+        """(prev) => { const s = window.physanim?.state;
+             return s && s.job && s.motionJobId === s.jobId && s.jobId !== prev; }""",
+        arg=previous_job_id, timeout=timeout)
+    return page.evaluate("physanim.state.job")
+
+
+def state(page: Page, expr: str):
+    return page.evaluate(f"physanim.state.{expr}")
+
+
+def get_json(url: str) -> dict:
+    with urllib.request.urlopen(url, timeout=10) as r:
+        return json.load(r)
+
+
+def submit_and_wait(base: str, spec: dict, timeout_s: float = 60) -> dict:
+    """Solves a spec through the REST API (not the page) and returns the finished job."""
+    req = urllib.request.Request(f"{base}/api/jobs", data=json.dumps(spec).encode(),
+                                 headers={"Content-Type": "application/json"}, method="POST")
+    with urllib.request.urlopen(req, timeout=10) as r:
+        job = json.load(r)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        job = get_json(f"{base}/api/jobs/{job['id']}")
+        if job["status"] in ("succeeded", "infeasible", "failed", "cancelled"):
+            return job
+        time.sleep(0.1)
+    raise TimeoutError(f"job {job['id']} did not finish in {timeout_s} s")
+
+
+def unexpected(errors: list[str], allowed: tuple[str, ...] = ()) -> list[str]:
+    """Console errors other than refused requests the test provoked on purpose: each of `allowed`
+    is an HTTP status ("422") that Chromium's "Failed to load resource" line may name."""
+    def expected(e: str) -> bool:
+        return "Failed to load resource" in e and any(f"status of {code}" in e for code in allowed)
+    return [e for e in errors if not expected(e)]
+
+
+def hex_rgb(color: str) -> tuple[int, int, int]:
+    return tuple(int(color[i:i + 2], 16) for i in (1, 3, 5))
+
+
+def chroma(rgb) -> tuple[float, float, float]:
+    total = sum(rgb) or 1
+    return tuple(c / total for c in rgb)
+
+
+# --- glTF, read without three.js ----------------------------------------------------------------
+COMPONENTS = {5126: ("f", 4), 5125: ("I", 4), 5123: ("H", 2), 5121: ("B", 1)}
+WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}
+
+
+def gltf_accessor(gltf: dict, index: int) -> list:
+    """The values of one accessor of a glTF file whose buffers are embedded data: URIs."""
+    acc = gltf["accessors"][index]
+    view = gltf["bufferViews"][acc["bufferView"]]
+    uri = gltf["buffers"][view["buffer"]]["uri"]
+    assert uri.startswith("data:"), "buffers are embedded"
+    data = base64.b64decode(uri.split(",", 1)[1])
+    fmt, size = COMPONENTS[acc["componentType"]]
+    width = WIDTH[acc["type"]]
+    start = view.get("byteOffset", 0) + acc.get("byteOffset", 0)
+    stride = view.get("byteStride", size * width)
+    rows = [struct.unpack_from(f"<{width}{fmt}", data, start + i * stride) for i in range(acc["count"])]
+    return [r[0] if width == 1 else list(r) for r in rows]
+
+
+def gltf_animation(gltf: dict) -> dict[tuple[str, str], tuple[list, list]]:
+    """{(node name, 'translation' | 'rotation'): (times, values)} of the first animation."""
+    anim = gltf["animations"][0]
+    out = {}
+    for ch in anim["channels"]:
+        sampler = anim["samplers"][ch["sampler"]]
+        node = gltf["nodes"][ch["target"]["node"]]["name"]
+        times, values = gltf_accessor(gltf, sampler["input"]), gltf_accessor(gltf, sampler["output"])
+        out[(node, ch["target"]["path"])] = (times, values)
+    return out
+
+
+def synthetic_motion(n: int = 50) -> dict:
+    """A small Motion with every field a packed Motion carries (contacts too) and a solver_state."""
+    t = np.linspace(0, 1, n)
+    return {
+        "kind": "test", "times": t.tolist(),
+        "coordinates": {"x": np.sin(t).tolist(), "knee": (t / 3).tolist()},
+        "forces": {"f": np.cos(t).tolist(), "contact:toe:normal": (9.81 * t).tolist()},
+        "bodies": {"a": {"position": np.c_[t, t * 2, -t].tolist(), "quaternion": [[1.0, 0.0, 0.0, 0.0]] * n}},
+        "contacts": {"toe": {"body": "a", "position": np.c_[t, 0 * t, 0 * t].tolist()}},
+        "model": {"name": "m", "bodies": [{"name": "a", "geometry": []}]},
+        "solver": {"name": "none", "status": "succeeded", "return_status": "-", "iterations": 0, "wall_time_s": 0.0},
+        "validity": {}, "handles": [{"name": "h", "label": "", "position": [1.0, 2.0, 3.0], "bind": {"x": "end"}}],
+        "violated_constraints": [], "solver_state": {"x": list(range(1000))},
+    }
