@@ -21,6 +21,7 @@ from physanim.jobs.zygote import JOB_NICENESS
 from physanim.settings import get_settings
 
 STOP_POLL_S = 0.05
+PREPARE_GRACE_S = 60  # s a worker may spend preparing a solver without sending heartbeats
 _store: JobStore | None = None  # made in the worker before it forks, so a work-horse starts connected
 
 
@@ -46,7 +47,8 @@ def perform(job_id: str) -> str:
     try:
         if not store.claim(job_id, f"rq:{worker}"):
             return "not claimed"  # cancelled while queued, or already taken: never run twice
-        redis.set(alive_key(job_id), worker, ex=max(1, round(3 * settings.heartbeat_s)))
+        # nx: the worker may already have set it for longer (it prepares the next solver meanwhile)
+        redis.set(alive_key(job_id), worker, ex=max(1, round(3 * settings.heartbeat_s)), nx=True)
         checked, stop = 0.0, False
 
         def should_stop() -> bool:  # one Redis round trip at most every STOP_POLL_S
@@ -68,6 +70,9 @@ class PhysanimWorker(Worker):
     def fork_work_horse(self, job: Any, queue: Any) -> None:
         super().fork_work_horse(job, queue)
         # In the worker, after the fork: the next work-horse of this structure inherits the solver.
+        # Building it holds up this process's heartbeats, so the job's liveness lasts through it.
+        self.connection.set(alive_key(job.id), self.name,
+                            ex=max(PREPARE_GRACE_S, round(3 * get_settings().heartbeat_s)))
         if _store is not None and job.args:
             record = _store.get(job.args[0])
             if record is not None:
@@ -75,6 +80,7 @@ class PhysanimWorker(Worker):
                     tasks.prepare(tasks.parse_spec(record.spec))
                 except Exception:  # the job meets the same problem itself and reports it
                     pass
+        self.connection.set(alive_key(job.id), self.name, ex=max(1, round(3 * get_settings().heartbeat_s)))
 
     def maintain_heartbeats(self, job: Any) -> None:
         super().maintain_heartbeats(job)
