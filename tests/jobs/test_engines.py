@@ -80,7 +80,7 @@ def test_a_job_past_its_time_limit_fails_as_timed_out(deployment_factory) -> Non
     with httpx.Client(base_url=d.url, timeout=60) as client:
         job = client.post("/api/jobs", json=SLOW).json()
         job = wait_for(client, job["id"], finished)
-        assert job["status"] == "failed" and job["error"]["code"] == "timeout", job
+        assert job["status"] == "failed" and job["error"]["code"] == "timeout", job["error"]
 
 
 def test_a_restart_keeps_results(deployment_factory) -> None:

@@ -43,9 +43,13 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
             store.fail_running(job_id, "exception", f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=8)}")
         return "failed"
     status, error = job_outcome(motion)
-    if status == "cancelled" and timed_out() and not should_stop():
-        status, error = "failed", {"code": "timeout", "details": None,
-                                   "message": f"the job ran past its time limit of {timeout_s:g} s and was stopped"}
+    if status not in ("succeeded", "infeasible") and timed_out() and not should_stop():
+        # Past the deadline the solver was told to stop, and it ends however it can: IPOPT says
+        # User_Requested_Stop, or reports an error when RQ's hard time limit fired inside a callback.
+        ended = motion.solver.return_status
+        status, error = "failed", {"code": "timeout", "details": {"return_status": ended},
+                                   "message": f"the job ran past its time limit of {timeout_s:g} s and was "
+                                              f"stopped (the solver ended with {ended})"}
     store.finish(job_id, status, error=error, motion_json=motion.model_dump_json())
     return status
 
