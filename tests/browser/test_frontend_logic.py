@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 from studio_page import synthetic_motion
 
-from physanim.api.routes.packed import pack_motion, unpack_motion
 from physanim.dynamics import body_poses
 from physanim.models import list_models, load_model
+from physanim.packing import pack_motion, unpack_motion
 
 FRONTEND = Path(__file__).resolve().parents[2] / "frontend"
 SCRIPT = Path(__file__).resolve().parent / "page_logic.mjs"

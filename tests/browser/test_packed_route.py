@@ -1,6 +1,6 @@
 """GET /api/jobs/{id}/result?format=json|packed (backend/physanim/api/routes/packed.py), on its own
 router over a real job store: JSON exactly as stored, packed read back to the same Motion, and
-the errors of the route it replaces. (Not a browser test; it lives here until the route is wired.)"""
+the errors of the route it replaces. (Not a browser test; it shares the synthetic motion of studio_page.)"""
 
 import json
 
@@ -12,6 +12,7 @@ from studio_page import synthetic_motion
 from physanim.api.errors import install_error_handlers
 from physanim.api.routes import packed
 from physanim.jobs.store import JobStore
+from physanim.packing import unpack_motion
 
 
 @pytest.fixture
@@ -43,7 +44,7 @@ def test_json_is_the_stored_text_and_packed_reads_back_to_the_same_motion(client
     as_packed = http.get(f"/api/jobs/{job_id}/result", params={"format": "packed"})
     assert as_packed.status_code == 200
     assert as_packed.headers["content-type"] == packed.PACKED_MEDIA_TYPE
-    read = packed.unpack_motion(as_packed.content)
+    read = unpack_motion(as_packed.content)
     assert read["times"] == motion["times"] and read["handles"] == motion["handles"]
     assert "solver_state" not in read
     assert len(as_packed.content) < len(as_json.content) / 2
