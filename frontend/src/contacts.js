@@ -4,8 +4,7 @@
 //
 // Convention (shared with the backend): a force series named "contact:<point>:<component>" is
 // the ground's force on that contact point, world frame (y up). Components: "normal" (y),
-// "tangent_x", "tangent_z", or plain "x", "y", "z" ("fx" ... too). Also read: "<point>.fx",
-// "<point>.fy", "<point>.fz" when <point> is one of the model's contact points (the jump's names). A point's world position comes
+// "tangent_x", "tangent_z", or plain "x", "y", "z" ("fx" ... too). A point's world position comes
 // from the Motion's `contacts` field ({point: {body, position: [[x, y, z], ...]}}) when it has
 // one, else from the model's contact points (body-frame positions, as GET /api/models/{name}
 // gives them) carried along by the body's sampled pose.
@@ -13,13 +12,9 @@
 import { sampleIndex } from './playback.js';
 
 export const CONTACT_PREFIX = 'contact:';
-const DOTTED = /^(.+)\.f([xyz])$/;
-
-// Whether a force series is a contact force (points: the model's contact point names, if known).
-export function isContactSeries(name, points = []) {
-  if (name.startsWith(CONTACT_PREFIX)) return true;
-  const m = DOTTED.exec(name);
-  return Boolean(m && points.includes(m[1]));
+// Whether a force series is a contact force.
+export function isContactSeries(name) {
+  return name.startsWith(CONTACT_PREFIX);
 }
 
 // "normal" -> 1 (y), "tangent_x" -> 0, "z" -> 2; null for a component with no world axis.
@@ -32,14 +27,9 @@ export function componentAxis(component) {
 }
 
 // {point: [series name for x, for y, for z]} (null where a component is absent).
-export function contactForceSeries(forces, points = []) {
+export function contactForceSeries(forces) {
   const out = {};
   for (const name of Object.keys(forces ?? {})) {
-    const dotted = DOTTED.exec(name);
-    if (dotted && points.includes(dotted[1]) && !name.startsWith(CONTACT_PREFIX)) {
-      (out[dotted[1]] ??= [null, null, null])['xyz'.indexOf(dotted[2])] = name;
-      continue;
-    }
     if (!name.startsWith(CONTACT_PREFIX)) continue;
     const parts = name.slice(CONTACT_PREFIX.length).split(':');
     if (parts.length < 2) continue;
@@ -79,7 +69,7 @@ export function modelContactPoints(model) {
 // points that have both forces and positions; `missing` names those with forces only.
 export function contactArrows(motion, modelDetail = null) {
   const local = modelContactPoints(modelDetail);
-  const series = contactForceSeries(motion.forces, Object.keys(local));
+  const series = contactForceSeries(motion.forces);
   const arrows = [];
   const missing = [];
   for (const [point, names] of Object.entries(series)) {

@@ -4,7 +4,7 @@
 // timeline. A compared motion's series are drawn dashed beside the current ones.
 
 import uPlot from 'uplot';
-import { isContactSeries, modelContactPoints } from './contacts.js';
+import { isContactSeries } from './contacts.js';
 import { sampleSeries } from './playback.js';
 
 const PALETTE = ['#ffb454', '#6cb6ff', '#5fd38d', '#f47c7c', '#c79bff', '#4dd4d4', '#e6d36a', '#ff8ad8'];
@@ -90,12 +90,11 @@ function createChart(el, title, { onSeek }) {
   return { setSeries, showTime, get chart() { return chart; }, get names() { return names; } };
 }
 
-// The series of `motion` split by what they are: {forces, contacts, coordinates}; points: the
-// model's contact point names, when known.
-export function splitSeries(motion, points = []) {
+// The series of `motion` split by what they are: {forces, contacts, coordinates}.
+export function splitSeries(motion) {
   const forces = {};
   const contacts = {};
-  for (const [k, v] of Object.entries(motion?.forces ?? {})) (isContactSeries(k, points) ? contacts : forces)[k] = v;
+  for (const [k, v] of Object.entries(motion?.forces ?? {})) (isContactSeries(k) ? contacts : forces)[k] = v;
   return { forces, contacts, coordinates: motion?.coordinates ?? {} };
 }
 
@@ -122,8 +121,8 @@ export function createPlots(el, { bus, onSeek }) {
 
   function draw() {
     if (!motion) return;
-    const mine = splitSeries(motion, points);
-    const theirs = compared ? splitSeries(compared, points) : null;
+    const mine = splitSeries(motion);
+    const theirs = compared ? splitSeries(compared) : null;
     el.querySelector('[data-plot=contacts]').hidden = Object.keys(mine.contacts).length === 0;
     el.dataset.count = String(Object.keys(mine.contacts).length ? 3 : 2);
     for (const [k, chart] of Object.entries(charts)) {
@@ -137,8 +136,6 @@ export function createPlots(el, { bus, onSeek }) {
   const soon = () => { if (!queued) { queued = true; queueMicrotask(() => { queued = false; draw(); }); } };
   bus.on('motion', ({ motion: m }) => { motion = m; soon(); });
   bus.on('compare', (c) => { compared = c?.motion ?? null; soon(); });
-  let points = [];
-  bus.on('model-detail', (detail) => { points = Object.keys(modelContactPoints(detail)); soon(); });
   let playing = false;
   let time = 0;
   bus.on('playing', (p) => { playing = p; if (!p) for (const c of Object.values(charts)) c.showTime(time); });

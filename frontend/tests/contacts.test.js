@@ -58,9 +58,8 @@ test('without Motion.contacts, a model\'s body-frame contact point is carried by
   closeVec(carriedPoint({ position: [[1, 2, 3]], quaternion: [[0, 1, 0, 0]] }, [0, 1, 0])[0], [1, 1, 3], 1e-12);
 });
 
-test('"<point>.fx" series count as contact forces when the model has that contact point', () => {
-  const forces = { 'heel.fx': [1], 'heel.fy': [2], 'knee.fx': [3], ankle_motor: [4] };
-  assert.deepEqual(contactForceSeries(forces, ['heel', 'toe']), { heel: ['heel.fx', 'heel.fy', null] });
-  assert.deepEqual(contactForceSeries(forces), {});
-  assert.ok(isContactSeries('heel.fy', ['heel']) && !isContactSeries('knee.fx', ['heel']) && isContactSeries('contact:a:x'));
+test('only "contact:<point>:<component>" series are contact forces', () => {
+  const forces = { 'heel.fx': [1], 'contact:heel:normal': [2], ankle_motor: [4] };
+  assert.deepEqual(contactForceSeries(forces), { heel: [null, 'contact:heel:normal', null] });
+  assert.ok(isContactSeries('contact:a:x') && !isContactSeries('heel.fx') && !isContactSeries('ankle_motor'));
 });

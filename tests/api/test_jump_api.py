@@ -22,7 +22,7 @@ def test_submit_a_jump_follow_it_and_re_solve_warm(live_server) -> None:
         assert motion["kind"] == "jump" and motion["solver"]["status"] == "succeeded"
         (handle,) = motion["handles"]
         assert handle["bind"] == {"x": "target.x"} and handle["position"][0] == 0.3
-        assert {"ankle_motor", "heel.fy", "toe.fx"} <= set(motion["forces"])
+        assert {"ankle_motor", "contact:heel:normal", "contact:toe:tangent_x"} <= set(motion["forces"])
         assert motion["validity"]["resimulated_flight_landing_error_m"] < 0.01
         assert motion["solver_state"]["structure"] and not motion["solver_state"]["warm_started"]
 

@@ -2,7 +2,7 @@
 
 Samples are the transcription's nodes, each time once (Hermite-Simpson's knots and midpoints; a
 phase boundary shows the phase that starts there). Forces are the actuator controls by actuator
-name and the ground force on each contact point by component ("heel.fx", "heel.fy", N).
+name and the ground force on each contact point (`contact:heel:normal`, `contact:heel:tangent_x`, N).
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import numpy as np
 
 from physanim.dynamics import body_poses
 from physanim.models.geometry import BodyDisplay, DisplayModel
-from physanim.motion import BodyTrack, Handle, Motion, SolverReport
+from physanim.motion import BodyTrack, Handle, Motion, SolverReport, contact_series
 from physanim.spacetime.solve import Solution
 from physanim.spacetime.validity import dynamics_residual
 
@@ -31,10 +31,7 @@ def solution_motion(solution: Solution, *, kind: str, handles: list[Handle] | No
         bodies[name] = BodyTrack(position=[list(position)] * t.size, quaternion=[[1.0, 0.0, 0.0, 0.0]] * t.size)
     forces: dict[str, list[float]] = {a.name: u[:, k].tolist() for k, a in enumerate(model.actuators)}
     contacts = [c.name for b in model.bodies for c in b.contacts]
-    axes = "xy" if model.planar else "xyz"
-    for k, name in enumerate(contacts):
-        for axis in axes:
-            forces[f"{name}.f{axis}"] = force[:, k, "xyz".index(axis)].tolist()
+    forces |= {name: f.tolist() for name, f in contact_series(contacts, force, model.planar).items()}
     r = solution.result
     figures = {"dynamics_residual_Nm": dynamics_residual(solution)}
     figures.update(validity or {})

@@ -17,7 +17,7 @@ from pydantic import BeforeValidator, Field, PlainSerializer, field_validator
 
 from physanim import dynamics as D
 from physanim.models import Model, list_models, load_model
-from physanim.motion import BodyTrack, Motion, SolverReport
+from physanim.motion import BodyTrack, Motion, SolverReport, contact_series  # noqa: F401  (re-exported)
 from physanim.settings import get_settings
 from physanim.tasks.base import SpecBase
 
@@ -153,17 +153,6 @@ def recorded(n_steps: int, every: int | None) -> np.ndarray:
     """Indices of the samples a Motion keeps out of n_steps + 1: every k-th, and always the last."""
     k = every or max(1, -(-n_steps // (MAX_RECORDED_SAMPLES - 1)))
     return np.unique(np.r_[np.arange(0, n_steps + 1, k), n_steps])
-
-
-def contact_series(names: Sequence[str], forces: np.ndarray, planar: bool) -> dict[str, np.ndarray]:
-    """Named series of contact forces (N, n_contacts, 3), world frame: normal = y, tangents x (and z in 3D)."""
-    out: dict[str, np.ndarray] = {}
-    for k, name in enumerate(names):
-        out[f"contact:{name}:normal"] = forces[:, k, 1]
-        out[f"contact:{name}:tangent_x"] = forces[:, k, 0]
-        if not planar:
-            out[f"contact:{name}:tangent_z"] = forces[:, k, 2]
-    return out
 
 
 def floating_base_dofs(model: Model) -> list[int]:

@@ -98,7 +98,8 @@ def test_the_motion_plays(jump) -> None:
     n = len(motion.times)
     assert np.all(np.diff(motion.times) > 0)
     assert set(motion.coordinates) == set(solution.problem.model.coordinate_names())
-    assert {"ankle_motor", "knee_motor", "neck_motor", "heel.fx", "heel.fy", "toe.fx", "toe.fy"} <= set(motion.forces)
+    assert {"ankle_motor", "knee_motor", "neck_motor", "contact:heel:tangent_x", "contact:heel:normal",
+            "contact:toe:tangent_x", "contact:toe:normal"} <= set(motion.forces)
     assert all(len(b.position) == n == len(b.quaternion) for b in motion.bodies.values())
     assert motion.solver_state["structure"] and len(motion.solver_state["x"]) == solution.result.x.size
 
