@@ -13,7 +13,7 @@ from collections.abc import Mapping, Sequence
 from typing import Annotated, Any
 
 import numpy as np
-from pydantic import BeforeValidator, Field, PlainSerializer, field_validator
+from pydantic import BeforeValidator, Field, PlainSerializer, ValidationInfo, field_validator
 
 from physanim import dynamics as D
 from physanim.models import Model, list_models, load_model
@@ -102,6 +102,21 @@ def check_vector(value: Mapping[str, float] | Sequence[float] | None, known: Seq
     elif len(value) != len(known):
         raise ValueError(f"give {len(known)} values ({', '.join(known)}), or a mapping from name to value; "
                          f"got {len(value)}")
+
+
+def checked_initial_state(value: Mapping[str, float] | Sequence[float] | None,
+                          info: ValidationInfo) -> Mapping[str, float] | Sequence[float] | None:
+    """A field validator for a spec's `q0` and `v0` (after its `model`): names the model knows,
+    coordinates for q0 and velocities for v0, and a q0 that makes a configuration (no zero quaternion).
+
+    Use: `_initial_state = field_validator("q0", "v0")(checked_initial_state)`."""
+    if (model := info.data.get("model")) is not None:
+        if info.field_name == "q0":
+            check_vector(value, model.coordinate_names(), "a coordinate")
+            configuration(model, value)
+        else:
+            check_vector(value, model.velocity_names(), "a velocity")
+    return value
 
 
 def configuration(model: Model, value: Mapping[str, float] | Sequence[float] | None) -> np.ndarray:

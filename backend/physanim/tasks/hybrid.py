@@ -27,7 +27,7 @@ from physanim.tasks._dynamics_common import (
     ModelRef,
     articulated_motion,
     check_names,
-    check_vector,
+    checked_initial_state,
     configuration,
     contact_series,
     recorded,
@@ -100,12 +100,12 @@ class HybridSpec(SpecBase):
                 raise ValueError(f"{name!r} has {len(series)} values for {len(times)} sample times")
         return given
 
+    _initial_state = field_validator("q0", "v0")(checked_initial_state)
+
     @field_validator("q0", "v0")
     @classmethod
     def _state_of_force_dofs(cls, state: StateGiven, info: ValidationInfo) -> StateGiven:
-        if (model := info.data.get("model")) is not None:
-            names = model.coordinate_names() if info.field_name == "q0" else model.velocity_names()
-            check_vector(state, names, "a coordinate" if info.field_name == "q0" else "a velocity")
+        if info.data.get("model") is not None:
             followed = sorted(set(state or {}) & set(info.data.get("motion", {}))) if isinstance(state, dict) else []
             if followed:
                 raise ValueError(f"{', '.join(map(repr, followed))} follow their given motion from its start")

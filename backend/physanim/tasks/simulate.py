@@ -24,7 +24,7 @@ from physanim.tasks._dynamics_common import (
     Samples,
     articulated_motion,
     check_names,
-    check_vector,
+    checked_initial_state,
     configuration,
     contact_series,
     recorded,
@@ -60,20 +60,7 @@ class SimulateSpec(SpecBase):
     output_every: int | None = Field(default=None, ge=1, le=1_000_000, description="keep every k-th step in the "
                                      "Motion (and the last); default: at most 2001 samples")
 
-    @field_validator("q0")
-    @classmethod
-    def _known_coordinates(cls, q0: StateGiven, info: ValidationInfo) -> StateGiven:
-        if (model := info.data.get("model")) is not None:
-            check_vector(q0, model.coordinate_names(), "a coordinate")
-            configuration(model, q0)  # a zero quaternion fails here
-        return q0
-
-    @field_validator("v0")
-    @classmethod
-    def _known_velocities(cls, v0: StateGiven, info: ValidationInfo) -> StateGiven:
-        if (model := info.data.get("model")) is not None:
-            check_vector(v0, model.velocity_names(), "a velocity")
-        return v0
+    _initial_state = field_validator("q0", "v0")(checked_initial_state)
 
     @field_validator("dt")
     @classmethod
