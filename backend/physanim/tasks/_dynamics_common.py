@@ -19,7 +19,7 @@ from physanim import dynamics as D
 from physanim.models import Model, list_models, load_model
 from physanim.motion import BodyTrack, Motion, SolverReport, contact_series  # noqa: F401  (re-exported)
 from physanim.settings import get_settings
-from physanim.tasks.base import SpecBase
+from physanim.tasks.base import SpecBase, step_count  # noqa: F401  (re-exported)
 
 MAX_RECORDED_SAMPLES = 2001  # what a Motion carries by default: enough to play and plot, small enough to send
 
@@ -152,16 +152,6 @@ def velocity(model: Model, value: Mapping[str, float] | Sequence[float] | None) 
     elif value is not None:
         v = np.asarray(value, dtype=float)
     return v
-
-
-def step_count(duration: float, dt: float) -> int:
-    """Steps of dt in duration, within the server's limit (a ValueError names both)."""
-    n = max(1, int(round(duration / dt)))
-    limit = get_settings().max_steps
-    if n > limit:
-        raise ValueError(f"{duration:g} s in steps of {dt:g} s is {n} steps; at most {limit} are allowed on this "
-                         "server (use a longer step or a shorter duration)")
-    return n
 
 
 def recorded(n_steps: int, every: int | None) -> np.ndarray:

@@ -2,7 +2,7 @@
 
 from typing import Annotated
 
-from pydantic import AfterValidator, BaseModel, ConfigDict
+from pydantic import AfterValidator, BaseModel, ConfigDict, ValidationInfo
 
 from physanim.settings import get_settings
 
@@ -30,3 +30,22 @@ def _check_duration(value: float) -> float:
 # Limits live in settings, so these are checked at validation time, not by the solver.
 StepsLimit = Annotated[int, AfterValidator(_check_steps)]
 DurationLimit = Annotated[float, AfterValidator(_check_duration)]
+
+
+def step_count(duration: float, dt: float) -> int:
+    """Steps of dt in duration, within the server's limit (a ValueError names both)."""
+    n = max(1, int(round(duration / dt)))
+    limit = get_settings().max_steps
+    if n > limit:
+        raise ValueError(f"{duration:g} s in steps of {dt:g} s is {n} steps; at most {limit} are allowed on this "
+                         "server (use a longer step or a shorter duration)")
+    return n
+
+
+def dt_within_step_limit(dt: float, info: ValidationInfo) -> float:
+    """A field validator for a spec's `dt` (after its `duration`): duration / dt steps within the limit.
+
+    Use: `_steps_within_limit = field_validator("dt")(dt_within_step_limit)`."""
+    if (duration := info.data.get("duration")) is not None:
+        step_count(duration, dt)
+    return dt

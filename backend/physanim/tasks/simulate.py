@@ -33,7 +33,7 @@ from physanim.tasks._dynamics_common import (
     velocity,
 )
 from physanim.tasks._rollout import cached_rollout, run_rollout
-from physanim.tasks.base import DurationLimit, SpecBase
+from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit
 
 StateGiven = dict[str, float] | list[float] | None
 
@@ -62,12 +62,7 @@ class SimulateSpec(SpecBase):
 
     _initial_state = field_validator("q0", "v0")(checked_initial_state)
 
-    @field_validator("dt")
-    @classmethod
-    def _steps_within_limit(cls, dt: float, info: ValidationInfo) -> float:
-        if (duration := info.data.get("duration")) is not None:
-            step_count(duration, dt)
-        return dt
+    _steps_within_limit = field_validator("dt")(dt_within_step_limit)
 
     @field_validator("controls")
     @classmethod

@@ -23,8 +23,7 @@ from physanim.control.paths import Interpolation, KeyframedPath
 from physanim.models.library import list_models
 from physanim.motion import Motion
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
-from physanim.settings import get_settings
-from physanim.tasks.base import DurationLimit, SpecBase
+from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 Name = Annotated[str, Field(min_length=1, max_length=32, pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
@@ -162,13 +161,7 @@ class TrackingSpec(SpecBase):
     dt: float = Field(default=1e-3, ge=1e-5, le=0.05, description="simulation step (s)")
     integrator: Literal["rk4", "euler"] = "rk4"
 
-    @field_validator("dt")
-    @classmethod
-    def _steps(cls, dt: float, info: ValidationInfo) -> float:
-        steps, limit = info.data.get("duration", 0.0) / dt, get_settings().max_steps
-        if steps > limit:
-            raise ValueError(f"duration / dt = {steps:.0f} steps; at most {limit} are allowed on this server")
-        return dt
+    _steps_within_limit = field_validator("dt")(dt_within_step_limit)
 
     @field_validator("coordination")
     @classmethod

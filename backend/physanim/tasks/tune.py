@@ -26,8 +26,7 @@ from physanim.control.recording import full_trajectory, motion_from_rollout
 from physanim.control.skills import SETTLE_S, forward_terms, learn_skills, tune_gait
 from physanim.motion import Motion, SolverReport
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
-from physanim.settings import get_settings
-from physanim.tasks.base import DurationLimit, SpecBase
+from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 GaitParameter = Literal["amplitude", "frequency", "phase", "offset", "kp", "kd"]
@@ -126,13 +125,7 @@ class TuneSpec(SpecBase):
                 raise ValueError(f"term {k} (reach) needs a target [x, y, z] (m)")
         return terms
 
-    @field_validator("dt")
-    @classmethod
-    def _steps(cls, dt: float, info: ValidationInfo) -> float:
-        steps, limit = info.data.get("duration", 0.0) / dt, get_settings().max_steps
-        if steps > limit:
-            raise ValueError(f"duration / dt = {steps:.0f} steps; at most {limit} are allowed on this server")
-        return dt
+    _steps_within_limit = field_validator("dt")(dt_within_step_limit)
 
 
 def structure_key(spec: TuneSpec) -> str:
