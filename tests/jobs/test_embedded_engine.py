@@ -16,14 +16,6 @@ SLOW = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_f
 QUICK = {**SLOW, "steps": 50, "max_force": None}
 
 
-@pytest.fixture
-def store(tmp_path: Path) -> JobStore:
-    store = JobStore(f"sqlite:///{tmp_path / 'jobs.sqlite3'}")
-    store.migrate()
-    yield store
-    store.close()
-
-
 def wait_status(store: JobStore, job_id: str, statuses: tuple[str, ...], timeout: float = 60):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:

@@ -1,22 +1,12 @@
 """run_job on its own: how a job past its deadline ends, whatever the solver made of the stop."""
 
-from pathlib import Path
 
-import pytest
 
 from physanim import tasks
 from physanim.jobs import runner
 from physanim.jobs.store import JobStore
 
 ITERATING = {"kind": "particle", "steps": 400, "duration": 2.0, "end": 2.0, "max_force": 2.1}
-
-
-@pytest.fixture
-def store(tmp_path: Path) -> JobStore:
-    store = JobStore(f"sqlite:///{tmp_path / 'jobs.sqlite3'}")
-    store.migrate()
-    yield store
-    store.close()
 
 
 def claimed(store: JobStore, spec: dict) -> str:
@@ -33,17 +23,22 @@ def test_a_stop_at_the_deadline_is_a_timeout(store: JobStore) -> None:
     assert job.error["details"]["return_status"] == "User_Requested_Stop"
 
 
-def test_a_solver_error_after_the_deadline_is_a_timeout(store: JobStore, monkeypatch) -> None:  # noqa: ANN001
-    """RQ's hard time limit is a signal that raises in whatever Python runs next; IPOPT may then
-    end with an error status of its own rather than User_Requested_Stop (seen once in CI)."""
+def solver_ending_with(return_status: str, monkeypatch) -> None:  # noqa: ANN001
+    """Make the task's solve end as a failed solver would, with this IPOPT return status."""
     real_solve = tasks.solve
 
     def solve_then_fail(spec, **kw):  # noqa: ANN001, ANN202
         motion = real_solve(spec, **kw)
-        motion.solver.status, motion.solver.return_status = "failed", "NonIpopt_Exception_Thrown"
+        motion.solver.status, motion.solver.return_status = "failed", return_status
         return motion
 
     monkeypatch.setattr(runner.tasks, "solve", solve_then_fail)
+
+
+def test_a_solver_error_after_the_deadline_is_a_timeout(store: JobStore, monkeypatch) -> None:  # noqa: ANN001
+    """RQ's hard time limit is a signal that raises in whatever Python runs next; IPOPT may then
+    end with an error status of its own rather than User_Requested_Stop (seen once in CI)."""
+    solver_ending_with("NonIpopt_Exception_Thrown", monkeypatch)
     job_id = claimed(store, ITERATING)
     assert runner.run_job(store, job_id, lambda: False, timeout_s=1e-9) == "failed"
     job = store.get(job_id)
@@ -53,14 +48,7 @@ def test_a_solver_error_after_the_deadline_is_a_timeout(store: JobStore, monkeyp
 
 
 def test_a_solver_error_before_the_deadline_stays_a_solver_failure(store: JobStore, monkeypatch) -> None:  # noqa: ANN001
-    real_solve = tasks.solve
-
-    def solve_then_fail(spec, **kw):  # noqa: ANN001, ANN202
-        motion = real_solve(spec, **kw)
-        motion.solver.status, motion.solver.return_status = "failed", "Restoration_Failed"
-        return motion
-
-    monkeypatch.setattr(runner.tasks, "solve", solve_then_fail)
+    solver_ending_with("Restoration_Failed", monkeypatch)
     job_id = claimed(store, ITERATING)
     assert runner.run_job(store, job_id, lambda: False, timeout_s=600) == "failed"
     assert store.get(job_id).error["code"] == "solver_failed"
