@@ -397,6 +397,57 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /api/graphs:
+    get:
+      tags:
+      - graphs
+      summary: List Graph Presets
+      description: Every graph preset, in brief; a `control_graph` spec's `graph` may name any of them.
+      operationId: graphs-list
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                items:
+                  $ref: '#/components/schemas/GraphSummary'
+                type: array
+                title: Response Graphs-List
+  /api/graphs/{name}:
+    get:
+      tags:
+      - graphs
+      summary: Get Graph Preset
+      description: 'The preset''s graph inline (a copy: editing it and sending it back as `graph` runs
+        the edited graph).'
+      operationId: graphs-get
+      parameters:
+      - name: name
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Name
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/GraphPreset'
+        '404':
+          description: no graph preset of that name
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
 components:
   schemas:
     Actuator:
@@ -1412,6 +1463,47 @@ components:
       - condition
       title: GraphEdge
       description: 'A transition of a control graph: from a state to another when its condition holds.'
+    GraphPreset:
+      properties:
+        name:
+          type: string
+          title: Name
+        model:
+          type: string
+          title: Model
+          description: the built-in model the graph is written for
+        graph:
+          additionalProperties: true
+          type: object
+          title: Graph
+          description: 'the graph inline: parameters, memory, initial, states (the shape a spec''s `graph`
+            takes, see docs/control_graph.md)'
+      type: object
+      required:
+      - name
+      - model
+      - graph
+      title: GraphPreset
+    GraphSummary:
+      properties:
+        name:
+          type: string
+          title: Name
+          description: what a spec's `graph` may say, e.g. 'raibert_hopper'
+        model:
+          type: string
+          title: Model
+          description: the built-in model the graph is written for (GET /api/models/{name})
+        states:
+          type: integer
+          title: States
+          description: number of states
+      type: object
+      required:
+      - name
+      - model
+      - states
+      title: GraphSummary
     GraphSwitch:
       properties:
         time:

@@ -4,7 +4,7 @@
 
 import { Vector3 } from 'three';
 import { createBus } from './bus.js';
-import { createCommandStack, setSpecFields } from './commands.js';
+import { createCommandStack, replaceSpec, setSpecFields } from './commands.js';
 import { createViewport } from './viewport.js';
 import { createHandles } from './handles.js';
 import { createTimeline } from './timeline.js';
@@ -16,6 +16,8 @@ import { createPosePanel } from './posepanel.js';
 import { createGui } from './gui.js';
 import { createExporters } from './exporters.js';
 import { createSession } from './session.js';
+import { createGraphView } from './graphview.js';
+import { switchMarks } from './graphlayout.js';
 
 performance.mark('physanim-modules-loaded'); // every module fetched and evaluated (bench/studio_bench.py)
 const bus = createBus();
@@ -40,6 +42,8 @@ const task = createTaskPanel($('task'), {
   onSolve: () => session.solveFromPanel(),
   defaultSpec: () => session.defaultFor(state.spec.kind),
 });
+// A control graph's picture; its edits replace the spec (a preset's name becomes its data).
+const graphView = createGraphView($('graph'), { bus, getSpec: () => state.spec, commit: (spec, label) => commands.execute(replaceSpec(store, spec, label)) });
 const poses = createPosePanel($('poses'), { bus, viewport, onCommit: edit });
 const exporters = createExporters({ viewport, getMotion: () => state.motion, getJobId: () => state.motionJobId });
 const failed = (what) => (err) => jobs.showError({ code: 'export', message: `${what}: ${err.message}` });
@@ -70,6 +74,7 @@ bus.on('settings', () => gui.refresh());
 bus.on('motion', ({ motion }) => {
   const names = Object.keys(motion.bodies ?? {});
   gui.setTrailBodies(names, viewport.trailBodies);
+  timeline.setMarks(switchMarks(motion.graph)); // a control graph's transitions; none otherwise
 });
 bus.on('time', (t) => { state.time = t; viewport.seek(t); });
 bus.on('playing', (p) => { state.playing = p; });
@@ -92,7 +97,7 @@ session.start();
 
 // A small hook for tests and the console. Screen points are CSS pixels in page coordinates.
 window.physanim = {
-  state, bus, commands, settings, viewport, session, jobHistory,
+  state, bus, commands, settings, viewport, session, jobHistory, graphView,
   project: (xyz) => viewport.project(xyz),
   gizmoArrow: (axis = 'X') => { const w = handles.gizmoArrowWorld(axis); return w && viewport.project(w); },
   handlePositions: () => handles.positions(),

@@ -1,7 +1,8 @@
 // Play, pause, single-step, scrub, speed and loop. The timeline owns the playhead: it advances
 // it while playing (as a viewport animator, so frames stop when playback stops) and announces
 // every move on the bus as `time`; the viewport and the plots follow. Under the scrubber, the
-// spec's phases (phasestrip.js) on the same time axis.
+// spec's phases (phasestrip.js) on the same time axis, and marks at moments of the motion
+// (a control graph's transitions) that name what happened there on hover and seek on a click.
 
 import { sampleIndex, sampleSeries, timeRange } from './playback.js';
 import { createPhaseStrip } from './phasestrip.js';
@@ -16,6 +17,7 @@ const ICON = {
   pause: '<svg viewBox="0 0 16 16"><path d="M3 2h4v12H3zM9 2h4v12H9z"/></svg>',
 };
 
+const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const fmt = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(2) : v.toFixed(3)) : '–');
 
 export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () => {} }) {
@@ -30,6 +32,7 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
       <label class="loop" title="loop playback"><input type="checkbox" aria-label="loop"> loop</label>
     </div>
     <div class="phase-row"><div class="phase-track"></div></div>
+    <div class="mark-row"><div class="mark-track" hidden></div></div>
     <div class="sample-readout"></div>`;
   const playBtn = el.querySelector('[data-act=play]');
   const slider = el.querySelector('.scrub');
@@ -40,11 +43,15 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
   const strip = createPhaseStrip(el.querySelector('.phase-track'), { onCommit: onPhaseEdit });
   // The strip lies under the scrubber's track, so a phase boundary and the playhead line up.
   const phaseRow = el.querySelector('.phase-row');
+  const markRow = el.querySelector('.mark-row');
+  const markTrack = el.querySelector('.mark-track');
   function alignStrip() {
     const row = el.getBoundingClientRect();
     const r = slider.getBoundingClientRect();
-    phaseRow.style.paddingLeft = `${r.left - row.left}px`;
-    phaseRow.style.paddingRight = `${row.right - r.right}px`;
+    for (const band of [phaseRow, markRow]) {
+      band.style.paddingLeft = `${r.left - row.left}px`;
+      band.style.paddingRight = `${row.right - r.right}px`;
+    }
   }
   new ResizeObserver(alignStrip).observe(el);
   // The controls show the shared settings (lil-gui edits the same object).
@@ -129,9 +136,25 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
     setTime(motion.times[j]);
   }
 
+  // marks: [{time, label, title, color}]; drawn as ticks in percent of the motion's span.
+  let marks = [];
+  function drawMarks() {
+    const span = range.end - range.start;
+    const shown = span > 0 ? marks.filter((m) => m.time >= range.start && m.time <= range.end) : [];
+    markTrack.hidden = shown.length === 0;
+    markTrack.innerHTML = shown.map((m) => `
+      <div class="time-mark" style="left:${(100 * (m.time - range.start)) / span}%;--mark-color:${esc(m.color ?? '#ffb454')}"
+           data-time="${m.time}" title="${esc(m.title ?? m.label)}"><span class="mark-label">${esc(m.label)}</span></div>`).join('');
+  }
+  markTrack.addEventListener('click', (e) => {
+    const mark = e.target.closest('.time-mark');
+    if (mark) { pause(); setTime(Number(mark.dataset.time)); }
+  });
+
   function setMotion(m) {
     motion = m;
     range = timeRange(m);
+    drawMarks();
     strip.set(strip.phases, range);
     slider.min = String(range.start);
     slider.max = String(range.end);
@@ -148,6 +171,7 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
   return {
     setMotion, setTime, play, pause, step, showSettings,
     setPhases: (phases) => strip.set(phases, range),
+    setMarks: (list) => { marks = list ?? []; drawMarks(); },
     get phaseStrip() { return strip; },
     toggle: () => (playing ? pause() : play()),
     get time() { return time; },
