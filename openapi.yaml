@@ -937,7 +937,7 @@ components:
           default: raibert_hopper
         graph:
           $ref: '#/components/schemas/Graph'
-          description: 'the graph inline, or a preset''s name: raibert_hopper, simbicon_walk'
+          description: 'the graph inline, or a preset''s name: raibert_hopper, simbicon_walk, biped_run'
         parameters:
           additionalProperties:
             type: number
@@ -961,7 +961,7 @@ components:
             type: array
           - type: 'null'
           title: Q0
-          description: initial coordinates (m, rad)
+          description: initial coordinates (m, rad); default the preset's own (biped_run), else neutral
         v0:
           anyOf:
           - additionalProperties:
@@ -972,7 +972,7 @@ components:
             type: array
           - type: 'null'
           title: V0
-          description: initial velocities (m/s, rad/s)
+          description: initial velocities (m/s, rad/s); default the preset's own (biped_run), else zero
         pushes:
           items:
             $ref: '#/components/schemas/PushSpec'
@@ -1020,6 +1020,14 @@ components:
       title: ControlGraphSpec
       description: 'Simulate a figure under a control graph: states with PD, attitude, thrust and foot-placement
         laws.'
+      examples:
+      - duration: 5.0
+        graph: raibert_hopper
+        kind: control_graph
+        parameters:
+          speed: 0.5
+        q0:
+          base_y: 0.8
     DisplayModel:
       properties:
         name:
@@ -1823,6 +1831,22 @@ components:
       - times
       title: HybridSpec
       description: Per DOF, its force or its motion over time; the other is deduced.
+      examples:
+      - kind: hybrid
+        model: double_pendulum
+        motion:
+          shoulder:
+          - 0.0
+          - 0.5
+          - 0.0
+          - -0.5
+          - 0.0
+        times:
+        - 0.0
+        - 0.5
+        - 1.0
+        - 1.5
+        - 2.0
     InverseSpec:
       properties:
         kind:
@@ -1912,6 +1936,23 @@ components:
       title: InverseSpec
       description: The generalized forces (and, for a floating base, the contact forces) that produce
         a given motion.
+      examples:
+      - kind: inverse
+        model: pendulum
+        trajectory:
+          times:
+          - 0.0
+          - 0.5
+          - 1.0
+          - 1.5
+          - 2.0
+          values:
+            hinge:
+            - 0.0
+            - 0.4
+            - 0.8
+            - 0.4
+            - 0.0
     JobError:
       properties:
         code:
@@ -3759,6 +3800,30 @@ components:
       - phases
       title: SpacetimeSpec
       description: A spacetime-constraints problem and how to solve it.
+      examples:
+      - constraints:
+        - at: start
+          name: hanging
+          q:
+            hinge: 0.0
+          type: pose
+          v:
+            hinge: 0.0
+        - at: end
+          name: up
+          q:
+            hinge: 3.14159
+          type: pose
+          v:
+            hinge: 0.0
+        kind: spacetime
+        model: pendulum
+        objectives:
+        - type: torque_squared
+        phases:
+        - duration: 2.0
+          name: swing
+          steps: 60
     State:
       properties:
         name:
@@ -3972,6 +4037,40 @@ components:
       - objects
       title: TrackingSpec
       description: Objects follow invisible targets; the rules say how they keep together.
+      examples:
+      - duration: 3.0
+        kind: tracking
+        objects:
+        - controller: computed_torque
+          gains:
+            kd: 40
+            kp: 400
+          joints:
+            elbow:
+              keyframes:
+              - time: 0
+                value:
+                - 0
+              - time: 1.5
+                value:
+                - -1.5
+              - time: 3
+                value:
+                - 0
+            shoulder:
+              keyframes:
+              - time: 0
+                value:
+                - 0
+              - time: 1
+                value:
+                - 1.2
+              - time: 3
+                value:
+                - -0.6
+          model: double_pendulum
+          name: arm
+          type: figure
     Transition:
       properties:
         to:

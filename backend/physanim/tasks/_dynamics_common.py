@@ -17,9 +17,9 @@ from pydantic import BeforeValidator, Field, PlainSerializer, ValidationInfo, fi
 
 from physanim import dynamics as D
 from physanim.models import Model, list_models, load_model
-from physanim.motion import BodyTrack, Motion, SolverReport, contact_series  # noqa: F401  (re-exported)
+from physanim.motion import BodyTrack, Motion, SolverReport
 from physanim.settings import get_settings
-from physanim.tasks.base import SpecBase, step_count  # noqa: F401  (re-exported)
+from physanim.tasks.base import SpecBase
 
 MAX_RECORDED_SAMPLES = 2001  # what a Motion carries by default: enough to play and plot, small enough to send
 

@@ -2,7 +2,7 @@
 "different control laws ... according to the current state"), simulated from an initial state.
 
 The graph (control/graph/) is written as data or named as a preset ("raibert_hopper",
-"simbicon_walk"), with `parameters` overriding its numbers by name; it compiles with the dynamics
+"simbicon_walk", "biped_run"), with `parameters` overriding its numbers by name; it compiles with the dynamics
 into one step function rolled out in C (compile.py). Pushes are forces on a body over a time window.
 
 The Motion: coordinates, actuator forces, contact forces (contact:<point>:normal|tangent_x), body
@@ -20,23 +20,21 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 
 from physanim import dynamics as D
 from physanim.control.graph.compile import GraphRollout, Push, build_step, cached_rollout, parameter_table
-from physanim.control.graph.presets import PRESETS, preset
+from physanim.control.graph.presets import INITIAL_STATES, PRESETS, preset
 from physanim.control.graph.schema import Graph, model_names, naming
 from physanim.models import GroundContact, Model, list_models, load_model
-from physanim.motion import GraphEdge, GraphSwitch, GraphTrace, Motion
+from physanim.motion import GraphEdge, GraphSwitch, GraphTrace, Motion, contact_series
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
 from physanim.tasks._dynamics_common import (
     ModelRef,
     articulated_motion,
-    check_vector,
+    checked_initial_state,
     configuration,
-    contact_series,
     recorded,
-    step_count,
     step_report,
     velocity,
 )
-from physanim.tasks.base import DurationLimit, SpecBase
+from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit, step_count
 
 SEGMENT_STEPS = 4096  # steps between progress reports and stop checks
 
@@ -58,6 +56,11 @@ def _graph_input(value: Any) -> Any:
 class ControlGraphSpec(SpecBase):
     """Simulate a figure under a control graph: states with PD, attitude, thrust and foot-placement laws."""
 
+    # the studio opens a kind on its schema's first example (a spec the server accepts as it is)
+    model_config = ConfigDict(json_schema_extra={"examples": [
+        {"kind": "control_graph", "graph": "raibert_hopper", "parameters": {"speed": 0.5},
+                  "q0": {"base_y": 0.8}, "duration": 5.0}]})
+
     kind: Literal["control_graph"]
     model: ModelRef = Field(default="raibert_hopper", validate_default=True,
                             description="a built-in model's name (GET /api/models) or a whole model inline; "
@@ -66,8 +69,10 @@ class ControlGraphSpec(SpecBase):
     parameters: dict[str, float] = Field(default_factory=dict, description="override graph numbers by name "
                                          "(see solver_state.parameters of a result for all the names)")
     initial_state: str | None = Field(default=None, description="the state at t = 0; default the graph's initial")
-    q0: dict[str, float] | list[float] | None = Field(default=None, description="initial coordinates (m, rad)")
-    v0: dict[str, float] | list[float] | None = Field(default=None, description="initial velocities (m/s, rad/s)")
+    q0: dict[str, float] | list[float] | None = Field(default=None, description="initial coordinates (m, rad); "
+                                                      "default the preset's own (biped_run), else neutral")
+    v0: dict[str, float] | list[float] | None = Field(default=None, description="initial velocities (m/s, rad/s); "
+                                                      "default the preset's own (biped_run), else zero")
     pushes: list[PushSpec] = Field(default_factory=list, max_length=16)
     duration: DurationLimit = Field(default=5.0, gt=0, description="simulated time (s)")
     dt: float = Field(default=0.001, ge=1e-5, le=0.01, description="time step (s)")
@@ -81,7 +86,11 @@ class ControlGraphSpec(SpecBase):
     def _names_of_model(cls, data: Any, handler: Any) -> ControlGraphSpec:
         """The graph's expressions are checked against the model's names while the fields are validated."""
         if isinstance(data, dict) and isinstance(data.get("graph"), str) and data["graph"] in PRESETS:
-            data = {"model": PRESETS[data["graph"]][0], **data, "graph": preset(data["graph"])}  # its model by default
+            name, own = data["graph"], PRESETS[data["graph"]][0]  # its model by default
+            # and its initial state (q0, v0) if it has one, written for its own model's coordinates
+            own_state = INITIAL_STATES.get(name, {}) if data.get("model", own) == own else {}
+            initial = {field: dict(values) for field, values in own_state.items()}  # copies: specs never share
+            data = {"model": own, **initial, **data, "graph": preset(name)}
         model = _model_of(data.get("model", "raibert_hopper")) if isinstance(data, dict) else None
         with naming(**(model_names(model).__dict__ if model is not None else {})):
             return handler(data)
@@ -111,19 +120,7 @@ class ControlGraphSpec(SpecBase):
             raise ValueError(f"{name!r} is not a state of the graph; known: {', '.join(s.name for s in graph.states)}")
         return name
 
-    @field_validator("q0")
-    @classmethod
-    def _coordinates(cls, q0: Any, info: ValidationInfo) -> Any:
-        if (model := info.data.get("model")) is not None:
-            check_vector(q0, model.coordinate_names(), "a coordinate")
-        return q0
-
-    @field_validator("v0")
-    @classmethod
-    def _velocities(cls, v0: Any, info: ValidationInfo) -> Any:
-        if (model := info.data.get("model")) is not None:
-            check_vector(v0, model.velocity_names(), "a velocity")
-        return v0
+    _initial_state = field_validator("q0", "v0")(checked_initial_state)
 
     @field_validator("pushes")
     @classmethod
@@ -135,12 +132,7 @@ class ControlGraphSpec(SpecBase):
                     raise ValueError(f"push {k}: {p.body!r} is not a body of this model; known: {', '.join(bodies)}")
         return pushes
 
-    @field_validator("dt")
-    @classmethod
-    def _steps(cls, dt: float, info: ValidationInfo) -> float:
-        if (duration := info.data.get("duration")) is not None:
-            step_count(duration, dt)
-        return dt
+    _steps_within_limit = field_validator("dt")(dt_within_step_limit)
 
 
 def _model_of(value: Any) -> Model | None:

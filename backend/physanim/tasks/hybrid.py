@@ -15,12 +15,12 @@ import time
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import Field, ValidationInfo, field_validator
+from pydantic import ConfigDict, Field, ValidationInfo, field_validator
 from scipy.interpolate import CubicSpline
 
 from physanim import dynamics as D
 from physanim.models import GroundContact, Model
-from physanim.motion import Motion
+from physanim.motion import Motion, contact_series
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.settings import get_settings
 from physanim.tasks._dynamics_common import (
@@ -29,10 +29,8 @@ from physanim.tasks._dynamics_common import (
     check_names,
     checked_initial_state,
     configuration,
-    contact_series,
     recorded,
     scalar_dofs,
-    step_count,
     step_report,
     velocity,
 )
@@ -44,12 +42,17 @@ from physanim.tasks._rollout import (
     resimulation_defect,
     run_rollout,
 )
-from physanim.tasks.base import SpecBase
+from physanim.tasks.base import SpecBase, step_count
 from physanim.tasks.simulate import StateGiven
 
 
 class HybridSpec(SpecBase):
     """Per DOF, its force or its motion over time; the other is deduced."""
+
+    # the studio opens a kind on its schema's first example (a spec the server accepts as it is)
+    model_config = ConfigDict(json_schema_extra={"examples": [
+        {"kind": "hybrid", "model": "double_pendulum", "times": [0.0, 0.5, 1.0, 1.5, 2.0],
+                  "motion": {"shoulder": [0.0, 0.5, 0.0, -0.5, 0.0]}}]})
 
     kind: Literal["hybrid"]
     model: ModelRef = Field(default="double_pendulum", validate_default=True,

@@ -12,11 +12,11 @@ import time
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import Field, ValidationInfo, field_validator
+from pydantic import ConfigDict, Field, ValidationInfo, field_validator
 
 from physanim import dynamics as D
 from physanim.models import Model
-from physanim.motion import Motion, SolverReport
+from physanim.motion import Motion, SolverReport, contact_series
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
 from physanim.tasks import _contact_split as contact
 from physanim.tasks._differentiation import finite_differences, generalized_velocities, spline_derivatives
@@ -26,7 +26,6 @@ from physanim.tasks._dynamics_common import (
     articulated_motion,
     base_parts,
     check_names,
-    contact_series,
     floating_base_dofs,
     normalize_quaternions,
 )
@@ -38,6 +37,11 @@ CHUNK = 256  # samples between progress reports of the contact split
 
 class InverseSpec(SpecBase):
     """The generalized forces (and, for a floating base, the contact forces) that produce a given motion."""
+
+    # the studio opens a kind on its schema's first example (a spec the server accepts as it is)
+    model_config = ConfigDict(json_schema_extra={"examples": [
+        {"kind": "inverse", "model": "pendulum",
+                  "trajectory": {"times": [0.0, 0.5, 1.0, 1.5, 2.0], "values": {"hinge": [0.0, 0.4, 0.8, 0.4, 0.0]}}}]})
 
     kind: Literal["inverse"]
     model: ModelRef = Field(default="double_pendulum", validate_default=True,

@@ -17,7 +17,7 @@ from pydantic import Field, ValidationInfo, field_validator
 from physanim import dynamics as D
 from physanim.dynamics import functions as fn
 from physanim.models import GroundContact, Model
-from physanim.motion import Motion
+from physanim.motion import Motion, contact_series
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.tasks._dynamics_common import (
     ModelRef,
@@ -26,14 +26,12 @@ from physanim.tasks._dynamics_common import (
     check_names,
     checked_initial_state,
     configuration,
-    contact_series,
     recorded,
-    step_count,
     step_report,
     velocity,
 )
 from physanim.tasks._rollout import cached_rollout, run_rollout
-from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit
+from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit, step_count
 
 StateGiven = dict[str, float] | list[float] | None
 

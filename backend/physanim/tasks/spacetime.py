@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from physanim.models.library import UnknownModelError, load_model
 from physanim.models.schema import Model
@@ -45,6 +45,16 @@ class GuessSpec(SpecBase):
 
 class SpacetimeSpec(SpecBase):
     """A spacetime-constraints problem and how to solve it."""
+
+    # the studio opens a kind on its schema's first example (a spec the server accepts as it is)
+    model_config = ConfigDict(json_schema_extra={"examples": [
+        {"kind": "spacetime", "model": "pendulum",
+                  "phases": [{"name": "swing", "steps": 60, "duration": 2.0}],
+                  "constraints": [{"type": "pose", "name": "hanging", "at": "start", "q": {"hinge": 0.0},
+                                   "v": {"hinge": 0.0}},
+                                  {"type": "pose", "name": "up", "at": "end", "q": {"hinge": 3.14159},
+                                   "v": {"hinge": 0.0}}],
+                  "objectives": [{"type": "torque_squared"}]}]})
 
     kind: Literal["spacetime"]
     model: str | Model = Field(description="a built-in model's name, or a model given inline")

@@ -153,6 +153,16 @@ Rule = Annotated[Formation | SeparationRule | Attach, Field(discriminator="type"
 class TrackingSpec(SpecBase):
     """Objects follow invisible targets; the rules say how they keep together."""
 
+    # the studio opens a kind on its schema's first example (a spec the server accepts as it is)
+    model_config = ConfigDict(json_schema_extra={"examples": [
+        {"kind": "tracking", "duration": 3.0, "objects": [
+                  {"type": "figure", "name": "arm", "model": "double_pendulum", "controller": "computed_torque",
+                   "gains": {"kp": 400, "kd": 40},
+                   "joints": {"shoulder": {"keyframes": [{"time": 0, "value": [0]}, {"time": 1, "value": [1.2]},
+                                                          {"time": 3, "value": [-0.6]}]},
+                              "elbow": {"keyframes": [{"time": 0, "value": [0]}, {"time": 1.5, "value": [-1.5]},
+                                                       {"time": 3, "value": [0]}]}}}]}]})
+
     kind: Literal["tracking"]
     objects: list[TrackedObject] = Field(min_length=1, max_length=32)
     coordination: list[Rule] = Field(default_factory=list, max_length=32)

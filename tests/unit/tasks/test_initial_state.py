@@ -8,6 +8,8 @@ from physanim import tasks
 SPECS = {
     "simulate": {"kind": "simulate", "model": "double_pendulum"},
     "hybrid": {"kind": "hybrid", "model": "double_pendulum", "times": [0.0, 1.0], "motion": {}},
+    "control_graph": {"kind": "control_graph", "model": "double_pendulum",
+                      "graph": {"initial": "idle", "states": [{"name": "idle", "laws": [], "transitions": []}]}},
 }
 
 

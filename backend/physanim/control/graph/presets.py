@@ -11,6 +11,12 @@ simbicon_walk (model biped): SIMBICON (Yin, Loken & van de Panne 2007), the pape
 and 1, the left in 2 and 3. Swing hip in the world frame with balance feedback theta_d = theta_d0 +
 c_d d + c_v v; torso upright in the world frame through the stance hip, tau_stance = -tau_torso -
 tau_swing. Angles: hip positive forward, knee negative bent, ankle positive toe up.
+
+biped_run (model biped): a run as alternating one-legged hops (Raibert 1986, ch. 4; Hodgins et al. 1995):
+flight_r -> stance_r -> thrust_r -> flight_l -> ... In flight the landing leg is placed by Raibert's rule
+and extended; in stance its hip servoes the torso's pitch, its knee is a spring, and from the bottom of the
+compression (com_vy >= 0) knee and ankle push off; the idle leg mirrors the other about the torso. The
+numbers came from a search (see docs/control_graph.md, "The run"); it needs a flying start (INITIAL_STATES).
 """
 
 from __future__ import annotations
@@ -86,9 +92,96 @@ def _simbicon() -> dict[str, Any]:
     }
 
 
+def _run_flight(nxt: str, other: str) -> dict[str, Any]:
+    """Flight before the `nxt` leg lands: it is placed (Raibert) and nearly straight, foot level; the `other`
+    leg, just off the ground, swings forward tucked."""
+    return {
+        "name": f"flight_{nxt}",
+        "laws": [*_run_landing_leg(nxt), *_run_swing_leg(other, nxt, "tuck_knee")],
+        "transitions": [{"to": f"stance_{nxt}", "condition": f"contact(heel_{nxt}) or contact(toe_{nxt})",
+                         "set": {"stance_start": "t"}}],
+    }
+
+
+def _run_landing_leg(side: str) -> list[dict[str, Any]]:
+    return [{"type": "foot_placement", "joint": f"hip_{side}", "foot": f"heel_{side}", "speed": "speed",
+             "stance_time": "last_stance * stance_scale", "gain": "placement_gain", "kp": "place_kp",
+             "kd": "place_kd"},
+            {"type": "pd", "joint": f"knee_{side}", "target": "land_knee", "kp": "swing_knee_kp",
+             "kd": "swing_knee_kd"},
+            {"type": "pd", "joint": f"ankle_{side}", "frame": "world", "target": "land_foot", "kp": "ankle_kp",
+             "kd": "ankle_kd"}]
+
+
+def _run_swing_leg(side: str, other: str, knee: str) -> list[dict[str, Any]]:
+    """The idle leg mirrors the other leg about the torso (Raibert's biped: hip_idle = -hip_other), so the two
+    hips' reactions on the torso nearly cancel while one leg sweeps back and the other forward."""
+    return [{"type": "pd", "joint": f"hip_{side}", "target": f"-angle(hip_{other}) + swing_hip",
+             "kp": "swing_hip_kp", "kd": "swing_hip_kd"},
+            {"type": "pd", "joint": f"knee_{side}", "target": knee, "kp": "swing_knee_kp", "kd": "swing_knee_kd"},
+            {"type": "pd", "joint": f"ankle_{side}", "target": 0.0, "kp": "ankle_kp", "kd": "ankle_kd"}]
+
+
+def _run_stance(side: str, other: str, thrust: bool) -> dict[str, Any]:
+    """Stance on `side`: the hip holds the torso's pitch (minus the swing hip's torque on the torso); the knee is
+    a spring in the compression and extends in the thrust (from the bottom, com_vy >= 0), when the ankle pushes
+    off too. The thrust ends when the knee is nearly straight: the leg is then tucked as the new swing leg, so
+    its foot leaves the ground at once. The swing leg tucks in the compression and reaches for its landing in
+    the thrust, to be placed and extended by the short flight."""
+    leg = "thrust" if thrust else "stance"
+    pushed = {"to": f"flight_{other}", "condition": f"angle(knee_{side}) >= thrust_end or (not contact(heel_{side}) "
+              f"and not contact(toe_{side}))", "set": {"last_stance": "t - stance_start"}}
+    liftoff = {"to": f"flight_{other}", "condition": f"not contact(heel_{side}) and not contact(toe_{side})",
+               "set": {"last_stance": "t - stance_start"}}
+    bottom = {"to": f"thrust_{side}", "condition": "com_vy >= 0 and time >= min_compression"}
+    return {
+        "name": f"{leg}_{side}",
+        "laws": [{"type": "attitude", "body": "torso", "joint": f"hip_{side}", "compensate": [f"hip_{other}"],
+                  "target": "torso_target", "kp": "torso_kp", "kd": "torso_kd"},
+                 {"type": "pd", "joint": f"knee_{side}", "target": f"{leg}_knee", "kp": f"{leg}_knee_kp",
+                  "kd": f"{leg}_knee_kd"},
+                 {"type": "pd", "joint": f"ankle_{side}", "target": f"{leg}_ankle", "kp": f"{leg}_ankle_kp",
+                  "kd": "ankle_kd"},
+                 *_run_swing_leg(other, side, "land_knee" if thrust else "tuck_knee")],
+        "transitions": [pushed] if thrust else [liftoff, bottom],
+    }
+
+
+def _run() -> dict[str, Any]:
+    states = []
+    for side, other in (("r", "l"), ("l", "r")):
+        states += [_run_flight(side, other), _run_stance(side, other, False), _run_stance(side, other, True)]
+    return {
+        # found by a search over these numbers (random perturbations kept when the 20 s runs at 1.5, 1.75
+        # and 2 m/s went better: no fall, a flight in every stride, the commanded speed), from a hand-set start
+        "parameters": {"speed": 1.5, "stance_scale": 0.56, "placement_gain": 0.35, "place_kp": 670.0,
+                       "place_kd": 80.0, "land_knee": -0.8, "land_foot": 0.0, "swing_hip": 0.23,
+                       "swing_hip_kp": 74.0, "swing_hip_kd": 74.0, "tuck_knee": -0.63, "swing_knee_kp": 70.0,
+                       "swing_knee_kd": 15.0, "ankle_kp": 100.0, "ankle_kd": 5.0, "torso_target": -0.01,
+                       "torso_kp": 790.0, "torso_kd": 77.0, "min_compression": 0.035,
+                       "stance_knee": -0.19, "stance_knee_kp": 200.0, "stance_knee_kd": 10.0,
+                       "stance_ankle": 0.27, "stance_ankle_kp": 190.0,
+                       "thrust_knee": -0.15, "thrust_knee_kp": 800.0, "thrust_knee_kd": 10.0, "thrust_end": -0.19,
+                       "thrust_ankle": -0.14, "thrust_ankle_kp": 840.0},
+        "memory": {"stance_start": 0.0, "last_stance": 0.25},
+        "initial": "flight_r",
+        "states": states,
+    }
+
+
 PRESETS: dict[str, tuple[str, dict[str, Any]]] = {  # name: (the model it is written for, the graph)
     "raibert_hopper": ("raibert_hopper", _HOPPER),
     "simbicon_walk": ("biped", _simbicon()),
+    "biped_run": ("biped", _run()),
+}
+
+
+# presets that need more than a standing start: the spec's q0 and v0 when it gives none (the run starts in
+# flight at its commanded speed, the right leg reaching forward to land, the left behind)
+INITIAL_STATES: dict[str, dict[str, dict[str, float]]] = {
+    "biped_run": {"q0": {"base_y": 1.03, "hip_r": 0.1, "knee_r": -0.35, "ankle_r": 0.25, "hip_l": -0.3,
+                         "knee_l": -0.6},
+                  "v0": {"base_x": 1.5}},
 }
 
 
