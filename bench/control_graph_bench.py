@@ -30,9 +30,11 @@ from physanim.tasks import parse_spec  # noqa: E402
 from physanim.tasks.control_graph import initial_state, rollout_for, run  # noqa: E402
 
 GOAL = 100.0
-CASES = {
-    "biped": {"graph": "simbicon_walk", "q0": {"base_y": 0.975}, "v0": {"base_x": 0.3}},
-    "raibert_hopper": {"graph": "raibert_hopper", "q0": {"base_y": 0.8}, "parameters": {"speed": 0.5}},
+CASES = {  # name: (the spec's graph part, the integrators it works with)
+    "biped": ({"graph": "simbicon_walk", "q0": {"base_y": 0.975}, "v0": {"base_x": 0.3}}, ("rk4", "euler")),
+    "biped_run": ({"graph": "biped_run"}, ("rk4",)),  # the run falls with Euler at 1 ms
+    "raibert_hopper": ({"graph": "raibert_hopper", "q0": {"base_y": 0.8}, "parameters": {"speed": 0.5}},
+                       ("rk4", "euler")),
 }
 
 
@@ -47,7 +49,7 @@ def best_of(repeats: int, f) -> float:
 
 def measure(name: str, integrator: str, duration: float, repeats: int) -> dict:
     spec = parse_spec({"kind": "control_graph", "duration": duration, "dt": 1e-3, "integrator": integrator,
-                       **CASES[name]})
+                       **CASES[name][0]})
     start = time.perf_counter()
     rollout_for(spec)
     build = time.perf_counter() - start
@@ -72,7 +74,8 @@ def main() -> None:
     parser.add_argument("--json", type=Path, help="also write the figures here")
     args = parser.parse_args()
     duration, repeats = (5.0, 1) if args.quick else (20.0, 3)
-    rows = [measure(name, integrator, duration, repeats) for name in CASES for integrator in ("rk4", "euler")]
+    rows = [measure(name, integrator, duration, repeats) for name, (_, integrators) in CASES.items()
+            for integrator in integrators]
     result = {"machine": platform.platform(), "python": platform.python_version(), "goal_realtime_factor": GOAL,
               "rows": rows}
     print(json.dumps(result, indent=2))
