@@ -1,4 +1,4 @@
-"""Jobs through each engine: 200 particle jobs from 20 concurrent clients, 2 job slots/workers.
+"""Jobs through each engine: 200 particle jobs from 20 concurrent clients (one process each), 2 job slots/workers.
 
 Run: .venv/bin/python bench/jobs_bench.py [--jobs 200 --clients 20 --workers 2]
 The rq engine needs PostgreSQL (PHYSANIM_TEST_POSTGRES_URL, default the local test database; a
@@ -9,6 +9,7 @@ created), throughput, and whether every job finished exactly once.
 
 import argparse
 import json
+import multiprocessing
 import os
 import shutil
 import statistics
@@ -17,7 +18,7 @@ import sys
 import tempfile
 import time
 import uuid
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
 from datetime import datetime
 from pathlib import Path
 
@@ -36,30 +37,71 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
 
+def wait_for_idle_workers(redis_url: str, n: int, timeout: float = 60.0) -> None:
+    """Until n RQ workers have registered and wait for work (a worker imports casadi and the tasks first)."""
+    from redis import Redis
+    from rq import Worker
+
+    connection = Redis.from_url(redis_url)
+    deadline = time.monotonic() + timeout
+    while sum(1 for w in Worker.all(connection=connection) if w.get_state() == "idle") < n:
+        if time.monotonic() > deadline:
+            raise RuntimeError(f"{n} workers did not come up in {timeout:g} s")
+        time.sleep(0.1)
+    connection.close()
+
+
+def client_session(args: tuple[str, int, int, int, float]) -> tuple[list[str], list[float], float]:
+    """One client, in its own process as a real client would be (20 client threads in one process would
+    measure their own GIL): a kept-alive connection, its share of the jobs sent one after another."""
+    url, c, n_jobs, n_clients, pace_s = args
+    made, latencies = [], []
+    # Paced clients are independent people: they start at spread-out moments, not all at once
+    # (in step, 20 clients make a burst of 20 every pace_s, and the p99 is that burst's queue).
+    time.sleep(pace_s * c / n_clients)
+    with httpx.Client(base_url=url, timeout=30) as client:
+        # One untimed request first: this client's connection, and a server connection to the store
+        # (the pool grows as clients arrive); reported apart as the first-request latency.
+        started = time.perf_counter()
+        client.get("/api/jobs", params={"limit": 1}).raise_for_status()
+        first = time.perf_counter() - started
+        for k in range(c, n_jobs, n_clients):
+            started = time.perf_counter()
+            response = client.post("/api/jobs", json={**SPEC, "end": 1.0 + k / n_jobs})
+            latencies.append(time.perf_counter() - started)
+            response.raise_for_status()
+            made.append(response.json()["id"])
+            time.sleep(pace_s)
+    return made, latencies, first
+
+
 def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers: int, data_dir: Path,
         pace_s: float = 0.0) -> dict:
-    """All jobs from n_clients threads; each client waits pace_s between its requests (0: a burst)."""
+    """All jobs from n_clients threads; each client waits pace_s between its requests (0: a burst, every
+    client as fast as it can: latency is then mostly the queue, n_clients x the service time)."""
     server = start_server(data_dir, **env)
     workers = [start_worker(env, data_dir / f"worker-{k}.log") for k in range(n_workers)] if engine == "rq" else []
-    time.sleep(1.0 if workers else 0.0)  # workers up and listening before the clock starts
-    latencies: list[float] = []
+    if workers:  # workers up (casadi and the tasks imported) and listening before the clock starts
+        wait_for_idle_workers(env["PHYSANIM_REDIS_URL"], n_workers)
+    with httpx.Client(base_url=server.url, timeout=30) as client:
+        client.get("/api/jobs", params={"limit": 1}).raise_for_status()  # the server's store connected
+        # and each job slot has run a first job: a fresh worker's first job costs more than the next
+        # (its solver is built, its connections opened), which is start-up, not the service running
+        warm = [client.post("/api/jobs", json=SPEC).json()["id"] for _ in range(n_workers)]
+        deadline = time.monotonic() + 60
+        while not all(client.get(f"/api/jobs/{j}").json()["status"] == "succeeded" for j in warm):
+            if time.monotonic() > deadline:
+                raise RuntimeError("the warm-up jobs did not finish")
+            time.sleep(0.05)
     try:
-        def client_session(c: int) -> list[str]:
-            """One client: a kept-alive connection, its share of the jobs sent one after another."""
-            made = []
-            with httpx.Client(base_url=server.url, timeout=30) as client:
-                for k in range(c, n_jobs, n_clients):
-                    started = time.perf_counter()
-                    response = client.post("/api/jobs", json={**SPEC, "end": 1.0 + k / n_jobs})
-                    latencies.append(time.perf_counter() - started)
-                    response.raise_for_status()
-                    made.append(response.json()["id"])
-                    time.sleep(pace_s)
-            return made
-
-        wall = time.perf_counter()
-        with ThreadPoolExecutor(n_clients) as pool:
-            ids = [job_id for made in pool.map(client_session, range(n_clients)) for job_id in made]
+        with ProcessPoolExecutor(n_clients, mp_context=multiprocessing.get_context("fork")) as pool:
+            list(pool.map(time.sleep, [0.0] * n_clients))  # every client process up before the clock starts
+            wall = time.perf_counter()
+            sessions = list(pool.map(client_session, [(server.url, c, n_jobs, n_clients, pace_s)
+                                                      for c in range(n_clients)]))
+        ids = [job_id for made, _, _ in sessions for job_id in made]
+        latencies = [t for _, measured, _ in sessions for t in measured]
+        first_requests = [first for _, _, first in sessions]
         deadline = time.monotonic() + 300
         with httpx.Client(base_url=server.url, timeout=30) as client:
             while time.monotonic() < deadline:
@@ -86,6 +128,7 @@ def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers
             "succeeded": sum(1 for j in jobs if j.status == "succeeded"),
             "lost": sum(1 for j in jobs if not j.finished), "ran_twice": sum(1 for r in runs if r > 1),
             "enqueue_p50_ms": 1e3 * statistics.median(latencies), "enqueue_p99_ms": 1e3 * percentile(latencies, 0.99),
+            "first_request_max_ms": 1e3 * max(first_requests),
             "start_p50_ms": 1e3 * statistics.median(starts), "start_min_ms": 1e3 * min(starts),
             "throughput_jobs_per_s": n_jobs / (finished_at - first).total_seconds(),
             "wall_s": wall,
@@ -123,6 +166,8 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=200)
     parser.add_argument("--clients", type=int, default=20)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--engines", default="embedded,rq", help="comma-separated: embedded, rq")
+    parser.add_argument("--paces", default="0,0.5", help="comma-separated seconds between a client's requests")
     args = parser.parse_args()
     import psycopg
 
@@ -143,9 +188,11 @@ def main() -> None:
                    "PHYSANIM_QUEUE_NAME": "bench"},
         }
         for engine, env in engines.items():
+            if engine not in args.engines.split(","):
+                continue
             with tempfile.TemporaryDirectory() as directory:
                 idle_start = start_start_latency(engine, env, Path(directory))
-            for pace in (0.0, 0.5):
+            for pace in map(float, args.paces.split(",")):
                 with tempfile.TemporaryDirectory() as directory:
                     row = run(engine, env, args.jobs, args.clients, args.workers, Path(directory), pace_s=pace)
                 row["idle_start_ms"] = idle_start
@@ -159,7 +206,8 @@ def main() -> None:
           f"{'start idle':>11} {'start p50 (queued)':>19} {'jobs/s':>7}")
     for r in rows:
         print(f"{r['engine']:>9} {r['mode']:>11} {r['succeeded']:>5} {r['lost']:>5} {r['ran_twice']:>6} "
-              f"{r['enqueue_p50_ms']:6.1f}ms {r['enqueue_p99_ms']:6.1f}ms {r['idle_start_ms']:9.1f}ms "
+              f"{r['enqueue_p50_ms']:6.1f}ms {r['enqueue_p99_ms']:6.1f}ms {r['first_request_max_ms']:6.0f}ms "
+              f"{r['idle_start_ms']:9.1f}ms "
               f"{r['start_p50_ms']:17.0f}ms "
               f"{r['throughput_jobs_per_s']:7.1f}")
 

@@ -7,7 +7,7 @@ import time
 
 import httpx
 import pytest
-from support import read_events
+from support import read_events, start_worker, stop_process
 from support import wait_for_job as wait_for
 
 from physanim.jobs.store import JobStore
@@ -143,3 +143,24 @@ def test_a_resolve_of_the_same_structure_inherits_the_built_solver(deployment_fa
             setups.append(motion["solver"]["setup_s"])
             time.sleep(1.0)  # the engine prepares the structure after the first job started
     assert setups[0] > 0.05 and setups[1] < setups[0] / 20, setups
+
+
+def test_a_queued_job_that_redis_lost_is_queued_again(deployment_factory, tmp_path) -> None:  # noqa: ANN001
+    d = deployment_factory(n_workers=0)
+    if d.engine != "rq":
+        pytest.skip("only the rq engine keeps its queue outside the store")
+    import redis
+    from rq.job import Job as RQJob
+
+    with httpx.Client(base_url=d.url, timeout=60) as client:
+        job = client.post("/api/jobs", json=QUICK).json()
+        r = redis.Redis.from_url(d.env["PHYSANIM_REDIS_URL"])
+        assert r.exists(RQJob.key_for(job["id"]))
+        # Redis restarts empty (it keeps nothing on disk here): the queue and the job are gone
+        r.delete(RQJob.key_for(job["id"]), f"rq:queue:{d.env['PHYSANIM_QUEUE_NAME']}")
+        worker = start_worker(d.env, tmp_path / "late-worker.log")
+        try:
+            job = wait_for(client, job["id"], finished, timeout=60)
+        finally:
+            stop_process(worker)
+        assert job["status"] == "succeeded", job

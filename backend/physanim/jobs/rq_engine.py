@@ -11,6 +11,7 @@ import contextlib
 import logging
 import threading
 import time
+from datetime import timedelta
 
 from redis import Redis
 from redis.exceptions import RedisError
@@ -21,13 +22,14 @@ from rq.job import Job as RQJob
 from rq.job import JobStatus
 from rq.registry import StartedJobRegistry
 
-from physanim.jobs.store import JobStore
+from physanim.jobs.store import Job, JobStore, utcnow
 from physanim.settings import Settings
 
 log = logging.getLogger(__name__)
 PERFORM = "physanim.jobs.rq_worker.perform"
 RECONCILE_S = 1.0
 LOST_AFTER_S = 5.0
+LOST_AFTER = timedelta(seconds=LOST_AFTER_S)
 
 
 def stop_key(job_id: str) -> str:
@@ -51,6 +53,7 @@ class RQEngine:
         self._lock = threading.Lock()
         self._stopping = threading.Event()
         self._thread: threading.Thread | None = None
+        self._lost_checked = 0.0  # monotonic time of the last look for queued jobs Redis lost
 
     def start(self) -> None:
         self._thread = threading.Thread(target=self._loop, name="physanim-rq-monitor", daemon=True)
@@ -107,22 +110,31 @@ class RQEngine:
                     send_stop_job_command(self.redis, job_id)
         # Jobs whose worker died: their heartbeat expires and RQ moves them to the failed registry.
         StartedJobRegistry(queue=self.queue).cleanup()
-        for job_id in self.store.ids_with_status("running", limit=10_000):
-            self._reconcile_running(job_id)
-        for job_id in self.store.ids_with_status("queued", limit=10_000):
-            job = self.store.get(job_id)
-            if job is None or job.status != "queued":
-                continue
-            age = (time.time() - job.created_at.timestamp())
-            if age > LOST_AFTER_S and not RQJob.exists(job_id, connection=self.redis):
-                log.warning("job %s was lost by Redis; queueing it again", job_id)
-                self.submit(job_id)
+        # One query and one Redis round trip for all running jobs, whatever their number: this thread
+        # shares the API's interpreter, and a loop of per-job calls here delays every request.
+        running = [j for j in self.store.with_status("running", limit=10_000) if (j.worker or "").startswith("rq:")]
+        for job, alive in zip(running, self._exist([alive_key(j.id) for j in running]), strict=True):
+            self._reconcile_running(job, alive)
+        if now - self._lost_checked >= LOST_AFTER_S:  # queued jobs Redis lost: looked for now and then
+            self._lost_checked = now
+            old = self.store.with_status("queued", limit=10_000, created_before=utcnow() - LOST_AFTER)
+            for job, known in zip(old, self._exist([RQJob.key_for(j.id) for j in old]), strict=True):
+                if not known and (now_job := self.store.get(job.id)) is not None and now_job.status == "queued":
+                    log.warning("job %s was lost by Redis; queueing it again", job.id)
+                    self.submit(job.id)
 
-    def _reconcile_running(self, job_id: str) -> None:
-        job = self.store.get(job_id)
-        if job is None or job.status != "running" or not (job.worker or "").startswith("rq:"):
-            return
-        if not self.redis.exists(alive_key(job_id)):
+    def _exist(self, keys: list) -> list[bool]:
+        """Whether each Redis key exists, in one round trip."""
+        if not keys:
+            return []
+        with self.redis.pipeline(transaction=False) as pipe:
+            for key in keys:
+                pipe.exists(key)
+            return [bool(n) for n in pipe.execute()]
+
+    def _reconcile_running(self, job: Job, alive: bool) -> None:
+        job_id = job.id
+        if not alive:
             self.store.fail_running(job_id, "worker_lost", "the worker running this job stopped sending heartbeats "
                                     f"(none for {3 * self.settings.heartbeat_s:g} s); it is presumed dead")
             with contextlib.suppress(NoSuchJobError, InvalidJobOperation):

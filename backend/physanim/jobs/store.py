@@ -167,6 +167,14 @@ class JobStore:
             count = s.scalar(select(func.count()).select_from(JobRow)) or 0
             return [_snapshot(r) for r in rows], int(count)
 
+    def with_status(self, status: str, *, limit: int = 100, created_before: datetime | None = None) -> list[Job]:
+        """Jobs in this status, oldest first, in one query (optionally only those created before a time)."""
+        query = select(JobRow).where(JobRow.status == status)
+        if created_before is not None:
+            query = query.where(JobRow.created_at < created_before)
+        with self._session() as s:
+            return [_snapshot(r) for r in s.scalars(query.order_by(JobRow.created_at).limit(limit)).all()]
+
     def ids_with_status(self, status: str, *, limit: int = 100) -> list[str]:
         with self._session() as s:
             return list(s.scalars(select(JobRow.id).where(JobRow.status == status)
