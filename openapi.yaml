@@ -1471,6 +1471,34 @@ components:
       - condition
       title: GraphEdge
       description: 'A transition of a control graph: from a state to another when its condition holds.'
+    GraphParameter:
+      properties:
+        name:
+          type: string
+          maxLength: 200
+          minLength: 1
+          title: Name
+        lower:
+          type: number
+          maximum: 1000000.0
+          minimum: -1000000.0
+          title: Lower
+        upper:
+          type: number
+          maximum: 1000000.0
+          minimum: -1000000.0
+          title: Upper
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      - lower
+      - upper
+      title: GraphParameter
+      description: 'A number of the graph to tune, by its name in the parameter vector (a graph parameter
+        such as
+
+        ''thrust'', or a law''s number such as ''flight.hip.kp''), searched within [lower, upper].'
     GraphPreset:
       properties:
         name:
@@ -1531,6 +1559,58 @@ components:
       - target
       title: GraphSwitch
       description: A transition taken during the motion.
+    GraphTerm:
+      properties:
+        type:
+          type: string
+          enum:
+          - speed
+          - distance
+          - effort
+          - upright
+          - height
+          title: Type
+        coordinate:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Coordinate
+          description: 'speed, distance, upright, height: a coordinate of the model, e.g. ''base_x'''
+        value:
+          type: number
+          maximum: 1000.0
+          minimum: -1000.0
+          title: Value
+          description: 'speed: m/s; upright, height: the coordinate''s'
+          default: 0.0
+        weight:
+          type: number
+          maximum: 1000000.0
+          minimum: -1000000.0
+          title: Weight
+          default: 1.0
+        after:
+          type: number
+          maximum: 1000.0
+          minimum: 0.0
+          title: After
+          description: measure from this time on (s)
+          default: 0.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      title: GraphTerm
+      description: 'One objective term over a graph''s rollout, measured from `after` s to the end. speed:
+        (mean rate of
+
+        `coordinate` - value)^2 ((m/s)^2); distance: minus the coordinate''s travel (m); effort: mean
+        squared
+
+        actuator control (N^2 m^2); upright: mean squared deviation of the coordinate from value; height:
+        mean
+
+        squared shortfall of the coordinate below value (m^2), 0 while it stays above (a fall costs).'
     GraphTrace:
       properties:
         states:
@@ -1563,6 +1643,40 @@ components:
       - switches
       title: GraphTrace
       description: A control graph and the path the motion took through it (for drawing and highlighting).
+    GraphTuning:
+      properties:
+        spec:
+          additionalProperties: true
+          type: object
+          title: Spec
+          description: 'a control_graph spec (its `kind` may be left out): graph, model, q0, v0, pushes,
+            duration, dt, integrator'
+        parameters:
+          items:
+            $ref: '#/components/schemas/GraphParameter'
+          type: array
+          maxItems: 32
+          minItems: 1
+          title: Parameters
+        objective:
+          items:
+            $ref: '#/components/schemas/GraphTerm'
+          type: array
+          maxItems: 16
+          minItems: 1
+          title: Objective
+          description: weighted terms, summed, minimized
+      additionalProperties: false
+      type: object
+      required:
+      - spec
+      - parameters
+      - objective
+      title: GraphTuning
+      description: 'A control graph to tune: its spec (as a control_graph job takes it), the numbers to
+        search and the
+
+        objective over one rollout of `spec.duration`.'
     GroundClearance:
       properties:
         name:
@@ -4132,6 +4246,12 @@ components:
           - $ref: '#/components/schemas/SkillGrid'
           - type: 'null'
           description: learn a skill table instead of one objective (by CMA-ES)
+        graph:
+          anyOf:
+          - $ref: '#/components/schemas/GraphTuning'
+          - type: 'null'
+          description: tune a control graph's numbers instead of the creature's gait (CMA-ES; `cma` and
+            `processes` apply, the gait fields not)
         fluid:
           $ref: '#/components/schemas/Fluid'
         duration:

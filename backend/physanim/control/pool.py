@@ -63,6 +63,10 @@ class RolloutProblem:
     terms: list[ObjectiveTerm]
     layout: Layout
 
+    def evaluator(self) -> Evaluator:
+        """What a worker process evaluates candidates with (any problem a pool takes has one)."""
+        return Evaluator(self)
+
 
 class Evaluator:
     """Rollouts of one problem in this process."""
@@ -112,9 +116,10 @@ def receive(stream: BinaryIO) -> Any:
 
 
 class RolloutPool:
-    """`processes` worker processes evaluating one problem; map() splits candidates among them."""
+    """`processes` worker processes evaluating one problem (anything with an evaluator() whose map()
+    gives a value per candidate, and that pickles); map() splits candidates among them."""
 
-    def __init__(self, problem: RolloutProblem, processes: int):
+    def __init__(self, problem: Any, processes: int):
         env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
         self.workers: list[subprocess.Popen] = []
         try:

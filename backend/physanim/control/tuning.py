@@ -43,6 +43,17 @@ def cma_tune(objective: BatchObjective, *, x0: np.ndarray, lower: np.ndarray, up
              should_stop: StopFn = never_stop) -> TuneResult:
     """Minimize objective(batch of parameter vectors) from x0 within [lower, upper]."""
     lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    if lower.size == 1:
+        # pycma does not support 1-D searches (its bound handling fails there: CMA-ES/pycma#302); its
+        # author's advice (#86) is a second variable the objective ignores, which is what this is.
+        def padded(xs: list[np.ndarray]) -> list[float]:
+            return objective([x[:1] for x in xs])
+        result = cma_tune(padded, x0=np.r_[np.asarray(x0, dtype=float).ravel(), 0.5], lower=np.r_[lower, 0.0],
+                          upper=np.r_[upper, 1.0], sigma0=sigma0, population=population, generations=generations,
+                          seed=seed, report=report, should_stop=should_stop)
+        result.x = result.x[:1]
+        result.mean = None if result.mean is None else result.mean[:1]
+        return result
     span = upper - lower
     if np.any(span <= 0) or not np.all(np.isfinite(span)):
         raise ValueError("every tuned entry needs finite bounds with lower < upper")

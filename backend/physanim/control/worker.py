@@ -2,7 +2,7 @@
 
 import sys
 
-from physanim.control.pool import Evaluator, receive, send
+from physanim.control.pool import receive, send
 
 
 def worker_main() -> None:
@@ -19,7 +19,7 @@ def worker_main() -> None:
             return
         try:
             if kind == "problem":
-                evaluator = Evaluator(payload)
+                evaluator = payload.evaluator()
                 continue
             send(out, ("values", evaluator.map(payload)))  # type: ignore[union-attr]
         except Exception as error:  # noqa: BLE001 (the parent reports it as the job's failure)

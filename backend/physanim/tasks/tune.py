@@ -26,6 +26,8 @@ from physanim.control.recording import full_trajectory, motion_from_rollout
 from physanim.control.skills import SETTLE_S, forward_terms, learn_skills, tune_gait
 from physanim.motion import Motion, SolverReport
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
+from physanim.tasks import control_graph
+from physanim.tasks._graph_tuning import GraphTuning, tune_graph
 from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
@@ -85,6 +87,8 @@ class TuneSpec(SpecBase):
         min_length=1, max_length=16, description="weighted terms, summed and minimized")
     skill: SkillGrid | None = Field(default=None, description="learn a skill table instead of one objective "
                                                                "(by CMA-ES)")
+    graph: GraphTuning | None = Field(default=None, description="tune a control graph's numbers instead of the "
+                                      "creature's gait (CMA-ES; `cma` and `processes` apply, the gait fields not)")
     fluid: Fluid = Field(default_factory=Fluid)
     duration: DurationLimit = Field(default=5.0, gt=0.0, le=120.0, description="simulated time per rollout (s)")
     dt: float = Field(default=1e-3, ge=1e-4, le=1e-2, description="simulation step (s)")
@@ -127,19 +131,30 @@ class TuneSpec(SpecBase):
 
     _steps_within_limit = field_validator("dt")(dt_within_step_limit)
 
+    @model_validator(mode="after")
+    def _one_target(self) -> TuneSpec:
+        if self.graph is not None and (self.skill is not None or self.method != "cma"):
+            raise ValueError("a control graph is tuned by CMA-ES alone: give `graph` without `skill` or `method`")
+        return self
+
 
 def structure_key(spec: TuneSpec) -> str:
     return f"tune:{spec.creature}:{spec.dt:g}:{spec.integrator}:{','.join(t.name for t in spec.tune)}"
 
 
 def prepare(spec: TuneSpec) -> None:
-    """Build and compile the creature's closed loop in this process."""
+    """Build and compile the creature's closed loop (or the graph's step) in this process."""
+    if spec.graph is not None:
+        control_graph.rollout_for(spec.graph.control_graph_spec())
+        return
     cached_gait_loop(spec.creature, spec.dt, spec.integrator)
 
 
 def solve(spec: TuneSpec, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
           warm_start: dict | None = None) -> Motion:
     started = time.perf_counter()
+    if spec.graph is not None:
+        return _solve_graph(spec, spec.graph, report=report, should_stop=should_stop, started=started)
     gait = cached_gait_loop(spec.creature, spec.dt, spec.integrator)
     processes = spec.processes or available_cores()
     start = spec.controller
@@ -201,6 +216,29 @@ def _motion(spec: TuneSpec, gait: GaitLoop, best: OscillatorSpec, terms: list[Ob
     return motion_from_rollout(kind="tune", model=gait.model, times=times, states=states, outputs=outputs, loop=loop,
                                solver=solver, series={"heading": heading}, validity=validity,
                                solver_state=solver_state)
+
+
+def _solve_graph(spec: TuneSpec, tuning: GraphTuning, *, report: ReportFn, should_stop: StopFn,
+                 started: float) -> Motion:
+    """The best graph's motion (the control_graph task's own, run once more with the tuned numbers); in
+    solver_state the tuned numbers and the tuned graph as a control_graph spec to run again."""
+    search = tune_graph(tuning, generations=spec.cma.generations, population=spec.cma.population,
+                        sigma=spec.cma.sigma, seed=spec.cma.seed, processes=spec.processes or available_cores(),
+                        report=report, should_stop=should_stop)
+    result = search.result
+    motion = control_graph.solve(search.spec)
+    motion.kind = "tune"
+    motion.solver = SolverReport(name="cma-es", status=result.status, return_status=result.return_status,
+                                 iterations=result.generations, objective=result.objective,
+                                 wall_time_s=time.perf_counter() - started)
+    motion.validity = {**motion.validity, "objective": result.objective, "initial_objective": result.initial_objective,
+                       "evaluations": float(result.evaluations)}
+    tuned_spec = {**tuning.spec, "kind": "control_graph",
+                  "parameters": {**tuning.spec.get("parameters", {}), **search.tuned}}
+    motion.solver_state = {**(motion.solver_state or {}), "tuned": search.tuned, "control_graph": tuned_spec,
+                           "search": {"method": "cma", "history": result.history, "evaluations": result.evaluations,
+                                      "sigma": result.sigma}}
+    return motion
 
 
 Spec = TuneSpec
