@@ -18,6 +18,8 @@ import pickle
 import struct
 import subprocess
 import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, BinaryIO
 
@@ -175,3 +177,17 @@ class RolloutPool:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+CandidateMap = Callable[[list[np.ndarray]], list[float]]
+
+
+@contextmanager
+def candidate_map(problem: Any, processes: int, local: Any = None) -> Iterator[CandidateMap]:
+    """The objective of a batch of candidates: over a RolloutPool of `processes` workers, or in this
+    process when there is one (`local`: an evaluator already built here, else problem.evaluator())."""
+    if processes <= 1:
+        yield (local or problem.evaluator()).map
+        return
+    with RolloutPool(problem, processes) as pool:
+        yield pool.map

@@ -19,7 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from physanim.control.creatures import Fluid, GaitLoop, OscillatorSpec
 from physanim.control.objectives import ObjectiveTerm
-from physanim.control.pool import Evaluator, RolloutPool
+from physanim.control.pool import Evaluator, candidate_map
 from physanim.control.shooting import shooting_tune
 from physanim.control.tuning import TuneResult, cma_tune
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
@@ -126,9 +126,7 @@ def tune_gait(gait: GaitLoop, *, start: OscillatorSpec, fluid: Fluid, tuned: lis
         result = shooting_tune(loop, problem, x0=np.clip(p0[index], lower, upper), lower=lower, upper=upper,
                                iterations=generations, report=report, should_stop=should_stop)
         return result, *_tuned(gait, p0, index, result)
-    pool = RolloutPool(problem, processes) if processes > 1 else None
-    try:
-        rollouts = pool.map if pool else Evaluator(problem, loop.chunk).map
+    with candidate_map(problem, processes, local=Evaluator(problem, loop.chunk)) as rollouts:
         x_start = np.clip(p0[index], lower, upper)
 
         def objective(xs: list[np.ndarray]) -> list[float]:
@@ -139,9 +137,6 @@ def tune_gait(gait: GaitLoop, *, start: OscillatorSpec, fluid: Fluid, tuned: lis
         result = cma_tune(objective, x0=np.clip(p0[index], lower, upper), lower=lower, upper=upper, sigma0=sigma,
                           population=population, generations=generations, seed=seed, report=report,
                           should_stop=should_stop)
-    finally:
-        if pool:
-            pool.close()
     return result, *_tuned(gait, p0, index, result)
 
 

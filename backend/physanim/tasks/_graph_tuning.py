@@ -16,7 +16,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from physanim.control.pool import RolloutPool
+from physanim.control.pool import candidate_map
 from physanim.control.tuning import TuneResult, cma_tune
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.tasks import control_graph
@@ -183,15 +183,10 @@ def tune_graph(tuning: GraphTuning, *, generations: int, population: int | None,
     upper = np.array([p.upper for p in tuning.parameters])
     problem = GraphProblem(spec={**tuning.spec, "kind": "control_graph"}, p0=p0, index=index,
                            terms=tuning.objective)
-    pool = RolloutPool(problem, processes) if processes > 1 else None
-    try:
-        evaluate = pool.map if pool else problem.evaluator().map
+    with candidate_map(problem, processes) as evaluate:
         result = cma_tune(evaluate, x0=np.clip(p0[index], lower, upper), lower=lower, upper=upper, sigma0=sigma,
                           population=population, generations=generations, seed=seed, report=report,
                           should_stop=should_stop)
-    finally:
-        if pool:
-            pool.close()
     tuned = {p.name: float(x) for p, x in zip(tuning.parameters, result.x, strict=True)}
     best = spec.model_copy(update={"parameters": {**spec.parameters, **tuned}})
     return GraphSearch(spec=best, tuned=tuned, result=result)
