@@ -87,7 +87,7 @@ class RQEngine:
         return True
 
     def running_count(self) -> int:
-        return len(self.store.ids_with_status("running", limit=10_000))
+        return self.store.count_with_status("running")
 
     # -- the monitor
     def _loop(self) -> None:

@@ -175,6 +175,10 @@ class JobStore:
         with self._session() as s:
             return [_snapshot(r) for r in s.scalars(query.order_by(JobRow.created_at).limit(limit)).all()]
 
+    def count_with_status(self, status: str) -> int:
+        with self._session() as s:
+            return int(s.scalar(select(func.count()).select_from(JobRow).where(JobRow.status == status)) or 0)
+
     def ids_with_status(self, status: str, *, limit: int = 100) -> list[str]:
         with self._session() as s:
             return list(s.scalars(select(JobRow.id).where(JobRow.status == status)
