@@ -2723,20 +2723,32 @@ components:
       description: The result of every task.
     MotionReference:
       properties:
+        job:
+          anyOf:
+          - type: string
+            maxLength: 64
+            minLength: 1
+          - type: 'null'
+          title: Job
+          description: id of a finished job whose Motion to track (instead of times/coordinates)
         times:
-          items:
-            type: number
-          type: array
-          maxItems: 200000
-          minItems: 2
+          anyOf:
+          - items:
+              type: number
+            type: array
+            maxItems: 200000
+            minItems: 2
+          - type: 'null'
           title: Times
           description: s, increasing
         coordinates:
-          additionalProperties:
-            items:
-              type: number
-            type: array
-          type: object
+          anyOf:
+          - additionalProperties:
+              items:
+                type: number
+              type: array
+            type: object
+          - type: 'null'
           title: Coordinates
           description: coordinate name -> value per sample (rad or m)
         interpolation:
@@ -2748,11 +2760,11 @@ components:
           default: cubic
       additionalProperties: false
       type: object
-      required:
-      - times
-      - coordinates
       title: MotionReference
-      description: Joint trajectories sampled in time (e.g. the coordinates of another job's Motion).
+      description: 'Joint trajectories sampled in time: given as samples, or as another job''s id (`job`),
+        whose Motion''s
+
+        coordinates the server copies in here when the job is submitted (so the spec keeps what it tracked).'
     MoveForward:
       properties:
         command:

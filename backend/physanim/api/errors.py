@@ -23,6 +23,17 @@ class Conflict(DomainError):
     status_code = 409
 
 
+class InvalidField(DomainError):
+    """A spec that passed validation but names something the server cannot use (e.g. an unknown job):
+    a 422 shaped like a validation error, at the field."""
+
+    status_code = 422
+
+    def __init__(self, loc: tuple[str | int, ...], message: str):
+        super().__init__(message)
+        self.loc = loc
+
+
 def _sentence(error: dict[str, Any], kinds: list[str], field: str) -> str:
     kind, msg, value = error.get("type", ""), error.get("msg", ""), error.get("input")
     ctx = error.get("ctx", {}) or {}
@@ -89,6 +100,10 @@ def _field_path(loc: tuple[Any, ...], body: Any) -> list[str | int]:
 def install_error_handlers(app: FastAPI, kinds: list[str]) -> None:
     @app.exception_handler(DomainError)
     async def _domain(_: Request, err: DomainError) -> JSONResponse:
+        if isinstance(err, InvalidField):
+            field = ".".join(str(p) for p in err.loc)
+            detail = [{"loc": list(err.loc), "field": field, "msg": err.message, "type": "value_error"}]
+            return JSONResponse({"message": f"{field}: {err.message}", "detail": detail}, status_code=422)
         return JSONResponse({"detail": err.message}, status_code=err.status_code)
 
     @app.exception_handler(RequestValidationError)

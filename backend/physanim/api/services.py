@@ -1,9 +1,14 @@
 """What the routes call: submitting, reading, cancelling jobs. No HTTP here, only domain errors."""
 
+import json
 from typing import Any, Protocol
 
-from physanim.api.errors import Conflict, NotFound
+from pydantic import ValidationError
+
+from physanim import tasks
+from physanim.api.errors import Conflict, InvalidField, NotFound
 from physanim.jobs.store import Job, JobStore
+from physanim.tasks.base import SpecReferenceError
 
 
 class Engine(Protocol):
@@ -15,6 +20,19 @@ class Engine(Protocol):
 
 
 def submit_job(store: JobStore, engine: Engine, spec: Any) -> Job:
+    """Store and queue a job; what its spec names by job id is copied in first (the job keeps it)."""
+
+    def motion_of(job_id: str) -> dict[str, Any] | None:
+        text = store.result_json(job_id)
+        return None if text is None else json.loads(text)
+
+    try:
+        spec = tasks.resolve(spec, motion_of)
+    except SpecReferenceError as error:
+        raise InvalidField(error.loc, str(error)) from None
+    except ValidationError as error:  # the copied data fails the spec's own checks
+        first = error.errors()[0]
+        raise InvalidField(tuple(first["loc"]), first["msg"]) from None
     job = store.create(spec.kind, spec.model_dump(mode="json"))
     engine.submit(job.id)
     return job

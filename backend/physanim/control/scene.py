@@ -40,7 +40,7 @@ def check_figure(fig: Any) -> None:
     model = load_model(fig.model)
     names = model.coordinate_names()
     unknown = sorted(set(fig.q0) - set(names)) + sorted(set(fig.joints or {}) - set(names)) + \
-        sorted(set(fig.reference.coordinates if fig.reference else {}) - set(names))
+        sorted(set((fig.reference.coordinates or {}) if fig.reference else {}) - set(names))
     if unknown:
         raise ValueError(f"model '{fig.model}' has no coordinate(s) {unknown}; it has {names}")
     if fig.controller == "none":

@@ -6,6 +6,7 @@ long-lived process and fork solves from there.
 `TaskSpec` is the discriminated union of all specs on `kind`.
 """
 
+from collections.abc import Callable
 from types import ModuleType
 from typing import Annotated, Any, Union
 
@@ -42,6 +43,13 @@ task_spec_adapter: TypeAdapter[Any] = TypeAdapter(TaskSpec)
 def parse_spec(data: Any) -> Any:
     """Validate a spec given as plain data (dict) into its task's spec model."""
     return task_spec_adapter.validate_python(data)
+
+
+def resolve(spec: Any, motion_of: Callable[[str], dict[str, Any] | None]) -> Any:
+    """The spec with what it names by job id filled in from those jobs' Motions (motion_of(id) -> Motion
+    dict or None), for the kinds that take such references; raises the kind's error naming the field."""
+    hook = getattr(TASKS[spec.kind], "resolve", None)
+    return spec if hook is None else hook(spec, motion_of)
 
 
 def prepare(spec: Any) -> None:

@@ -49,3 +49,11 @@ def dt_within_step_limit(dt: float, info: ValidationInfo) -> float:
     if (duration := info.data.get("duration")) is not None:
         step_count(duration, dt)
     return dt
+
+
+class SpecReferenceError(ValueError):
+    """A spec names something by id (another job) that cannot be used; `loc` is the field that names it."""
+
+    def __init__(self, loc: tuple[str | int, ...], message: str):
+        super().__init__(message)
+        self.loc = loc

@@ -15,15 +15,16 @@ result reports each object's tracking error over time (in the Motion's `forces` 
 from __future__ import annotations
 
 import time
-from typing import Annotated, Literal
+from collections.abc import Callable
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from physanim.control.paths import Interpolation, KeyframedPath
-from physanim.models.library import list_models
+from physanim.models.library import list_models, load_model
 from physanim.motion import Motion
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
-from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit
+from physanim.tasks.base import DurationLimit, SpecBase, SpecReferenceError, dt_within_step_limit
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 Name = Annotated[str, Field(min_length=1, max_length=32, pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
@@ -59,21 +60,35 @@ class Particle(BaseModel):
 
 
 class MotionReference(BaseModel):
-    """Joint trajectories sampled in time (e.g. the coordinates of another job's Motion)."""
+    """Joint trajectories sampled in time: given as samples, or as another job's id (`job`), whose Motion's
+    coordinates the server copies in here when the job is submitted (so the spec keeps what it tracked)."""
 
     model_config = _STRICT
-    times: list[float] = Field(min_length=2, max_length=200_000, description="s, increasing")
-    coordinates: dict[str, list[float]] = Field(description="coordinate name -> value per sample (rad or m)")
+    job: str | None = Field(default=None, min_length=1, max_length=64,
+                            description="id of a finished job whose Motion to track (instead of times/coordinates)")
+    times: list[float] | None = Field(default=None, min_length=2, max_length=200_000, description="s, increasing")
+    coordinates: dict[str, list[float]] | None = Field(default=None, description="coordinate name -> value per "
+                                                                                 "sample (rad or m)")
     interpolation: Interpolation = "cubic"
 
     @model_validator(mode="after")
     def _shapes(self) -> MotionReference:
+        if (self.times is None) != (self.coordinates is None):
+            raise ValueError("give times and coordinates together (or a job's id)")
+        if self.times is None:
+            if self.job is None:
+                raise ValueError("give times and coordinates, or the id of a job to track")
+            return self
         if any(b <= a for a, b in zip(self.times, self.times[1:], strict=False)):
             raise ValueError("times must increase strictly")
         bad = [n for n, v in self.coordinates.items() if len(v) != len(self.times)]
         if bad:
             raise ValueError(f"coordinates {bad} need one value per time ({len(self.times)})")
         return self
+
+    @property
+    def resolved(self) -> bool:
+        return self.times is not None
 
 
 class EndEffector(BaseModel):
@@ -193,9 +208,38 @@ def solve(spec: TrackingSpec, *, report: ReportFn = no_report, should_stop: Stop
     from physanim.control.scene import build_scene
     from physanim.control.scene_run import run_scene
 
+    for k, obj in enumerate(spec.objects):
+        if getattr(obj, "reference", None) is not None and not obj.reference.resolved:
+            raise ValueError(f"objects.{k}.reference.job: a job's Motion is copied in by the server when the job "
+                             "is submitted (POST /api/jobs); without one, give the reference's times and coordinates")
     started = time.perf_counter()
     scene = build_scene(spec)
     return run_scene(scene, spec, report=report, should_stop=should_stop, started=started)
+
+
+def resolve(spec: TrackingSpec, motion_of: Callable[[str], dict[str, Any] | None]) -> TrackingSpec:
+    """The spec with every `reference.job` replaced by that job's Motion coordinates (the figure's own).
+    motion_of(job id) -> the finished job's Motion (parsed JSON), or None."""
+    objects = list(spec.objects)
+    for k, obj in enumerate(objects):
+        ref = getattr(obj, "reference", None)
+        if ref is None or ref.resolved:
+            continue
+        loc = ("objects", k, "reference", "job")
+        motion = motion_of(ref.job or "")
+        if motion is None:
+            raise SpecReferenceError(loc, f"no finished job {ref.job!r} with a Motion to track")
+        names = load_model(obj.model).coordinate_names()
+        coordinates = {n: v for n, v in (motion.get("coordinates") or {}).items() if n in names}
+        if not coordinates:
+            raise SpecReferenceError(loc, f"the Motion of job {ref.job!r} has none of the coordinates of model "
+                                           f"'{obj.model}' ({', '.join(names)})")
+        reference = MotionReference(job=ref.job, times=motion["times"], coordinates=coordinates,
+                                    interpolation=ref.interpolation)
+        objects[k] = obj.model_copy(update={"reference": reference})
+    # validated again as a whole: the copied coordinates meet the same checks as samples typed in
+    return TrackingSpec.model_validate({**spec.model_dump(mode="json"),
+                                        "objects": [o.model_dump(mode="json") for o in objects]})
 
 
 Spec = TrackingSpec
