@@ -23,6 +23,7 @@ from sqlalchemy import (
     create_engine,
     event,
     func,
+    insert,
     select,
     update,
 )
@@ -149,11 +150,14 @@ class JobStore:
 
     # -- creating and reading
     def create(self, kind: str, spec: dict[str, Any]) -> Job:
-        row = JobRow(id=uuid.uuid4().hex, kind=kind, status="queued", spec=spec, created_at=utcnow(),
-                     cancel_requested=False)
-        with self._session.begin() as s:
-            s.add(row)
-        return _snapshot(row)
+        job = Job(id=uuid.uuid4().hex, kind=kind, status="queued", spec=spec, progress=None, error=None,
+                  cancel_requested=False, created_at=utcnow(), started_at=None, finished_at=None, worker=None,
+                  pid=None)
+        # one Core INSERT: the ORM's unit of work costs more than the insert itself on every POST /api/jobs
+        with self.engine.begin() as connection:
+            connection.execute(insert(JobRow).values(id=job.id, kind=kind, status=job.status, spec=spec,
+                                                     created_at=job.created_at, cancel_requested=False))
+        return job
 
     def get(self, job_id: str) -> Job | None:
         with self._session() as s:
