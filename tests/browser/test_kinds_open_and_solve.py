@@ -1,0 +1,30 @@
+"""Every kind whose spec needs more than its kind opens in the studio on its schema's example, and a
+person who only presses Solve gets a motion, not a refusal: picked from the kind list with the mouse,
+solved, no 422 and no console errors."""
+
+import pytest
+from playwright.sync_api import Page
+from studio_page import get_json, state, unexpected
+
+SOLVE_MS = 240_000  # a control graph's first build takes ~10 s, more on a busy machine
+
+
+def kinds_with_examples(base: str) -> list[str]:
+    return [t["kind"] for t in get_json(f"{base}/api/tasks") if t["spec_schema"].get("examples")]
+
+
+@pytest.mark.parametrize("kind", ["inverse", "hybrid", "tracking", "control_graph", "spacetime"])
+def test_a_kind_opens_on_a_spec_the_server_accepts(page: Page, physanim_server, console_errors, kind: str) -> None:
+    assert kind in kinds_with_examples(physanim_server.url)
+    page.goto("/?autosolve=0")
+    page.wait_for_function("window.physanim?.state?.ready === true")
+    page.get_by_label("task kind").select_option(kind)
+    page.wait_for_function(f"physanim.state.spec.kind === '{kind}'")
+    page.get_by_role("button", name="Solve", exact=True).click()
+    page.wait_for_function(f"""() => {{ const s = physanim.state;
+        return s.job && ['succeeded', 'failed', 'infeasible', 'cancelled'].includes(s.job.status)
+               && s.job.kind === '{kind}' && s.motion?.kind === '{kind}'; }}""", timeout=SOLVE_MS)
+    job = state(page, "job")
+    assert job["status"] == "succeeded", job
+    assert state(page, "motion")["times"], "a motion to play"
+    assert unexpected(console_errors) == []
