@@ -1,6 +1,6 @@
-"""Every kind whose spec needs more than its kind opens in the studio on its schema's example, and a
-person who only presses Solve gets a motion, not a refusal: picked from the kind list with the mouse,
-solved, no 422 and no console errors."""
+"""Every kind whose spec needs more than its kind opens in the studio on its schema's example: a person
+picks the kind from the list, the page solves that spec (as it does on every edit) and plays a motion,
+with no 422 and no console errors."""
 
 import pytest
 from playwright.sync_api import Page
@@ -20,7 +20,6 @@ def test_a_kind_opens_on_a_spec_the_server_accepts(page: Page, physanim_server, 
     page.wait_for_function("window.physanim?.state?.ready === true")
     page.get_by_label("task kind").select_option(kind)
     page.wait_for_function(f"physanim.state.spec.kind === '{kind}'")
-    page.get_by_role("button", name="Solve", exact=True).click()
     page.wait_for_function(f"""() => {{ const s = physanim.state;
         return s.job && ['succeeded', 'failed', 'infeasible', 'cancelled'].includes(s.job.status)
                && s.job.kind === '{kind}' && s.motion?.kind === '{kind}'; }}""", timeout=SOLVE_MS)
