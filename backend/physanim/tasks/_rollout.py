@@ -51,31 +51,39 @@ class RolloutRun:
     message: str
 
 
+def drive_segments(n: int, segment: int, advance: Callable[[int, int], np.ndarray], *, t0: float, dt: float,
+                   report: ReportFn, should_stop: StopFn, hint: str = "") -> tuple[int, str, str]:
+    """Steps 0..n in segments: advance(done, stop) computes steps done..stop and returns their new states;
+    between segments, progress and a stop check; the first non-finite state ends it. Returns (steps
+    done, status, message): succeeded | cancelled | failed."""
+    done = 0
+    while done < n:
+        if should_stop():
+            return done, "cancelled", f"stopped after {done} of {n} steps"
+        stop = min(n, done + segment)
+        bad = ~np.isfinite(advance(done, stop)).all(axis=1)
+        if bad.any():
+            first = done + int(np.argmax(bad))  # the last finite state is the one after step `first - 1`
+            return first, "failed", f"the state became non-finite at t = {t0 + (first + 1) * dt:.6g} s{hint}"
+        done = stop
+        report(Progress(iteration=done, message=f"t = {t0 + done * dt:.4g} s of {t0 + n * dt:.4g} s"))
+    return done, "succeeded", f"completed {n} steps"
+
+
 def run_rollout(rollout: D.Rollout, x0: np.ndarray, inputs: np.ndarray, *, t0: float, dt: float,
                 report: ReportFn, should_stop: StopFn) -> RolloutRun:
     """Step from x0 through every row of inputs, reporting progress and honouring a stop between segments."""
     n = inputs.shape[0]
-    segment = D.Rollout.CHUNK * SEGMENT_CHUNKS
     X, F = np.empty((n + 1, rollout.nx)), np.empty((n, rollout.nc, 3))
     X[0] = x0
-    done, status, message = 0, "succeeded", f"completed {n} steps"
-    while done < n:
-        if should_stop():
-            status, message = "cancelled", f"stopped after {done} of {n} steps"
-            break
-        stop = min(n, done + segment)
-        xs, fs = rollout(X[done], inputs[done:stop])
-        X[done + 1:stop + 1], F[done:stop] = xs, fs
-        bad = ~np.isfinite(xs).all(axis=1)
-        if bad.any():
-            first = done + int(np.argmax(bad))  # the last finite state is X[first]
-            status = "failed"
-            message = (f"the state became non-finite at t = {t0 + (first + 1) * dt:.6g} s; the time step "
-                       f"{dt:g} s is probably too long for this figure's stiffness")
-            done = first
-            break
-        done = stop
-        report(Progress(iteration=done, message=f"t = {t0 + done * dt:.4g} s of {t0 + n * dt:.4g} s"))
+
+    def advance(done: int, stop: int) -> np.ndarray:
+        X[done + 1:stop + 1], F[done:stop] = rollout(X[done], inputs[done:stop])
+        return X[done + 1:stop + 1]
+
+    done, status, message = drive_segments(
+        n, D.Rollout.CHUNK * SEGMENT_CHUNKS, advance, t0=t0, dt=dt, report=report, should_stop=should_stop,
+        hint=f"; the time step {dt:g} s is probably too long for this figure's stiffness")
     return RolloutRun(X[:done + 1], F[:done], status, message)
 
 

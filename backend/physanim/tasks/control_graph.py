@@ -24,7 +24,7 @@ from physanim.control.graph.presets import INITIAL_STATES, PRESETS, preset
 from physanim.control.graph.schema import Graph, model_names, naming
 from physanim.models import GroundContact, Model, list_models, load_model
 from physanim.motion import GraphEdge, GraphSwitch, GraphTrace, Motion, contact_series
-from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
+from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.tasks._dynamics_common import (
     ModelRef,
     articulated_motion,
@@ -34,6 +34,7 @@ from physanim.tasks._dynamics_common import (
     step_report,
     velocity,
 )
+from physanim.tasks._rollout import drive_segments
 from physanim.tasks.base import DurationLimit, SpecBase, dt_within_step_limit, step_count
 
 SEGMENT_STEPS = 4096  # steps between progress reports and stop checks
@@ -191,20 +192,13 @@ def run(spec: ControlGraphSpec, *, report: ReportFn = no_report, should_stop: St
     n = step_count(spec.duration, spec.dt)
     Z, Y = np.empty((n + 1, rollout.step.nz)), np.empty((n, rollout.ny))
     Z[0] = initial_state(spec)
-    done, status, message = 0, "succeeded", f"completed {n} steps"
-    while done < n:
-        if should_stop():
-            status, message = "cancelled", f"stopped after {done} of {n} steps"
-            break
-        stop = min(n, done + SEGMENT_STEPS)
+
+    def advance(done: int, stop: int) -> np.ndarray:
         Z[done + 1:stop + 1], Y[done:stop] = rollout(Z[done], p, stop - done)
-        bad = ~np.isfinite(Z[done + 1:stop + 1]).all(axis=1)
-        if bad.any():
-            done += int(np.argmax(bad))
-            status, message = "failed", f"the state became non-finite at t = {(done + 1) * spec.dt:.6g} s"
-            break
-        done = stop
-        report(Progress(iteration=done, message=f"t = {done * spec.dt:.4g} s of {n * spec.dt:.4g} s"))
+        return Z[done + 1:stop + 1]
+
+    done, status, message = drive_segments(n, SEGMENT_STEPS, advance, t0=0.0, dt=spec.dt, report=report,
+                                           should_stop=should_stop)
     return Z[:done + 1], Y[:done], status, message
 
 
