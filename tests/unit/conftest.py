@@ -1,4 +1,4 @@
-"""A throwaway cache for compiled functions, so no test depends on an earlier run."""
+"""A throwaway cache for compiled functions, so no unit test depends on an earlier run."""
 
 from collections.abc import Iterator
 
