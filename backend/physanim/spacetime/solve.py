@@ -25,7 +25,15 @@ from physanim.spacetime.nlp import SolveResult, violated_constraints
 from physanim.spacetime.problem import Problem
 from physanim.spacetime.sqp import SeedSQP, SeedSQPError
 from physanim.spacetime.structured import structured_derivatives
-from physanim.spacetime.transcription import Guess, Transcribed, TranscriptionName, default_guess, transcribe
+from physanim.spacetime.transcription import (
+    Guess,
+    SplineLayout,
+    Transcribed,
+    TranscriptionName,
+    default_guess,
+    structure_key,
+    transcribe,
+)
 
 SolverName = Literal["ipopt", "seed-sqp"]
 COLD_OPTIONS = {"tol": 1e-8, "acceptable_tol": 1e-6, "constr_viol_tol": 1e-9, "mu_strategy": "adaptive",
@@ -68,10 +76,10 @@ class Prepared:
 
 
 def prepare(problem: Problem, transcription: TranscriptionName = "hermite_simpson", solver: SolverName = "ipopt",
-            max_iterations: int = 500) -> Prepared:
+            max_iterations: int = 500, layout: SplineLayout | None = None) -> Prepared:
     """The built transcription and solver(s) of this problem's structure, kept in this process."""
-    prepared = cache.memo("spacetime.prepared", problem.structure_key(transcription),
-                          lambda: Prepared(transcribe(problem, transcription)), size=PREPARED)
+    prepared = cache.memo("spacetime.prepared", structure_key(problem, transcription, layout),
+                          lambda: Prepared(transcribe(problem, transcription, layout)), size=PREPARED)
     if solver == "ipopt":  # both: the first solve is cold, re-solves after an edit are warm
         prepared.ipopt(False, max_iterations)
         prepared.ipopt(True, max_iterations)
@@ -127,13 +135,14 @@ class Solution:
 
 def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simpson", solver: SolverName = "ipopt",
           guess: Guess | None = None, warm_start: WarmStart | None = None, max_iterations: int = 500,
-          report: ReportFn = no_report, should_stop: StopFn = never_stop) -> Solution:
+          layout: SplineLayout | None = None, report: ReportFn = no_report,
+          should_stop: StopFn = never_stop) -> Solution:
     """Solve the problem; a warm start of a different structure is ignored (solved cold)."""
     started = time.perf_counter()
-    prepared = prepare(problem, transcription, solver, max_iterations)
+    prepared = prepare(problem, transcription, solver, max_iterations, layout)
     setup = time.perf_counter() - started
     tr = prepared.transcribed
-    p = tr.parameters.pack(problem.parameter_values())
+    p = tr.parameter_vector(problem)
     lbx, ubx = variable_bounds(problem, tr)
     warm = warm_start is not None and warm_start.structure == tr.key and len(warm_start.x) == lbx.size
     x0 = np.asarray(warm_start.x, float) if warm else tr.pack(guess or default_guess(problem))

@@ -10,6 +10,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import casadi as ca
 
 from physanim.dynamics.figure import Figure
@@ -28,6 +30,20 @@ def add_dynamics(rows: Rows, figure: Figure, nodes: list[Node]) -> None:
         wrench = contact_wrench(figure, n.q, n.forces) if n.forces else ca.SX.zeros(6, len(figure.bodies))
         residual = figure.inverse_dynamics_function()(n.q, n.v, n.a, wrench) - ca.mtimes(figure.actuation, n.u)
         rows.add("dynamics", residual, node=k, labels=figure.velocities)
+
+
+def add_junction(rows: Rows, figure: Figure, nodes: list[Node], column: int, impulse: dict[str, ca.SX] | None) -> None:
+    """Node `column` starts a phase at the instant node `column - 1` ended the last one: q continuous;
+    v continuous, or after an inelastic impact at touchdown M (v+ - v-) = J' impulse."""
+    before, after = nodes[column - 1], nodes[column]
+    rows.add("continuity", after.q - before.q, node=column, labels=figure.coordinates)
+    if impulse is None:
+        rows.add("continuity", after.v - before.v, node=column, labels=[n + "'" for n in figure.velocities])
+        return
+    zero = ca.SX.zeros(figure.nv)
+    inverse = figure.inverse_dynamics_function()
+    rows.add("impact", inverse(after.q, zero, after.v - before.v, contact_wrench(figure, after.q, impulse))
+             - inverse(after.q, zero, zero, ca.SX.zeros(6, len(figure.bodies))), node=column, labels=figure.velocities)
 
 
 def add_declared(rows: Rows, figure: Figure, problem: Problem, params: Parameters, nodes: list[Node],
@@ -106,17 +122,37 @@ def add_declared(rows: Rows, figure: Figure, problem: Problem, params: Parameter
 
 
 def objective(problem: Problem, figure: Figure, weights: ca.SX, nodes: list[Node], durations: ca.SX,
-              elastic: Elastic, elastic_weight: ca.SX) -> ca.SX:
-    """The weighted sum of the declared terms (weights: their parameters, in order), and the elastic penalty."""
+              elastic: Elastic, elastic_weight: ca.SX, *, piecewise_linear: bool = False) -> ca.SX:
+    """The weighted sum of the declared terms (weights: their parameters, in order), and the elastic penalty.
+
+    Integrals of squares use each node's quadrature weight; with `piecewise_linear`, the exact integral
+    of the square of the quantity's linear interpolant between consecutive nodes, h/3 (z0^2 + z0 z1 + z1^2)
+    per interval: a scheme whose torques may alternate from node to node (one spline span per interval)
+    would otherwise find Simpson's weights (1, 4, 2, 4, ...) cheaper than the motion's true cost."""
     timed = [n for n in nodes if n.u is not None]
+
+    def integral(z: Callable[[Node], ca.SX]) -> ca.SX:
+        if not piecewise_linear:
+            return sum(n.weight * ca.sumsqr(z(n)) for n in timed)
+        total = ca.SX(0)
+        for a, b in zip(timed, timed[1:], strict=False):
+            if not b.same_time_as_previous:
+                za, zb = z(a), z(b)
+                total += (b.t - a.t) / 3 * (ca.sumsqr(za) + ca.dot(za, zb) + ca.sumsqr(zb))
+        return total
+
+    def contact(n: Node) -> ca.SX:
+        return ca.vertcat(*[n.forces.get(c, ca.SX.zeros(3)) for c in figure.contacts]) if figure.contacts \
+            else ca.SX(0, 1)
+
     total = ca.SX(0)
     for w, term in zip(ca.vertsplit(weights), problem.objectives, strict=True):
         if term.type == "torque_squared":
-            value = sum(n.weight * ca.sumsqr(n.u) for n in timed)
+            value = integral(lambda n: n.u)
         elif term.type == "mechanical_power":
-            value = sum(n.weight * ca.sumsqr(n.u * actuator_velocity(figure, n.v)) for n in timed)
+            value = integral(lambda n: n.u * actuator_velocity(figure, n.v))
         elif term.type == "contact_force_squared":
-            value = sum(n.weight * sum(ca.sumsqr(f) for f in n.forces.values()) for n in timed if n.forces)
+            value = integral(contact)
         elif term.type == "torque_smoothness":
             value = ca.SX(0)
             for a, b in zip(timed, timed[1:], strict=False):

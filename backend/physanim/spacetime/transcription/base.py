@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -61,8 +62,10 @@ class Parameters:
         self._used: set[str] = set()
 
     @classmethod
-    def of(cls, problem: Problem) -> Parameters:
-        return cls({name: len(values) for name, values in problem.parameter_values().items()})
+    def of(cls, problem: Problem, **constants: int) -> Parameters:
+        """The problem's named values, and blocks of the given sizes for constants the transcription
+        itself fixes (a spline's basis weights: parameters, so equal nodes share one compiled template)."""
+        return cls({name: len(values) for name, values in problem.parameter_values().items()} | constants)
 
     def __getitem__(self, name: str) -> ca.SX:
         self._used.add(name)
@@ -282,6 +285,14 @@ class Transcribed:
     pack: Callable[..., np.ndarray]  # initial guess -> x0 (see guess.py)
     groups: list[tuple[int, int]] = field(default_factory=list)  # rows of g written together (one node's, say)
     elastic: list[ElasticRow] = field(default_factory=list)
+    constants: dict[str, list[float]] = field(default_factory=dict)  # parameter blocks the transcription fixes
+    layout: Any = None  # the spline spaces of a control-point transcription (splines.SplineLayout)
+    support: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None  # (x, p) -> (n_variables, 2): the
+    # time interval each variable acts on (s); a spacetime window frees only those inside it
+
+    def parameter_vector(self, problem: Problem) -> np.ndarray:
+        """The NLP's parameter vector for this problem's values."""
+        return self.parameters.pack(problem.parameter_values() | self.constants)
 
     def timed_blocks(self, x: np.ndarray, p: np.ndarray) -> list[ConstraintBlock]:
         """The NLP's blocks with each row's time (s) at the solution x."""

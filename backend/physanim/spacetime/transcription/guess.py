@@ -60,7 +60,7 @@ def durations_of(problem: Problem, guess: Guess) -> np.ndarray:
     return np.clip(d, lower, upper)
 
 
-def _forces(figure: Figure, points: list[str]) -> np.ndarray:
+def forces_guess(figure: Figure, points: list[str]) -> np.ndarray:
     """Cone-edge weights of the contact forces: the weight shared among the pushing points, straight up."""
     if not points:
         return np.zeros(0)
@@ -81,7 +81,7 @@ def pack_finite_differences(var, figure: Figure, problem: Problem, refs: list[tu
     x0[var.index("q")] = qf(np.concatenate([[t[0] - h0], t, [t[-1] + h1]])).T
     if uf is not None:
         x0[var.index("u")] = uf(t).T
-    x0[var.slices["contact_force"]] = np.concatenate([_forces(figure, c) for c in pushing] or [np.zeros(0)])
+    x0[var.slices["contact_force"]] = np.concatenate([forces_guess(figure, c) for c in pushing] or [np.zeros(0)])
     return x0
 
 
@@ -99,5 +99,5 @@ def pack_hermite_simpson(var, figure: Figure, problem: Problem, pushing: list[li
     x0[var.index("a")] = qf.derivative(2)(t).T
     if uf is not None:
         x0[var.index("u")] = uf(t).T
-    x0[var.slices["contact_force"]] = np.concatenate([_forces(figure, c) for c in pushing] or [np.zeros(0)])
+    x0[var.slices["contact_force"]] = np.concatenate([forces_guess(figure, c) for c in pushing] or [np.zeros(0)])
     return x0

@@ -25,7 +25,6 @@ import numpy as np
 from physanim.dynamics.figure import Figure
 from physanim.spacetime.nlp import NLP
 from physanim.spacetime.problem import NodeRef, Problem
-from physanim.spacetime.terms import contact_wrench
 from physanim.spacetime.transcription import assemble
 from physanim.spacetime.transcription.base import (
     Elastic,
@@ -89,23 +88,14 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
                                                              ("v", figure.velocities))
                         for name in names])
         if i > 0:  # this phase starts where the previous one ended
-            prev = column - 1
-            rows.add("continuity", Q[:, column] - Q[:, prev], node=column, labels=figure.coordinates)
-            if i in impacts:  # M (v+ - v-) = J' impulse: an inelastic impact at touchdown
+            impulse = None
+            if i in impacts:
                 size = k_edges * len(contacts[i])
                 impulse = contact_forces(figure, contacts[i], L[impulse_at: impulse_at + size], mu)
                 impulse_at += size
-                q = Q[:, column]
-                zero = ca.SX.zeros(figure.nv)
-                inverse = figure.inverse_dynamics_function()
-                rows.add("impact", inverse(q, zero, V[:, column] - V[:, prev], contact_wrench(figure, q, impulse))
-                         - inverse(q, zero, zero, ca.SX.zeros(6, len(figure.bodies))), node=column,
-                         labels=figure.velocities)
-            else:
-                rows.add("continuity", V[:, column] - V[:, prev], node=column,
-                         labels=[n + "'" for n in figure.velocities])
-        _hold_contacts(rows, figure, nodes, column, per_phase[i], contacts[i], contacts[i - 1] if i > 0 else [],
-                       i in impacts)
+            assemble.add_junction(rows, figure, nodes, column, impulse)
+        hold_contacts(rows, figure, nodes, column, per_phase[i], contacts[i], contacts[i - 1] if i > 0 else [],
+                      i in impacts)
         start, column = start + T[i], column + per_phase[i]
 
     assemble.add_dynamics(rows, figure, nodes)
@@ -130,7 +120,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     )
 
 
-def _hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, count: int, points: list[str],
+def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, count: int, points: list[str],
                    before: list[str], impact: bool) -> None:
     """Arriving points at height 0; at rest after touchdown: after an impact every stance point,
     after a soft landing the arriving ones (tangentially once per rigid group not already held).
