@@ -4,6 +4,8 @@ packed binary form (packing)."""
 
 from physanim.motion.document import (
     BodyTrack,
+    ControlPoints,
+    Ghost,
     GraphEdge,
     GraphSwitch,
     GraphTrace,
@@ -12,6 +14,7 @@ from physanim.motion.document import (
     NetworkEdge,
     NetworkNode,
     NetworkTrace,
+    Seam,
     SolverReport,
     SolverStatus,
     SurfaceTrace,
@@ -20,6 +23,8 @@ from physanim.motion.document import (
 
 __all__ = [
     "BodyTrack",
+    "ControlPoints",
+    "Ghost",
     "GraphEdge",
     "GraphSwitch",
     "GraphTrace",
@@ -28,6 +33,7 @@ __all__ = [
     "NetworkEdge",
     "NetworkNode",
     "NetworkTrace",
+    "Seam",
     "SolverReport",
     "SolverStatus",
     "SurfaceTrace",

@@ -119,6 +119,35 @@ class SurfaceTrace(BaseModel):
                                                             "the force series `muscle:<name>` (0 to 1)")
 
 
+class ControlPoints(BaseModel):
+    """The control points of a control-point (B-spline) spacetime solution: each coordinate is, phase by
+    phase, a cubic B-spline; its control point j sits on a plot at its Greville abscissa (the mean of its
+    knots). Dragging one on the page asks the curve to pass through the new value at that time (a `pose`
+    constraint, a keyframe), and re-solves."""
+
+    times: list[float] = Field(description="s: each control point's Greville abscissa, phase after phase")
+    phase: list[int] = Field(description="the phase of each control point")
+    coordinates: dict[str, list[float]] = Field(description="coordinate name -> each control point's value")
+
+
+class Seam(BaseModel):
+    """An instant where one part of a composed motion meets the next (a clip and a transition)."""
+
+    time: float = Field(description="s")
+    label: str
+
+
+class Ghost(BaseModel):
+    """Another motion over the same sample times, drawn faint beside the result (a baseline it is
+    compared with)."""
+
+    name: str
+    label: str = ""
+    coordinates: dict[str, list[float]] = Field(description="one value per sample of the Motion")
+    forces: dict[str, list[float]] = Field(default_factory=dict, description="what this motion needs, per sample")
+    bodies: dict[str, BodyTrack]
+
+
 class Motion(BaseModel):
     """The result of every task."""
 
@@ -138,6 +167,10 @@ class Motion(BaseModel):
                                          "outputs over time, for motions a network made")
     surface: SurfaceTrace | None = Field(default=None, description="the skin and muscles of a deforming body, "
                                          "for motions of a mass-spring body")
+    control_points: ControlPoints | None = Field(default=None, description="the control points of a "
+                                                 "control-point (bspline) spacetime solution")
+    seams: list[Seam] = Field(default_factory=list, description="where the parts of a composed motion meet")
+    ghosts: list[Ghost] = Field(default_factory=list, description="baselines drawn beside the result")
     solver_state: dict[str, Any] | None = Field(
         default=None, description="what the solve found beside the motion: the structure it solved and whether "
                                   "it was warm-started, a tuned controller, a skill table, a graph's numbers (what a "

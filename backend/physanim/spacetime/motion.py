@@ -9,10 +9,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+import numpy as np
+
 from physanim.dynamics.figure import Figure
 from physanim.models.geometry import BodyDisplay
 from physanim.motion.build import articulated_motion, contact_series
-from physanim.motion.document import Handle, Motion, SolverReport
+from physanim.motion.document import ControlPoints, Handle, Motion, SolverReport
 from physanim.spacetime.solve import Solution
 from physanim.spacetime.validity import dynamics_residual
 
@@ -31,6 +33,22 @@ def solution_motion(solution: Solution, *, kind: str, handles: list[Handle] | No
                           objective=r.objective, constraint_violation=r.constraint_violation,
                           wall_time_s=r.wall_time_s, setup_s=r.setup_s)
     figures = {"dynamics_residual_Nm": dynamics_residual(solution), **(validity or {})}
-    return articulated_motion(kind, figure, t, q, forces, report, figures, handles=handles,
-                              violated=solution.violated, solver_state=solution.solver_state(),
-                              extra_bodies=extra_bodies)
+    motion = articulated_motion(kind, figure, t, q, forces, report, figures, handles=handles,
+                                violated=solution.violated, solver_state=solution.solver_state(),
+                                extra_bodies=extra_bodies)
+    motion.control_points = control_points(solution, figure)
+    return motion
+
+
+def control_points(solution: Solution, figure: Figure) -> ControlPoints | None:
+    """A control-point solution's control points, each at its Greville abscissa in the motion's time."""
+    layout = solution.transcribed.layout
+    if layout is None:
+        return None
+    starts = np.concatenate([[0.0], np.cumsum(solution.durations)])
+    times = np.concatenate([starts[i] + d * k.greville() for i, (k, d) in enumerate(zip(layout.phases,
+                                                                                          solution.durations,
+                                                                                          strict=True))])
+    values = solution.result.x[solution.transcribed.q_index]  # (nq, control points)
+    return ControlPoints(times=times.tolist(), phase=np.repeat(np.arange(len(layout.phases)), layout.sizes).tolist(),
+                         coordinates={name: values[k].tolist() for k, name in enumerate(figure.coordinates)})

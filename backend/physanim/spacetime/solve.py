@@ -34,11 +34,14 @@ from physanim.spacetime.transcription import (
     structure_key,
     transcribe,
 )
+from physanim.spacetime.transcription.base import inside_window
 
 SolverName = Literal["ipopt", "seed-sqp"]
 COLD_OPTIONS = {"tol": 1e-8, "acceptable_tol": 1e-6, "constr_viol_tol": 1e-9, "mu_strategy": "adaptive",
          "mumps_pivot_order": 0}  # AMD: fewer iterations and faster factorizations than the default here
 WARM_OPTIONS = COLD_OPTIONS | {"warm_start_init_point": "yes"}
+WINDOW_OPTIONS = WARM_OPTIONS | {"bound_relax_factor": 0.0}  # IPOPT relaxes bounds by 1e-8 (relative) by
+# default, which moves the variables a window holds fixed by as much; a window keeps them as they were
 PREPARED = 8  # built structures kept per process
 
 
@@ -57,17 +60,19 @@ class Prepared:
 
     def __init__(self, tr: Transcribed):
         self.transcribed = tr
-        self._ipopt: dict[tuple[bool, int], IpoptSolver] = {}
+        self._ipopt: dict[tuple[bool, int, bool], IpoptSolver] = {}
         self._sqp: SeedSQP | None = None
         self._derivatives: dict | None = None
 
-    def ipopt(self, warm: bool, max_iterations: int = 500) -> IpoptSolver:
-        if (warm, max_iterations) not in self._ipopt:
-            options = (WARM_OPTIONS if warm else COLD_OPTIONS) | {"max_iter": max_iterations}
+    def ipopt(self, warm: bool, max_iterations: int = 500, window: bool = False) -> IpoptSolver:
+        key = (warm, max_iterations, window)
+        if key not in self._ipopt:
+            options = WINDOW_OPTIONS if window else WARM_OPTIONS if warm else COLD_OPTIONS
+            options = options | {"max_iter": max_iterations}
             if self._derivatives is None:
                 self._derivatives = structured_derivatives(self.transcribed.nlp, self.transcribed.groups)
-            self._ipopt[warm, max_iterations] = IpoptSolver(self.transcribed.nlp, options, self._derivatives)
-        return self._ipopt[warm, max_iterations]
+            self._ipopt[key] = IpoptSolver(self.transcribed.nlp, options, self._derivatives)
+        return self._ipopt[key]
 
     def sqp(self) -> SeedSQP:
         if self._sqp is None:
@@ -133,11 +138,19 @@ class Solution:
         return np.zeros(0)
 
 
+class WindowError(ValueError):
+    """A spacetime window that cannot be re-solved (no earlier result of this structure, say)."""
+
+
 def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simpson", solver: SolverName = "ipopt",
           guess: Guess | None = None, warm_start: WarmStart | None = None, max_iterations: int = 500,
-          layout: SplineLayout | None = None, report: ReportFn = no_report,
-          should_stop: StopFn = never_stop) -> Solution:
-    """Solve the problem; a warm start of a different structure is ignored (solved cold)."""
+          layout: SplineLayout | None = None, window: tuple[float, float] | None = None,
+          report: ReportFn = no_report, should_stop: StopFn = never_stop) -> Solution:
+    """Solve the problem; a warm start of a different structure is ignored (solved cold).
+
+    A window (t0, t1) re-solves only the motion inside it (Cohen 1992): every variable whose reach
+    leaves the window keeps the warm start's value (bounds lbx = ubx, which IPOPT takes out of the
+    problem), so outside the window the motion is the earlier one and q, v meet it at the window's ends."""
     started = time.perf_counter()
     prepared = prepare(problem, transcription, solver, max_iterations, layout)
     setup = time.perf_counter() - started
@@ -146,13 +159,15 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
     lbx, ubx = variable_bounds(problem, tr)
     warm = warm_start is not None and warm_start.structure == tr.key and len(warm_start.x) == lbx.size
     x0 = np.asarray(warm_start.x, float) if warm else tr.pack(guess or default_guess(problem))
+    if window is not None:
+        lbx, ubx = window_bounds(tr, x0, p, lbx, ubx, window, warm)
     if solver == "seed-sqp":
         refusal = sqp_refusal(problem)
         if refusal:
             raise SeedSQPError(refusal)
         result = prepared.sqp().solve(x0=x0, p=p, report=report, should_stop=should_stop)
     else:
-        ipopt = prepared.ipopt(warm, max_iterations)
+        ipopt = prepared.ipopt(warm, max_iterations, window is not None)
         x0 = np.clip(x0, lbx, ubx)
         result = ipopt.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, report=report, should_stop=should_stop,
                              lam_x0=np.asarray(warm_start.lam_x, float) if warm else None,
@@ -182,6 +197,24 @@ def _solution(problem: Problem, tr: Transcribed, result: SolveResult, p: np.ndar
                     repeats=np.array([n.same_time_as_previous for n in nodes], dtype=bool),
                     q=q.T, v=v.T, a=a.T, u=u.T, force=force.T.reshape(t.size, nc, 3),
                     durations=np.asarray(tr.durations(result.x, p)).ravel(), violated=violated, warm_started=warm)
+
+
+def window_bounds(tr: Transcribed, x0: np.ndarray, p: np.ndarray, lbx: np.ndarray, ubx: np.ndarray,
+                  window: tuple[float, float], warm: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The bounds of a window re-solve: variables reaching outside [t0, t1] fixed at the earlier x."""
+    if not warm:
+        raise WindowError("window: a window re-solves an earlier result of this same problem structure; the "
+                          "warm_start job solved another structure (or none is given)")
+    if tr.reach is None:
+        raise WindowError(f"window: the {tr.method} transcription cannot re-solve a window; use hermite_simpson "
+                          "or bspline")
+    free = inside_window(tr.reach(x0, p), *window)
+    if not free.any():
+        raise WindowError(f"window: [{window[0]}, {window[1]}] s holds no variable of this transcription "
+                          "(make it longer than a collocation interval)")
+    lbx, ubx = lbx.copy(), ubx.copy()
+    lbx[~free] = ubx[~free] = x0[~free]
+    return lbx, ubx
 
 
 def elastic_violations(tr: Transcribed, x: np.ndarray, p: np.ndarray, tol: float = 1e-6) -> list[ViolatedConstraint]:

@@ -22,10 +22,11 @@ from physanim.spacetime import solve as engine
 from physanim.spacetime.constraints import AXES, Constraint
 from physanim.spacetime.motion import solution_motion
 from physanim.spacetime.problem import Objective, Phase, Problem
+from physanim.spacetime.refine import solve_refined
 from physanim.spacetime.solve import WarmStart
-from physanim.spacetime.transcription import Guess, TranscriptionName
+from physanim.spacetime.transcription import Guess, SplineLayout, TranscriptionName, default_layout, structure_key
 from physanim.spacetime.validity import resimulate
-from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
+from physanim.tasks.base import Lookup, Solved, SpecBase, SpecReferenceError, TaskKind, with_examples
 
 
 class GuessSpec(SpecBase):
@@ -44,6 +45,28 @@ class GuessSpec(SpecBase):
         return self
 
 
+class WindowSpec(SpecBase):
+    """A spacetime window (Cohen 1992): re-solve only the motion between t0 and t1 of the `warm_start` job."""
+
+    t0: float = Field(ge=0.0, le=1e4, description="s, the window's start")
+    t1: float = Field(ge=0.0, le=1e4, description="s, the window's end (after t0)")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> WindowSpec:
+        if self.t1 <= self.t0:
+            raise ValueError(f"window.t1 ({self.t1} s) must come after window.t0 ({self.t0} s)")
+        return self
+
+
+class RefineSpec(SpecBase):
+    """Hierarchical refinement (Liu, Gortler & Cohen 1994): solve on few control points, then split the spans
+    where the motion between collocation nodes still breaks the equations of motion, and solve again."""
+
+    levels: int = Field(default=3, ge=1, le=6, description="solves, the first on the coarse space")
+    tolerance: float = Field(default=1.0, gt=0.0, le=1e6, description="N m (or N): a span is split when the "
+                             "equations of motion miss by more than this between its nodes")
+
+
 class SpacetimeSpec(SpecBase):
     """A spacetime-constraints problem and how to solve it."""
 
@@ -60,6 +83,12 @@ class SpacetimeSpec(SpecBase):
     objectives: list[Objective] = Field(default_factory=lambda: [Objective(type="torque_squared")], max_length=16)
     friction: float | None = Field(default=None, ge=0.0, le=10.0, description="Coulomb coefficient of contacts")
     transcription: TranscriptionName = Field(default="hermite_simpson")
+    control_points: int | list[int] | None = Field(
+        default=None, description="bspline: control points per coordinate, for every phase or one count per "
+                                  "phase (at least 4; default a span per collocation interval, steps + 3)")
+    refine: RefineSpec | None = Field(default=None, description="bspline: hierarchical refinement, starting "
+                                      "from `control_points` (default a span per four collocation intervals)")
+    window: WindowSpec | None = Field(default=None, description="re-solve only this window of the warm_start job")
     solver: Literal["ipopt", "seed-sqp"] = Field(default="ipopt")
     max_iterations: int = Field(default=500, ge=1, le=5000)
     guess: GuessSpec | None = None
@@ -92,7 +121,40 @@ class SpacetimeSpec(SpecBase):
             raise ValueError("; ".join(e["msg"].removeprefix("Value error, ") for e in err.errors())) from err
         if self.solver == "seed-sqp" and (why := engine.sqp_refusal(problem)):
             raise ValueError(why)
+        self._check_control_points()
+        if self.window is not None:
+            if self.warm_start is None:
+                raise ValueError("window: a window re-solves part of an earlier result: give its job id as warm_start")
+            if self.transcription == "finite_differences" or self.solver != "ipopt":
+                raise ValueError("window: windows are re-solved by ipopt with the hermite_simpson or bspline "
+                                 "transcription")
+            if self.refine is not None:
+                raise ValueError("window: a window re-solve keeps the earlier result's control points; drop refine")
         return self
+
+    def _check_control_points(self) -> None:
+        if self.transcription != "bspline":
+            for name in ("control_points", "refine"):
+                if getattr(self, name) is not None:
+                    raise ValueError(f"{name}: only the bspline transcription has control points")
+            return
+        counts = self.control_points_per_phase()
+        if counts is None:
+            return
+        if len(counts) != len(self.phases):
+            raise ValueError(f"control_points: {len(counts)} counts for {len(self.phases)} phases")
+        for k, (count, phase) in enumerate(zip(counts, self.phases, strict=True)):
+            if not 4 <= count <= phase.steps + 3:
+                raise ValueError(f"control_points: phase {k} ({phase.name}) may have 4 to steps + 3 = "
+                                 f"{phase.steps + 3} control points (a span per collocation interval at most), "
+                                 f"got {count}")
+
+    def control_points_per_phase(self) -> list[int] | None:
+        if self.control_points is None:
+            return None
+        if isinstance(self.control_points, int):
+            return [self.control_points] * len(self.phases)
+        return list(self.control_points)
 
     def problem(self) -> Problem:
         """The declared problem (built and checked once, when the spec is validated)."""
@@ -132,17 +194,54 @@ def _handles(spec: SpacetimeSpec) -> list[Handle]:
     return out
 
 
+def _layout(spec: SpacetimeSpec) -> SplineLayout | None:
+    return None if spec.transcription != "bspline" else default_layout(spec.problem(), spec.control_points_per_phase())
+
+
 def prepare(spec: SpacetimeSpec) -> None:
-    engine.prepare(spec.problem(), spec.transcription, spec.solver, spec.max_iterations)
+    if spec.refine is None:  # a refined solve builds each level's structure as it gets there
+        engine.prepare(spec.problem(), spec.transcription, spec.solver, spec.max_iterations, _layout(spec))
+
+
+def resolve(spec: SpacetimeSpec, lookup: Lookup) -> SpacetimeSpec:
+    """A window must lie in the motion of the warm_start job, which solved this same structure."""
+    if spec.window is None or spec.warm_start is None:
+        return spec
+    found = lookup(spec.warm_start)
+    if found is None or found.kind != "spacetime":
+        raise SpecReferenceError(("warm_start",), f"no finished spacetime job {spec.warm_start!r} to re-solve a "
+                                                  "window of")
+    times = found.motion.get("times") or [0.0]
+    if spec.window.t0 < times[0] or spec.window.t1 > times[-1]:
+        raise SpecReferenceError(("window",), f"the window [{spec.window.t0}, {spec.window.t1}] s is not inside "
+                                              f"the motion of job {spec.warm_start} ({times[0]} to {times[-1]} s)")
+    structure = (found.motion.get("solver_state") or {}).get("structure")
+    if structure != structure_key(spec.problem(), spec.transcription, _layout(spec)):
+        raise SpecReferenceError(("warm_start",), f"job {spec.warm_start} solved another problem structure (its "
+                                                  "transcription, phases, control points or the kinds of its "
+                                                  "constraints differ); a window re-solves a result of this one")
+    return spec
 
 
 def solve(spec: SpacetimeSpec, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
           warm_start: WarmStart | None = None) -> Solved:
     problem = spec.problem()
-    solution = engine.solve(problem, transcription=spec.transcription, solver=spec.solver,
-                            guess=_guess(spec, problem), warm_start=warm_start, max_iterations=spec.max_iterations,
-                            report=report, should_stop=should_stop)
     validity: dict[str, float] = {}
+    if spec.refine is not None:
+        solution, levels = solve_refined(
+            problem, control_points=spec.control_points_per_phase() or [max(4, p.steps // 4 + 3) for p in spec.phases],
+            levels=spec.refine.levels, tolerance=spec.refine.tolerance, guess=_guess(spec, problem),
+            max_iterations=spec.max_iterations, report=report, should_stop=should_stop)
+        for k, level in enumerate(levels, start=1):
+            validity[f"level_{k}_variables"] = level.variables
+            validity[f"level_{k}_objective"] = level.objective
+            validity[f"level_{k}_residual_Nm"] = level.residual
+    else:
+        window = None if spec.window is None else (spec.window.t0, spec.window.t1)
+        solution = engine.solve(problem, transcription=spec.transcription, solver=spec.solver,
+                                guess=_guess(spec, problem), warm_start=warm_start,
+                                max_iterations=spec.max_iterations, layout=_layout(spec), window=window,
+                                report=report, should_stop=should_stop)
     try:  # the torques re-simulated from the start on a 10x finer step (contact: the model's spring-damper ground)
         replay = resimulate(solution)
         validity["resimulated_end_error"] = float(np.max(np.abs(replay.q[-1] - solution.q[-1])))
@@ -152,4 +251,4 @@ def solve(spec: SpacetimeSpec, *, report: ReportFn = no_report, should_stop: Sto
                   solution.warm_start())
 
 
-KIND = TaskKind("spacetime", SpacetimeSpec, solve, prepare=prepare, warm_start=WarmStart)
+KIND = TaskKind("spacetime", SpacetimeSpec, solve, prepare=prepare, resolve=resolve, warm_start=WarmStart)

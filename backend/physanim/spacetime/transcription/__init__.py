@@ -27,9 +27,10 @@ TRANSCRIPTIONS: dict[str, Callable[..., Transcribed]] = {
 
 
 def default_layout(problem: Problem, control_points: list[int] | None = None) -> SplineLayout:
-    """Uniform knots per phase: the given control points, else a span per collocation interval."""
+    """Knots on collocation nodes, as uniform as they allow, per phase: the given control points, else a
+    span per collocation interval."""
     counts = control_points or [default_control_points(p.steps) for p in problem.phases]
-    return SplineLayout.uniform(counts)
+    return SplineLayout.on_nodes(counts, [p.steps for p in problem.phases])
 
 
 def structure_key(problem: Problem, method: TranscriptionName, layout: SplineLayout | None = None) -> str:

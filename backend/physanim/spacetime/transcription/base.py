@@ -263,6 +263,29 @@ def contact_forces(figure: Figure, points: list[str], edges: ca.SX, mu: ca.SX) -
     return {p: ca.vertcat(*f) for p, f in out.items()}
 
 
+def reach_of_variables(size: int, node_reach: np.ndarray, at_nodes: list[tuple[np.ndarray, np.ndarray]],
+                       elastic: list[ElasticRow]) -> np.ndarray:
+    """(size, 2): the time interval (s) each variable of x moves the motion on. node_reach (N, 2) is each
+    node's; at_nodes pairs positions in x with the node each belongs to; an elastic row's slacks reach as
+    far as its node. Everything else (durations, rows over the whole motion) reaches everywhere."""
+    out = np.tile([-np.inf, np.inf], (size, 1))
+    for index, node in at_nodes:
+        index, node = np.broadcast_arrays(np.asarray(index, dtype=int), np.asarray(node, dtype=int))
+        out[index.ravel()] = node_reach[node.ravel()]
+    for row in elastic:
+        if row.node is not None:
+            out[row.index] = node_reach[row.node]
+    return out
+
+
+def inside_window(reach: np.ndarray, t0: float, t1: float, eps: float = 1e-9) -> np.ndarray:
+    """Which variables a window [t0, t1] may change: those whose reach lies within it (an instant on
+    the window's edge stays fixed, so q and v there are the earlier motion's)."""
+    lo, hi = reach[:, 0], reach[:, 1]
+    within = (lo >= t0 - eps) & (hi <= t1 + eps)
+    return within & ((hi - lo > eps) | ((lo > t0 + eps) & (hi < t1 - eps)))
+
+
 @dataclass
 class Transcribed:
     """A problem structure transcribed to an NLP, with what is needed to read its solutions."""
@@ -287,8 +310,8 @@ class Transcribed:
     elastic: list[ElasticRow] = field(default_factory=list)
     constants: dict[str, list[float]] = field(default_factory=dict)  # parameter blocks the transcription fixes
     layout: Any = None  # the spline spaces of a control-point transcription (splines.SplineLayout)
-    support: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None  # (x, p) -> (n_variables, 2): the
-    # time interval each variable acts on (s); a spacetime window frees only those inside it
+    reach: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None  # (x, p) -> (n_variables, 2): the
+    # time interval (s) each variable moves the motion on; a spacetime window frees those inside it
 
     def parameter_vector(self, problem: Problem) -> np.ndarray:
         """The NLP's parameter vector for this problem's values."""

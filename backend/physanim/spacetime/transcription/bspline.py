@@ -35,6 +35,7 @@ from physanim.spacetime.transcription.base import (
     Variables,
     contact_forces,
     edges_per_point,
+    reach_of_variables,
 )
 from physanim.spacetime.transcription.finite_differences import _trajectory
 from physanim.spacetime.transcription.guess import Guess, durations_of, forces_guess
@@ -108,22 +109,22 @@ def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
     force_nodes = np.repeat(np.arange(N), [k_edges * len(c) for c in pushing]).astype(int)
     impulse_nodes = np.repeat([sum(per_phase[:i]) for i in impacts], [k_edges * len(contacts[i]) for i in impacts])
 
-    def support(xv: np.ndarray, pv: np.ndarray) -> np.ndarray:
-        """Each variable's interval of action: a control point its support, a node's variable its instant."""
+    def reach(xv: np.ndarray, pv: np.ndarray) -> np.ndarray:
+        """A control point moves the curve on its support; a node's torques and forces act at its instant."""
         t = np.asarray(node_times(xv, pv)).ravel()
         d = np.asarray(durations(xv, pv)).ravel()
         starts = np.concatenate([[0.0], np.cumsum(d)])
-        out = np.tile([-np.inf, np.inf], (var.size, 1))
+        out = reach_of_variables(var.size, np.stack([t, t], axis=-1),
+                                 [(var.index("u"), np.arange(N)[None, :]),
+                                  (np.arange(var.slices["contact_force"].start, var.slices["contact_force"].stop),
+                                   force_nodes),
+                                  (np.arange(var.slices["impulse"].start, var.slices["impulse"].stop), impulse_nodes)],
+                                 elastic.rows)
+        q_index = var.index("q")
         for i, knots in enumerate(layout.phases):
             for j in range(knots.size):
                 lo, hi = knots.support(j)
-                out[var.index("q")[:, layout.offsets[i] + j]] = [starts[i] + d[i] * lo, starts[i] + d[i] * hi]
-        out[var.index("u")] = np.stack([t, t], axis=-1)[None, :, :]
-        for name, at in (("contact_force", force_nodes), ("impulse", impulse_nodes)):
-            out[var.slices[name]] = np.stack([t[at], t[at]], axis=-1) if len(at) else out[var.slices[name]]
-        for row in elastic.rows:
-            if row.node is not None:
-                out[row.index] = [t[row.node], t[row.node]]
+                out[q_index[:, layout.offsets[i] + j]] = [starts[i] + d[i] * lo, starts[i] + d[i] * hi]
         return out
 
     return Transcribed(
@@ -135,7 +136,7 @@ def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
         duration_index=var.index("duration").ravel(),
         groups=rows.groups, elastic=elastic.rows,
         pack=lambda guess: pack(var, figure, problem, layout, pushing, guess),
-        constants={"spline_basis": np.concatenate(constants).tolist()}, layout=layout, support=support,
+        constants={"spline_basis": np.concatenate(constants).tolist()}, layout=layout, reach=reach,
     )
 
 

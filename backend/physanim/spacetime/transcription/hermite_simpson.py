@@ -36,6 +36,7 @@ from physanim.spacetime.transcription.base import (
     contact_forces,
     edges_per_point,
     force_layout,
+    reach_of_variables,
     tangential_axes,
     tangential_groups,
 )
@@ -106,17 +107,34 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     x = var.vector()
     nlp = NLP(x=x, p=params.p, f=f, g=g, lbg=lbg, ubg=ubg, blocks=blocks, variables=dict(var.slices))
     samples = list(range(N))  # a phase boundary appears twice: the end of one phase, the start of the next
+    node_times = ca.Function("node_times", [x, params.p], [ca.vertcat(*[n.t for n in nodes])])
+    force_nodes = np.repeat(np.arange(N), [k_edges * len(c) for c in pushing]).astype(int)
+    impulse_nodes = np.repeat([sum(per_phase[:i]) for i in impacts], [k_edges * len(contacts[i]) for i in impacts])
+    first = np.repeat(np.concatenate([[0], np.cumsum(per_phase)[:-1]]), per_phase)  # each node's phase's first
+    last = first + np.repeat(per_phase, per_phase) - 1
+    column = np.arange(N)
+    knot = (column - first) % 2 == 0
+
+    def reach(xv: np.ndarray, pv: np.ndarray) -> np.ndarray:
+        """A knot's values shape the cubics on both its intervals, a midpoint's its own interval."""
+        t = np.asarray(node_times(xv, pv)).ravel()
+        lo = t[np.maximum(column - np.where(knot, 2, 1), first)]
+        hi = t[np.minimum(column + np.where(knot, 2, 1), last)]
+        per_node = [(var.index(b), column[None, :]) for b in ("q", "v", "a", "u")]
+        per_node += [(np.arange(var.slices["contact_force"].start, var.slices["contact_force"].stop), force_nodes),
+                     (np.arange(var.slices["impulse"].start, var.slices["impulse"].stop), impulse_nodes)]
+        return reach_of_variables(var.size, np.stack([lo, hi], axis=-1), per_node, elastic.rows)
+
     return Transcribed(
         key=key, method="hermite_simpson", nlp=nlp, parameters=params, nodes=nodes, samples=samples,
         trajectory=_trajectory(x, params.p, figure, [nodes[s] for s in samples]),
-        node_times=ca.Function("node_times", [x, params.p], [ca.vertcat(*[n.t for n in nodes])]),
-        durations=ca.Function("durations", [x, params.p], [T]),
+        node_times=node_times, durations=ca.Function("durations", [x, params.p], [T]),
         block_nodes=block_nodes, q_index=var.index("q"), u_index=var.index("u"),
         edge_index=np.concatenate([np.arange(var.slices[b].start, var.slices[b].stop)
                                    for b in ("contact_force", "impulse")]),
         duration_index=var.index("duration").ravel(),
         groups=rows.groups, elastic=elastic.rows,
-        pack=lambda guess: pack_hermite_simpson(var, figure, problem, pushing, guess),
+        pack=lambda guess: pack_hermite_simpson(var, figure, problem, pushing, guess), reach=reach,
     )
 
 

@@ -35,6 +35,16 @@ class Knots:
         spans = control_points - DEGREE
         return cls(tuple(float(i) / spans for i in range(1, spans)))
 
+    @classmethod
+    def on_nodes(cls, control_points: int, steps: int) -> Knots:
+        """As uniform as the phase's steps + 1 collocation nodes allow, with every knot on a node (a span
+        holds whole collocation intervals, at least one)."""
+        if not DEGREE + 1 <= control_points <= steps + DEGREE:
+            raise ValueError(f"a phase of {steps} intervals takes {DEGREE + 1} to {steps + DEGREE} control "
+                             f"points, got {control_points}")
+        spans = control_points - DEGREE
+        return cls(tuple(round(i * steps / spans) / steps for i in range(1, spans)))
+
     @property
     def size(self) -> int:
         """The number of control points."""
@@ -100,6 +110,10 @@ class SplineLayout:
     @classmethod
     def uniform(cls, control_points: list[int]) -> SplineLayout:
         return cls(tuple(Knots.uniform(k) for k in control_points))
+
+    @classmethod
+    def on_nodes(cls, control_points: list[int], steps: list[int]) -> SplineLayout:
+        return cls(tuple(Knots.on_nodes(k, n) for k, n in zip(control_points, steps, strict=True)))
 
     @property
     def sizes(self) -> list[int]:
