@@ -151,7 +151,8 @@ class GroundClearance(Declared):
     points: list[str] | None = Field(default=None, description="contact point names; default: all of the model's")
     bodies: list[BodyPoint] = Field(default_factory=list, max_length=64,
                                     description="more points, fixed in bodies, kept above the ground at every node")
-    min_height: float = Field(default=0.0, ge=0.0, le=100.0, description="clearance (m)")
+    min_height: float = Field(default=0.0, ge=-0.05, le=100.0, description="clearance (m); a few millimetres "
+                              "below zero for a motion that continues clips on a soft ground (their feet sink)")
 
     def values(self) -> list[float]:
         return [self.min_height]

@@ -102,6 +102,11 @@ class Problem(BaseModel):
                                    description="Coulomb coefficient of stance contacts; default: the model's ground")
     elastic_weight: float = Field(default=1e3, gt=0.0, le=1e8,
                                   description="cost per unit of violation of an elastic constraint")
+    contact_height: Literal["zero", "as_posed"] = Field(
+        default="zero", description="zero: contact points touch down at height 0 (the first phase's at the start); "
+        "as_posed: they are held, from touchdown, wherever the poses put them (the first phase's from the start "
+        "state, with no height or rest rows): for motions that continue given clips, whose feet a soft ground "
+        "let sink by millimetres")
 
     @model_validator(mode="after")
     def _names_exist(self) -> Problem:
@@ -164,7 +169,7 @@ class Problem(BaseModel):
                        for p in self.phases],
             "constraints": [c.structure() | {"node": _node(self, c)} for c in self.constraints],
             "objectives": [o.type for o in self.objectives],
-        }
+        } | ({"contact_height": self.contact_height} if self.contact_height != "zero" else {})
 
     def structure_key(self, transcription: str) -> str:
         text = json.dumps({"problem": self.structure(), "transcription": transcription}, sort_keys=True)

@@ -23,6 +23,7 @@ from physanim.tasks import (
     simulate,
     spacetime,
     tracking,
+    transition,
     tune,
 )
 from physanim.tasks.base import Lookup, Reference, Solved, SpecReferenceError, TaskKind
@@ -32,7 +33,7 @@ KINDS: dict[str, TaskKind] = {k.name: k for k in (
     simulate.KIND, inverse.KIND, hybrid.KIND,
     tracking.KIND, tune.KIND, locomotion.KIND,
     control_graph.KIND, san.KIND, fish.KIND, fish_behaviour.KIND,
-    spacetime.KIND, jump.KIND,
+    spacetime.KIND, jump.KIND, transition.KIND,
 )}
 
 TaskSpec = Annotated[Union[tuple(k.spec for k in KINDS.values())], Field(discriminator="kind")]  # noqa: UP007

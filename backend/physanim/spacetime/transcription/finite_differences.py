@@ -41,6 +41,9 @@ from physanim.spacetime.transcription.guess import pack_finite_differences
 
 
 def transcribe(problem: Problem, key: str) -> Transcribed:
+    if problem.contact_height != "zero":
+        raise ValueError("contact_height: finite differences hold contact points at height 0 only; use "
+                         "hermite_simpson or bspline")
     figure = Figure.of(problem.model)
     phases = problem.phases
     last = len(phases) - 1

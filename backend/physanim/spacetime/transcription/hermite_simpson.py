@@ -96,7 +96,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
                 impulse_at += size
             assemble.add_junction(rows, figure, nodes, column, impulse)
         hold_contacts(rows, figure, nodes, column, per_phase[i], contacts[i], contacts[i - 1] if i > 0 else [],
-                      i in impacts)
+                      i in impacts, level=problem.contact_height == "zero")
         start, column = start + T[i], column + per_phase[i]
 
     assemble.add_dynamics(rows, figure, nodes)
@@ -139,16 +139,21 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
 
 
 def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, count: int, points: list[str],
-                   before: list[str], impact: bool) -> None:
-    """Arriving points at height 0; at rest after touchdown: after an impact every stance point,
-    after a soft landing the arriving ones (tangentially once per rigid group not already held).
-    Zero contact acceleration at every node of the stance."""
+                  before: list[str], impact: bool, *, level: bool = True) -> None:
+    """Arriving points at height 0 (`level`; else where the poses put them, and the first phase's
+    points carried on from the start state, coming to rest over the first interval); at rest after
+    touchdown: after an impact every stance point, after a soft landing the arriving ones
+    (tangentially once per rigid group not already held). Zero contact acceleration at every node
+    of the stance."""
     if not points:
         return
     first = nodes[column]
     position, velocity = figure.contact_function()(first.q, first.v)
+    settle = not level and column == 0
+    if settle:  # carried on from the start state as it is: a clip's feet on a soft ground still move by
+        before = points  # mm/s, so they come to rest over the first interval (acceleration free at node 0)
     arriving = [c for c in points if c not in before]
-    for point in arriving:
+    for point in arriving if level else []:
         rows.add("contact_height", position[1, figure.contacts.index(point)], node=column, labels=[point])
     at_rest = force_layout(figure, points) if impact else (
         [(c, 1) for c in arriving] + [(g[0], axis) for g in tangential_groups(figure, points) if set(g) <= set(arriving)
@@ -156,7 +161,7 @@ def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, co
     for point, axis in at_rest:
         rows.add("touchdown_velocity", velocity[axis, figure.contacts.index(point)], node=column,
                  labels=[f"{point}.{'xyz'[axis]}"])
-    for k in range(column, column + count):
+    for k in range(column + (1 if settle else 0), column + count):
         n = nodes[k]
         accel = figure.contact_acceleration_function()(n.q, n.v, n.a)
         for point, axis in force_layout(figure, points):

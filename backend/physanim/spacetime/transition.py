@@ -1,0 +1,192 @@
+"""Transitions between given motions (Rose, Guenter, Bodenheimer & Cohen, SIGGRAPH'96): leave clip A
+at one time, enter clip B at another, and in between a motion of control-point splines (the bspline
+transcription) that matches both clips' positions and velocities at the seams and needs the least
+torque, found by the spacetime engine with the clips' stance feet held.
+
+The schedule comes from the clips: the points that carry A at the seam stay on the ground, and the
+points on the ground in B at its seam are set down (a soft landing) halfway, when they differ. Clip
+B is moved along the floor (and, when it stands, up or down by what its feet sink) to where the
+transition brings the figure: the root's horizontal (and vertical) position at the end is free.
+
+Two baselines are computed over the same samples: a linear cross-fade of A (played on past the
+seam) into B (played from before its seam), and the cubic Hermite interpolation of the seams'
+positions and velocities. `needs` gives what any of the three motions asks of the figure: inverse
+dynamics, with the contact forces at the schedule's points that explain the root's motion as far
+as possible (normal forces pushing only) and then need the least torque; what they cannot explain
+is the unexplained base force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline
+from scipy.optimize import lsq_linear
+
+from physanim.dynamics.figure import Figure
+from physanim.models.schema import Model
+from physanim.spacetime.clips import Clip, carrying_points, contact_heights, ground_contacts
+from physanim.spacetime.problem import Phase, Problem
+from physanim.spacetime.terms import contact_wrench
+from physanim.spacetime.transcription import Guess
+
+BASE_WEIGHT = 1e3  # the root's equations first, then the least torque
+
+
+@dataclass(frozen=True)
+class Seams:
+    """What the transition starts from and ends at, and its contact schedule."""
+
+    q_leave: np.ndarray
+    v_leave: np.ndarray
+    q_enter: np.ndarray  # clip B's own, before it is moved
+    v_enter: np.ndarray
+    leaving: list[str]  # points holding A at its seam
+    entering: list[str]  # points on the ground in B at its seam
+    free: list[int]  # coordinates free at the end: the root's translation that moves clip B
+
+
+def seams(model: Model, a: Clip, leave: float, b: Clip, enter: float) -> Seams:
+    figure = Figure.of(model)
+    qa, va, _ = a.state(leave)
+    qb, vb, _ = b.state(enter)
+    leaving = carrying_points(figure, qa, ground_contacts(figure, qa))
+    entering = ground_contacts(figure, qb)
+    root = model.bodies[0].joint
+    free = []
+    if root.type == "planar" and model.bodies[0].parent is None:
+        names = model.coordinate_names()
+        free = [names.index(f"{root.name}_x")] + ([names.index(f"{root.name}_y")] if entering else [])
+    return Seams(qa, va, qb, vb, leaving, entering, free)
+
+
+def declare(model: Model, s: Seams, *, steps: int, duration: float | None, min_duration: float | None,
+            max_duration: float | None) -> Problem:
+    """The spacetime problem of the transition."""
+    names, velocities = model.coordinate_names(), model.velocity_names()
+    two = sorted(s.leaving) != sorted(s.entering)
+    counts = [steps // 2, steps - steps // 2] if two else [steps]
+    parts = len(counts)
+
+    def timing() -> dict:
+        if duration is not None:
+            return {"duration": duration / parts}
+        return {"min_duration": min_duration / parts, "max_duration": max_duration / parts}  # type: ignore[operator]
+
+    phases = [Phase(name="leave" if two else "transition", contacts=s.leaving, steps=counts[0], impact=False,
+                    **timing())]
+    if two:
+        phases.append(Phase(name="enter", contacts=s.entering, steps=counts[1], impact=False, **timing()))
+    end_q = {n: float(s.q_enter[k]) for k, n in enumerate(names) if k not in s.free}
+    constraints: list[dict] = [
+        {"type": "pose", "name": "seam A", "at": "start", "q": dict(zip(names, s.q_leave.tolist(), strict=True)),
+         "v": dict(zip(velocities, s.v_leave.tolist(), strict=True))},
+        {"type": "pose", "name": "seam B", "at": "end", "q": end_q,
+         "v": dict(zip(velocities, s.v_enter.tolist(), strict=True))},
+        {"type": "torque_limits"}]
+    figure = Figure.of(model)
+    if figure.contacts:
+        lowest = min(0.0, *(float(contact_heights(figure, q).min()) for q in (s.q_leave, s.q_enter)))
+        constraints.append({"type": "ground_clearance", "min_height": max(-0.05, lowest - 0.001)})
+    objectives = [{"type": "torque_squared"}] + ([{"type": "duration", "weight": 1.0}] if duration is None else [])
+    return Problem.model_validate({"model": model.model_dump(), "phases": [p.model_dump() for p in phases],
+                                   "constraints": constraints, "objectives": objectives,
+                                   "contact_height": "as_posed"})
+
+
+def hermite(s: Seams, shift: np.ndarray, duration: float, tau: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The cubic Hermite interpolation of the seams' q and v over the transition, at times tau (s)."""
+    curve = CubicHermiteSpline([0.0, duration], np.stack([s.q_leave, s.q_enter + shift]),
+                               np.stack([s.v_leave, s.v_enter]), axis=0)
+    return curve(tau), curve(tau, 1), curve(tau, 2)
+
+
+def crossfade(a: Clip, leave: float, b: Clip, enter: float, shift: np.ndarray, duration: float,
+              tau: np.ndarray) -> tuple[np.ndarray, ...]:
+    """A played on from `leave` blended linearly into B played up to `enter` (moved by `shift`)."""
+    qa, va, aa = a.state(leave + tau)
+    qb, vb, ab = b.state(enter - duration + tau)
+    qb = qb + shift
+    w, dw = (tau / duration)[:, None], 1.0 / duration
+    return ((1 - w) * qa + w * qb, (1 - w) * va + w * vb + dw * (qb - qa),
+            (1 - w) * aa + w * ab + 2 * dw * (vb - va))
+
+
+@dataclass(frozen=True)
+class Needs:
+    """What a motion asks of the figure, per sample."""
+
+    u: np.ndarray  # (N, nu) actuator controls
+    force: np.ndarray  # (N, n_contacts, 3) ground forces at the contact points (world)
+    base_force: np.ndarray  # (N,) |root force| no contact explains (N)
+    base_moment: np.ndarray  # (N,) |root moment| no contact explains (N m)
+
+
+def needs(model: Model, q: np.ndarray, v: np.ndarray, a: np.ndarray, contacts: list[list[str]]) -> Needs:
+    """Inverse dynamics along a motion with the contact forces chosen per sample (module docstring)."""
+    figure = Figure.of(model)
+    nc = len(figure.contacts)
+    qs, vs, as_, fs = (ca.SX.sym(n, k) for n, k in (("q", figure.nq), ("v", figure.nv), ("a", figure.nv),
+                                                    ("f", 3 * nc)))
+    wrench = contact_wrench(figure, qs, {c: fs[3 * k: 3 * k + 3] for k, c in enumerate(figure.contacts)}) \
+        if nc else ca.SX.zeros(6, len(figure.bodies))
+    tau = figure.inverse_dynamics_function()(qs, vs, as_, wrench)
+    inverse = ca.Function("needs", [qs, vs, as_, fs], [ca.substitute(tau, fs, ca.DM.zeros(3 * nc)),
+                                                     ca.jacobian(tau, fs)])
+    B = figure.actuation
+    actuated = np.any(B != 0, axis=1)
+    pinv = np.linalg.pinv(B[actuated])
+    root = [k for k in range(figure.nv) if not actuated[k]]
+    translational = [k for k in root if figure.velocities[k].endswith(("_x", "_y", "_z"))]
+    rotational = [k for k in root if k not in translational]
+    n = q.shape[0]
+    u, force = np.zeros((n, figure.nu)), np.zeros((n, nc, 3))
+    base_force, base_moment = np.zeros(n), np.zeros(n)
+    for i in range(n):
+        tau0, G = (np.asarray(z) for z in inverse(q[i], v[i], a[i], np.zeros(3 * nc)))
+        tau0 = tau0.ravel()
+        cols = [3 * figure.contacts.index(c) + d for c in contacts[i] for d in range(3)
+                if d < 2 or not figure.model.planar]
+        f = np.zeros(3 * nc)
+        if cols:
+            A = np.vstack([BASE_WEIGHT * G[np.ix_(root, cols)], G[np.ix_(np.flatnonzero(actuated), cols)]])
+            rhs = -np.concatenate([BASE_WEIGHT * tau0[root], tau0[actuated]])
+            lower = np.array([0.0 if k % 3 == 1 else -np.inf for k in cols])
+            f[cols] = lsq_linear(A, rhs, bounds=(lower, np.full(len(cols), np.inf)), method="bvls").x
+        residual = tau0 + np.asarray(G) @ f
+        u[i] = pinv @ residual[actuated]
+        force[i] = f.reshape(nc, 3) if nc else force[i]
+        base_force[i] = float(np.linalg.norm(residual[translational]))
+        base_moment[i] = float(np.linalg.norm(residual[rotational]))
+    return Needs(u, force, base_force, base_moment)
+
+
+def figures(prefix: str, n: Needs) -> dict[str, float]:
+    """Torque RMS (over samples and actuators) and peak, unexplained base force and moment (RMS and peak)."""
+    return {f"{prefix}_torque_rms_Nm": float(np.sqrt(np.mean(n.u**2))),
+            f"{prefix}_torque_peak_Nm": float(np.max(np.abs(n.u), initial=0.0)),
+            f"{prefix}_unexplained_base_force_rms_N": float(np.sqrt(np.mean(n.base_force**2))),
+            f"{prefix}_unexplained_base_force_peak_N": float(np.max(n.base_force, initial=0.0)),
+            f"{prefix}_unexplained_base_moment_rms_Nm": float(np.sqrt(np.mean(n.base_moment**2)))}
+
+
+def hermite_guess(s: Seams, duration: float, shift: np.ndarray) -> Guess:
+    """The Hermite baseline as the solver's first guess."""
+    tau = np.linspace(0.0, duration, 41)
+    return Guess(tau, hermite(s, shift, duration, tau)[0])
+
+
+def clip_shift(model: Model, s: Seams, b_end_q: np.ndarray) -> np.ndarray:
+    """How far clip B moves: the free root coordinates' end value minus B's own."""
+    shift = np.zeros(len(model.coordinate_names()))
+    shift[s.free] = b_end_q[s.free] - s.q_enter[s.free]
+    return shift
+
+
+def guess_shift(model: Model, s: Seams) -> np.ndarray:
+    """Before solving: B moved so its root starts where A's root is at the seam, plus A's drift."""
+    shift = np.zeros(len(model.coordinate_names()))
+    shift[s.free] = s.q_leave[s.free] - s.q_enter[s.free]
+    return shift
