@@ -14,6 +14,8 @@
 //   compare: {motion, job} | null       the motion shown beside / as a ghost of the current one
 //   model-detail: model | null          the full model of the current motion (GET /api/models/{name})
 //   settings: settings                  playback settings changed (speed, loop)
+//   window: {enabled, window}           spacetime windows offered or not; the selected one ({t0, t1} | null)
+//   ghosts: settings.ghosts             a ghost of a composed motion was shown or hidden
 //   error: {code, message}              something to tell in the job panel
 
 export function createBus() {

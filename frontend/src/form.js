@@ -20,7 +20,7 @@ const show = (v) => (v === null || v === undefined ? '' : String(v));
 export function createSpecForm(el, { onEdit }) {
   el.classList.add('spec-form');
   let model = null;
-  let skip = null; // a top-level field another control edits (the model picker's "model")
+  let skip = new Set(); // top-level fields other controls edit (the model picker's "model", the timeline's "window")
   let spec = {};
   let serverErrors = null;
   const localErrors = new Map(); // path -> message for text that could not be read at all
@@ -75,7 +75,7 @@ export function createSpecForm(el, { onEdit }) {
 
   function objectFields(node, path, value) {
     const known = new Set(node.fields.map((f) => f.key));
-    const hidden = (f) => path === '' && (f.type === 'const' || f.key === skip);
+    const hidden = (f) => path === '' && (f.type === 'const' || skip.has(f.key));
     let html = node.fields.filter((f) => !hidden(f)).map((f) => render(f, join(path, f.key), value?.[f.key])).join('');
     if (node.values) {
       for (const [k, v] of Object.entries(value ?? {})) {
@@ -201,7 +201,7 @@ export function createSpecForm(el, { onEdit }) {
   });
 
   return {
-    setModel(m, skipKey = null) { model = m; skip = skipKey; localErrors.clear(); serverErrors = null; draw(); },
+    setModel(m, skipKeys = null) { model = m; skip = new Set([skipKeys].flat().filter(Boolean)); localErrors.clear(); serverErrors = null; draw(); },
     get model() { return model; },
     setSpec(s) { spec = s ?? {}; draw(); },
     // detail: the server's 422 list ({loc, field, msg}); null clears.

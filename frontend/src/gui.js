@@ -1,6 +1,7 @@
 // lil-gui bound to one plain settings object (time scale, loop, view toggles, compare mode, warm
 // start) plus actions. Other modules read `settings` directly; nothing is copied. The trail
-// folder lists the current motion's bodies, each with a checkbox.
+// folder lists the current motion's bodies, each with a checkbox; the ghost folder (shown only
+// for a motion with ghosts) a checkbox per ghost, bound to settings.ghosts[name].
 
 import GUI from 'lil-gui';
 
@@ -19,6 +20,9 @@ export function createGui(el, { settings, actions }) {
   view.add(actions, 'frame').name('frame the motion (F)');
   const trails = gui.addFolder('Trails of bodies').close();
   let trailControllers = [];
+  const ghosts = gui.addFolder('Ghosts');
+  ghosts.hide();
+  let ghostControllers = [];
   const edit = gui.addFolder('Edit');
   edit.add(settings, 'warmStart').name('warm-start re-solves');
   edit.add(actions, 'undo').name('undo (Ctrl+Z)');
@@ -38,6 +42,14 @@ export function createGui(el, { settings, actions }) {
       for (const c of trailControllers) c.destroy();
       const picks = Object.fromEntries(names.map((n) => [n, chosen.includes(n)]));
       trailControllers = names.map((n) => trails.add(picks, n).onChange(() => actions.setTrailBodies(names.filter((m) => picks[m]))));
+    },
+    // list: [{name, label}] of the motion's ghosts; a ghost keeps its toggle across solves by name.
+    setGhosts(list) {
+      for (const c of ghostControllers) c.destroy();
+      settings.ghosts ??= {};
+      for (const g of list) settings.ghosts[g.name] ??= true;
+      ghostControllers = list.map((g) => ghosts.add(settings.ghosts, g.name).name(`ghost: ${g.label || g.name}`).onChange(actions.setGhosts));
+      ghosts.show(list.length > 0);
     },
   };
 }

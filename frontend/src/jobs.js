@@ -53,7 +53,10 @@ export function createJobsPanel(el, { bus, onSolve }) {
     const box = $('.progress');
     if (!p) { box.hidden = true; return; }
     box.hidden = false;
-    const warm = current?.spec?.warm_start ? `<div class="muted warm">warm start from job ${esc(String(current.spec.warm_start).slice(0, 8))}</div>` : '';
+    const w = current?.spec?.window;
+    const warm = !current?.spec?.warm_start ? ''
+      : w ? `<div class="muted warm">window ${num(w.t0)}–${num(w.t1)} s of job ${esc(String(current.spec.warm_start).slice(0, 8))}, the rest held</div>`
+        : `<div class="muted warm">warm start from job ${esc(String(current.spec.warm_start).slice(0, 8))}</div>`;
     box.innerHTML = `iteration <b class="p-iteration">${p.iteration ?? '–'}</b> · objective <b class="p-objective">${num(p.objective)}</b> · violation <b class="p-violation">${num(p.constraint_violation)}</b>`
       + (p.message ? `<div class="muted">${esc(p.message)}</div>` : '') + warm;
   }

@@ -20,10 +20,14 @@ import { createGraphView } from './graphview.js';
 import { createNetworkView } from './networkview.js';
 import { createSkin } from './skin.js';
 import { switchMarks } from './graphlayout.js';
+import { keyframeEdit, keyframeName } from './controlpoints.js';
+import { hasField } from './schemaform.js';
+import { seamMarks } from './composed.js';
+import { createGhostView } from './ghostview.js';
 
 performance.mark('physanim-modules-loaded'); // every module fetched and evaluated (bench/studio_bench.py)
 const bus = createBus();
-const settings = { timeScale: 1, loop: true, shadows: true, grid: true, trails: true, arrows: true, compare: 'off', warmStart: true };
+const settings = { timeScale: 1, loop: true, shadows: true, grid: true, trails: true, arrows: true, compare: 'off', warmStart: true, ghosts: {} };
 const commands = createCommandStack();
 const $ = (id) => document.getElementById(id);
 
@@ -33,8 +37,20 @@ const { state, store } = session;
 const edit = (values, label) => commands.execute(setSpecFields(store, values, label));
 
 const handles = createHandles({ viewport, bus, getSpec: () => state.spec, commit: edit });
-const timeline = createTimeline($('timeline'), { bus, viewport, settings, onPhaseEdit: edit });
-createPlots($('plots'), { bus, onSeek: (t) => { timeline.pause(); timeline.setTime(t); } });
+// A dropped control point: one command adding (or moving) the keyframe at its time, in a spec
+// with constraints of its own (a spacetime spec; a transition's control points are only shown).
+const canKeyframe = () => state.motion?.kind === state.spec.kind && hasField(session.schemaOf(state.spec.kind), 'constraints');
+function dropControlPoint({ coordinate, time, value }) {
+  if (!canKeyframe()) return;
+  const end = state.motion?.times?.at(-1) ?? 0;
+  const { constraints, added } = keyframeEdit(state.spec.constraints, { coordinate, time, value, end });
+  edit({ constraints }, `${added ? 'add' : 'move'} ${keyframeName(coordinate, time)}`);
+}
+const windows = { onWindow: (w) => session.setWindow(w), canWindow: () => session.canWindow() };
+const timeline = createTimeline($('timeline'), { bus, viewport, settings, onPhaseEdit: edit, onWindow: windows.onWindow, onWindowSolve: () => session.solveWindow() });
+const plots = createPlots($('plots'), {
+  bus, settings, ...windows, onKeyframe: dropControlPoint, canKeyframe, onSeek: (t) => { timeline.pause(); timeline.setTime(t); },
+});
 const jobs = createJobsPanel($('jobs'), { bus, onSolve: () => session.solveFromPanel() });
 const jobHistory = createHistory($('history'), { bus, onOpen: (r) => session.open(r), onCompare: (a, b) => session.compareTwo(a, b) });
 const task = createTaskPanel($('task'), {
@@ -66,6 +82,7 @@ const gui = createGui($('gui'), {
     setArrows: (on) => viewport.setArrows(on),
     setCompare: () => session.showCompare(),
     setTrailBodies: (names) => viewport.setTrailBodies(names),
+    setGhosts: () => bus.emit('ghosts', settings.ghosts),
     undo: () => commands.undo(),
     redo: () => commands.redo(),
     exportGltf: () => exporters.gltf().catch(failed('glTF export')),
@@ -80,8 +97,11 @@ bus.on('settings', () => gui.refresh());
 bus.on('motion', ({ motion }) => {
   const names = Object.keys(motion.bodies ?? {});
   gui.setTrailBodies(names, viewport.trailBodies);
-  timeline.setMarks(switchMarks(motion.graph)); // a control graph's transitions; none otherwise
+  gui.setGhosts(motion.ghosts ?? []);
+  // a control graph's transitions and a composed motion's seams; none otherwise
+  timeline.setMarks([...switchMarks(motion.graph), ...seamMarks(motion.seams)]);
 });
+const ghosts = createGhostView({ bus, viewport, settings });
 bus.on('time', (t) => { state.time = t; viewport.seek(t); });
 const skin = createSkin({ bus, viewport }); // after the seek above: it reads the nodes the player moved
 bus.on('playing', (p) => { state.playing = p; });
@@ -91,7 +111,7 @@ document.addEventListener('keydown', (e) => {
   if (e.key === ' ' && e.target.closest?.('button, summary, [role=slider]')) return; // space presses a focused control
   const mod = e.ctrlKey || e.metaKey;
   const key = e.key.toLowerCase();
-  const busy = handles.dragging || timeline.phaseStrip.dragging;
+  const busy = handles.dragging || timeline.phaseStrip.dragging || plots.coordinates.marks.dragging;
   if (mod && key === 'z' && !busy) { e.preventDefault(); if (e.shiftKey) commands.redo(); else commands.undo(); }
   else if (mod && key === 'y' && !busy) { e.preventDefault(); commands.redo(); }
   else if (!mod && e.key === ' ') { e.preventDefault(); timeline.toggle(); }
@@ -104,7 +124,7 @@ session.start();
 
 // A small hook for tests and the console. Screen points are CSS pixels in page coordinates.
 window.physanim = {
-  state, bus, commands, settings, viewport, session, jobHistory, graphView, networkView, skin,
+  state, bus, commands, settings, viewport, session, jobHistory, graphView, networkView, skin, ghosts, plots,
   project: (xyz) => viewport.project(xyz),
   gizmoArrow: (axis = 'X') => { const w = handles.gizmoArrowWorld(axis); return w && viewport.project(w); },
   handlePositions: () => handles.positions(),

@@ -1,25 +1,36 @@
 // uPlot charts of every series the Motion carries: joint torques and other applied forces (what
 // the optimizer chose), contact forces (series named "contact:..."), and coordinates (what they
 // did). The chart cursor is the timeline's playhead; pressing or dragging on a chart scrubs the
-// timeline. A compared motion's series are drawn dashed beside the current ones.
+// timeline, shift+dragging selects a spacetime window. A compared motion's series are drawn
+// dashed beside the current ones, a composed motion's ghosts dotted; seams, the window and the
+// control points of a control-point solution are drawn over the curves (plotmarks.js).
 
 import uPlot from 'uplot';
 import { isContactSeries } from './contacts.js';
 import { sampleSeries } from './playback.js';
+import { createPlotMarks } from './plotmarks.js';
+import { controlPointCoordinates, controlPoints, valueExtent } from './controlpoints.js';
+import { ghostSeries } from './composed.js';
+import { clampWindow } from './spacewindow.js';
 
 const PALETTE = ['#ffb454', '#6cb6ff', '#5fd38d', '#f47c7c', '#c79bff', '#4dd4d4', '#e6d36a', '#ff8ad8'];
 const AXIS = { stroke: '#9aa4b2', grid: { stroke: '#262b33', width: 1 }, ticks: { stroke: '#323844', width: 1 } };
 const SHOWN = 8; // series drawn at first; the legend turns the others on
 
 const fmt = (v) => (v == null ? '–' : v.toPrecision(4));
+const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 
 // The playhead is a line of our own, moved by a transform every frame (the compositor alone
 // redraws it); the legend's values follow at most LEGEND_HZ while playing, since each update
 // lays out and paints every row of the legend.
 const LEGEND_HZ = 10;
 
-function createChart(el, title, { onSeek }) {
-  el.innerHTML = `<div class="plot-title">${title}</div><div class="plot-body"></div>`;
+const GHOST_DASHES = [[2, 3], [8, 3, 2, 3], [1, 5]];
+const withAlpha = (hex, a) => `${hex}${Math.round(a * 255).toString(16).padStart(2, '0')}`;
+
+// onWindow(window): a shift+drag selected [t0, t1]; canWindow(): whether windows are offered.
+function createChart(el, title, { onSeek, onWindow = () => {}, canWindow = () => false, onKeyframe }) {
+  el.innerHTML = `<div class="plot-title"><span>${title}</span><span class="plot-tools"></span></div><div class="plot-body"></div>`;
   const body = el.querySelector('.plot-body');
   el.classList.add('empty');
   let chart = null;
@@ -29,6 +40,8 @@ function createChart(el, title, { onSeek }) {
   let time = 0;
   let names = [];
   let legendAt = -Infinity;
+  let selecting = null; // {from} while shift+dragging a window
+  const marks = createPlotMarks({ onKeyframe });
 
   const size = () => ({ width: Math.max(body.clientWidth, 100), height: Math.max(el.clientHeight - 58, 80) });
 
@@ -42,13 +55,14 @@ function createChart(el, title, { onSeek }) {
     chart.setCursor({ left: chart.valToPos(t, 'x'), top: chart.over.clientHeight / 2 });
   }
 
-  function seekAt(e) {
-    const rect = chart.over.getBoundingClientRect();
-    onSeek(chart.posToVal(e.clientX - rect.left, 'x'));
-  }
+  const timeAt = (e) => chart.posToVal(e.clientX - chart.over.getBoundingClientRect().left, 'x');
+  const seekAt = (e) => onSeek(timeAt(e));
+  const span = () => ({ start: chart.scales.x.min, end: chart.scales.x.max });
 
-  // series: {name: values}; other: {name: values} of the compared motion on the same times.
-  function setSeries(times, series, other = {}) {
+  // series: {name: values}; other: {name: values} of the compared motion on the same times;
+  // ghosts: [{of, label, values, rank}] on the same times; extent: [lo, hi] the y axis must hold.
+  function setSeries(times, series, other = {}, ghosts = [], extent = null) {
+    marks.detach();
     chart?.destroy();
     chart = null;
     names = Object.keys(series);
@@ -57,37 +71,75 @@ function createChart(el, title, { onSeek }) {
     // A series one shorter than times (forces on intervals) is padded so uPlot accepts it.
     const column = (v) => times.map((_, i) => (i < v.length ? v[i] : null));
     const dashed = names.filter((n) => other[n]);
+    const shadows = ghosts.filter((g) => names.includes(g.of));
+    const colour = (n) => PALETTE[names.indexOf(n) % PALETTE.length];
     const opts = {
       ...size(),
       cursor: { drag: { x: false, y: false }, x: false, y: false, points: { show: false } },
       legend: { live: true },
-      scales: { x: { time: false } },
+      scales: {
+        x: { time: false },
+        // control points may lie outside the curve they shape: the axis holds them too
+        y: extent ? { range: (u, lo, hi) => uPlot.rangeNum(Math.min(lo ?? extent[0], extent[0]), Math.max(hi ?? extent[1], extent[1]), 0.1, true) } : {},
+      },
+      hooks: { draw: [() => marks.draw()] },
       axes: [{ ...AXIS, label: 't (s)', labelSize: 16, size: 36 }, { ...AXIS, size: 56, space: 20 }],
       series: [
         { label: 't', value: (u, v) => (v == null ? '–' : v.toFixed(3)) },
-        ...names.map((n, i) => ({ label: n, stroke: PALETTE[i % PALETTE.length], width: 2, show: i < SHOWN, value: (u, v) => fmt(v) })),
+        // with control points drawn over it, a curve shows no sample dots (they would read as control points)
+        ...names.map((n, i) => ({ label: n, stroke: PALETTE[i % PALETTE.length], width: 2, show: i < SHOWN, value: (u, v) => fmt(v), ...(extent ? { points: { show: false } } : {}) })),
         ...dashed.map((n) => {
           const i = names.indexOf(n);
           return { label: `${n} (compared)`, stroke: PALETTE[i % PALETTE.length], width: 1.5, dash: [6, 4], show: i < SHOWN, value: (u, v) => fmt(v) };
         }),
+        ...shadows.map((g) => ({
+          label: g.label, stroke: withAlpha(colour(g.of), 0.7), width: 1.5, dash: GHOST_DASHES[g.rank % GHOST_DASHES.length],
+          show: names.indexOf(g.of) < SHOWN, value: (u, v) => fmt(v), points: { show: false },
+        })),
       ],
     };
-    chart = new uPlot(opts, [times, ...names.map((n) => column(series[n])), ...dashed.map((n) => other[n])], body);
+    chart = new uPlot(opts, [times, ...names.map((n) => column(series[n])), ...dashed.map((n) => other[n]), ...shadows.map((g) => column(g.values))], body);
     const over = chart.over;
     playhead = document.createElement('div');
     playhead.className = 'playhead';
     over.append(playhead);
+    marks.attach(chart);
     over.addEventListener('mouseenter', () => { hovering = true; });
     over.addEventListener('mouseleave', () => { hovering = false; pressed = false; setTimeout(() => showTime(time)); });
-    over.addEventListener('pointerdown', (e) => { pressed = true; seekAt(e); });
-    over.addEventListener('pointermove', (e) => { if (pressed) seekAt(e); });
+    over.addEventListener('pointerdown', (e) => {
+      if (e.shiftKey && canWindow()) { // shift+drag: a window, not a scrub
+        selecting = { from: timeAt(e) };
+        over.setPointerCapture(e.pointerId);
+        return;
+      }
+      pressed = true;
+      seekAt(e);
+    });
+    over.addEventListener('pointermove', (e) => {
+      if (selecting) marks.set({ preview: clampWindow(selecting.from, timeAt(e), span()) });
+      else if (pressed) seekAt(e);
+    });
+    const endSelect = (commit, e) => {
+      if (!selecting) return;
+      const w = commit ? clampWindow(selecting.from, timeAt(e), span()) : null;
+      selecting = null;
+      marks.set({ preview: null });
+      if (w) onWindow(w);
+    };
+    over.addEventListener('pointerup', (e) => endSelect(true, e));
+    over.addEventListener('pointercancel', (e) => endSelect(false, e));
     showTime(time);
   }
 
   window.addEventListener('pointerup', () => { pressed = false; });
   new ResizeObserver(() => { if (chart) { chart.setSize(size()); showTime(time); } }).observe(el);
 
-  return { setSeries, showTime, get chart() { return chart; }, get names() { return names; } };
+  return {
+    setSeries, showTime, marks,
+    tools: el.querySelector('.plot-tools'),
+    get chart() { return chart; }, get names() { return names; },
+    colourOf: (n) => (names.includes(n) ? PALETTE[names.indexOf(n) % PALETTE.length] : PALETTE[0]),
+  };
 }
 
 // The series of `motion` split by what they are: {forces, contacts, coordinates}.
@@ -107,27 +159,47 @@ export function resampled(times, other, names) {
   return out;
 }
 
-export function createPlots(el, { bus, onSeek }) {
+// settings.ghosts: which ghosts are shown; onWindow / canWindow: the window a shift+drag selects;
+// onKeyframe({coordinate, index, time, value}): a control point was dropped; canKeyframe():
+// whether the current spec takes keyframes (else the markers are shown, not dragged).
+export function createPlots(el, { bus, settings = {}, onSeek, onWindow, canWindow, onKeyframe, canKeyframe = () => true }) {
   el.innerHTML = '<div class="plot" data-plot="forces"></div><div class="plot" data-plot="contacts"></div><div class="plot" data-plot="coordinates"></div>';
+  const common = { onSeek, onWindow, canWindow, onKeyframe };
   const charts = {
-    forces: createChart(el.querySelector('[data-plot=forces]'), 'Joint torques / forces', { onSeek }),
-    contacts: createChart(el.querySelector('[data-plot=contacts]'), 'Contact forces (N)', { onSeek }),
-    coordinates: createChart(el.querySelector('[data-plot=coordinates]'), 'Coordinates', { onSeek }),
+    forces: createChart(el.querySelector('[data-plot=forces]'), 'Joint torques / forces', common),
+    contacts: createChart(el.querySelector('[data-plot=contacts]'), 'Contact forces (N)', common),
+    coordinates: createChart(el.querySelector('[data-plot=coordinates]'), 'Coordinates', common),
   };
   let motion = null;
   let compared = null;
+  let pointsOf = null; // the coordinate whose control points are shown (the person's pick)
   el.querySelector('[data-plot=contacts]').hidden = true; // until a motion has contact forces
   el.dataset.count = '2';
+
+  // Control points: a picker of the coordinate in the coordinate plot's title.
+  const tools = charts.coordinates.tools;
+  function drawPicker() {
+    const names = controlPointCoordinates(motion);
+    if (!names.includes(pointsOf)) pointsOf = names[0] ?? null;
+    tools.innerHTML = names.length ? `<label class="cp-pick">control points of <select aria-label="control points of">${names.map((n) => `<option value="${esc(n)}"${n === pointsOf ? ' selected' : ''}>${esc(n)}</option>`).join('')}</select></label>` : '';
+  }
+  tools.addEventListener('change', (e) => { pointsOf = e.target.value; draw(); });
 
   function draw() {
     if (!motion) return;
     const mine = splitSeries(motion);
     const theirs = compared ? splitSeries(compared) : null;
+    const ghosts = ghostSeries(motion, settings.ghosts);
     el.querySelector('[data-plot=contacts]').hidden = Object.keys(mine.contacts).length === 0;
     el.dataset.count = String(Object.keys(mine.contacts).length ? 3 : 2);
+    drawPicker();
+    const points = pointsOf ? controlPoints(motion, pointsOf) : [];
     for (const [k, chart] of Object.entries(charts)) {
       const other = theirs ? resampled(motion.times, compared, Object.fromEntries(Object.keys(mine[k]).map((n) => [n, theirs[k][n]]))) : {};
-      chart.setSeries(motion.times, mine[k], other);
+      const shown = k === 'coordinates' && points.length ? points : null;
+      chart.marks.set({ seams: motion.seams ?? [], points: null });
+      chart.setSeries(motion.times, mine[k], other, ghosts[k], shown && valueExtent(shown));
+      if (shown) chart.marks.set({ points: { coordinate: pointsOf, list: shown, color: chart.colourOf(pointsOf), editable: canKeyframe() } });
     }
   }
 
@@ -136,9 +208,11 @@ export function createPlots(el, { bus, onSeek }) {
   const soon = () => { if (!queued) { queued = true; queueMicrotask(() => { queued = false; draw(); }); } };
   bus.on('motion', ({ motion: m }) => { motion = m; soon(); });
   bus.on('compare', (c) => { compared = c?.motion ?? null; soon(); });
+  bus.on('ghosts', soon);
+  bus.on('window', ({ window: w }) => { for (const c of Object.values(charts)) c.marks.set({ window: w }); });
   let playing = false;
   let time = 0;
   bus.on('playing', (p) => { playing = p; if (!p) for (const c of Object.values(charts)) c.showTime(time); });
   bus.on('time', (t) => { time = t; for (const c of Object.values(charts)) c.showTime(t, playing); });
-  return charts;
+  return { ...charts, get pointsOf() { return pointsOf; } };
 }

@@ -1,12 +1,16 @@
 // The session: the current spec (edited only through commands), the server's task kinds and
 // models, solving (every edit re-solves, warm-started from the current job when the kind's
-// schema has a `warm_start` field), reopening a job (also from the URL /?job=ID), and the
-// motion compared with the current one (the one before the last edit, or a job picked).
+// schema has a `warm_start` field), reopening a job (also from the URL /?job=ID), the motion
+// compared with the current one (the one before the last edit, or a job picked), and the
+// spacetime window: while one is selected, every edit re-solves only inside it (spacewindow.js);
+// Solve solves the whole motion, and no solve carries a window that is not selected.
 
 import { api, hasResult, isFinished } from './api.js';
 import { replaceSpec } from './commands.js';
 import { defaultSpec, formModel, hasField } from './schemaform.js';
 import { findPhases } from './phases.js';
+import { clampWindow, windowable, windowedSpec, withoutWindow } from './spacewindow.js';
+import { timeRange } from './playback.js';
 
 // The seed's spacetime example: a particle from 0 to 1 m in 1 s with the least force.
 const DEFAULTS = {
@@ -22,6 +26,7 @@ export function createSession({ bus, commands, settings, viewport }) {
     motion: null,
     motionJobId: null,
     compare: null,     // {motion, job, pinned}: the motion shown beside / as a ghost
+    window: null,      // {t0, t1}: the selected spacetime window, or null
     tasks: null,       // GET /api/tasks, once loaded
     models: undefined, // GET /api/models: a list, or null when the server has none
     time: 0,
@@ -39,6 +44,7 @@ export function createSession({ bus, commands, settings, viewport }) {
   const modelDetails = new Map(); // model name -> GET /api/models/{name} (or null)
   let ui = null;
   let opening = false;           // true while a reopened job replaces the spec: no re-solve
+  let whole = false;             // true while Solve's own edit (typed JSON) replaces the spec: no window
 
   const schemaOf = (kind) => state.tasks?.find((t) => t.kind === kind)?.spec_schema ?? null;
   function formOf(kind) {
@@ -55,12 +61,28 @@ export function createSession({ bus, commands, settings, viewport }) {
     return schema ? defaultSpec(schema) : { kind };
   }
 
+  // --- the spacetime window ---------------------------------------------------------------
+  const canWindow = () => windowable({ spec: state.spec, schema: schemaOf(state.spec.kind), motion: state.motion, jobId: state.motionJobId });
+  const activeWindow = () => (state.window && canWindow() ? state.window : null);
+  function showWindow() {
+    bus.emit('window', { enabled: canWindow(), window: activeWindow() });
+  }
+  // w: {t0, t1} (kept inside the current motion) or null to clear.
+  function setWindow(w) {
+    state.window = w && state.motion ? clampWindow(w.t0, w.t1, timeRange(state.motion)) : null;
+    showWindow();
+  }
+
   // --- solving ----------------------------------------------------------------------------
-  function solve(spec) {
-    let sent = spec;
-    // Re-solve from where the current job ended: its primal and dual values seed the solver.
-    if (settings.warmStart && hasField(schemaOf(spec.kind), 'warm_start') && state.motionJobId && state.motion?.kind === spec.kind && state.job?.id === state.motionJobId) {
-      sent = { ...spec, warm_start: state.motionJobId };
+  // window: {t0, t1} re-solves only that window of the current motion's job (the spec then names
+  // that job in warm_start); otherwise the whole motion, never with a window.
+  function solve(spec, { window = null } = {}) {
+    let sent = withoutWindow(spec);
+    if (window) {
+      sent = windowedSpec(sent, window, state.motionJobId);
+    } else if (settings.warmStart && hasField(schemaOf(spec.kind), 'warm_start') && state.motionJobId && state.motion?.kind === spec.kind && state.job?.id === state.motionJobId) {
+      // Re-solve from where the current job ended: its primal and dual values seed the solver.
+      sent = { ...sent, warm_start: state.motionJobId };
     }
     state.lastSubmittedSpec = sent;
     return ui.jobs.solve(sent).then((job) => {
@@ -71,14 +93,18 @@ export function createSession({ bus, commands, settings, viewport }) {
 
   // Solve: text typed into the JSON editor becomes one command (so it can be undone), which
   // re-solves through spec-changed; otherwise the current spec is solved again.
-  function solveFromPanel() {
+  // Solve solves the whole motion, even while a window is selected.
+  function solveFromPanel({ window = null } = {}) {
     const editor = ui.task.editor;
-    if (ui.task.tab !== 'json' || !editor.dirty) return solve(state.spec);
+    if (ui.task.tab !== 'json' || !editor.dirty) return solve(state.spec, { window });
     const r = editor.read();
     if (r.error) { editor.showErrors({ title: 'Not sent', message: r.error }); return null; }
-    commands.execute(replaceSpec(store, r.spec, 'edit spec'));
+    whole = !window && !r.spec.window; // a window typed into the JSON is selected and used
+    try { commands.execute(replaceSpec(store, r.spec, 'edit spec')); } finally { whole = false; }
     return null;
   }
+  // Re-solve window: the current spec (or the JSON typed, as one command), inside the window only.
+  const solveWindow = () => (activeWindow() ? solveFromPanel({ window: activeWindow() }) : null);
 
   function switchKind(kind) {
     if (kind === state.spec.kind) return;
@@ -101,11 +127,13 @@ export function createSession({ bus, commands, settings, viewport }) {
   }
 
   // --- reopening and comparing jobs ---------------------------------------------------------
+  // A reopened job's window (if it re-solved one) becomes the selection, not a field of the spec.
   function open({ job, motion }) {
     opening = true; // its motion is at hand: no need to solve it again (undo and redo do)
-    try { commands.execute(replaceSpec(store, job.spec, `open job ${job.id.slice(0, 8)}`)); } finally { opening = false; }
+    try { commands.execute(replaceSpec(store, withoutWindow(job.spec), `open job ${job.id.slice(0, 8)}`)); } finally { opening = false; }
     ui.jobs.show(job);
     bus.emit('motion', { motion, job });
+    setWindow(job.spec?.window ?? null);
   }
 
   function compareTwo(first, second) {
@@ -120,7 +148,7 @@ export function createSession({ bus, commands, settings, viewport }) {
       const job = await api.job(id);
       if (hasResult(job.status)) { open({ job, motion: await api.result(id) }); return; }
       opening = true;
-      try { commands.execute(replaceSpec(store, job.spec, `open job ${id.slice(0, 8)}`)); } finally { opening = false; }
+      try { commands.execute(replaceSpec(store, withoutWindow(job.spec), `open job ${id.slice(0, 8)}`)); } finally { opening = false; }
       ui.jobs.follow(job); // still going: its motion comes when it finishes
       if (isFinished(job.status)) viewport.setHint(`Job ${id.slice(0, 8)} ${job.status}; it has no motion to play.`);
     } catch (err) {
@@ -145,10 +173,14 @@ export function createSession({ bus, commands, settings, viewport }) {
 
   // --- events -----------------------------------------------------------------------------
   bus.on('spec-changed', ({ spec }) => {
+    const typed = spec.window; // a window typed into the JSON becomes the selection
+    if (typed) { spec = withoutWindow(spec); state.spec = spec; }
     lastOfKind.set(spec.kind, spec);
     showSpec(spec);
-    // Every edit (drag, field, slider, undo, redo) re-solves, except reopening a job.
-    if (!opening) solve(spec);
+    if (typed) setWindow(typed); else showWindow();
+    // Every edit (drag, field, slider, undo, redo) re-solves, except reopening a job; inside the
+    // window while one is selected.
+    if (!opening) solve(spec, { window: whole ? null : activeWindow() });
   });
   bus.on('spec-errors', (e) => ui.task.showErrors(e && { ...e, title: 'The server refused this spec' }));
   bus.on('job', (job) => {
@@ -177,6 +209,7 @@ export function createSession({ bus, commands, settings, viewport }) {
     ui.handles.setHandles(motion.handles ?? []);
     ui.timeline.setMotion(motion);
     showSpec(state.spec);
+    setWindow(state.window); // kept while it lies in the new motion (a window re-solve keeps the times)
     ui.timeline.play();
     if (job.id && job.status) history.replaceState(null, '', `?job=${encodeURIComponent(job.id)}`);
     fetchModelDetail(modelName(motion));
@@ -220,7 +253,7 @@ export function createSession({ bus, commands, settings, viewport }) {
   }
 
   return {
-    state, store, defaultFor, schemaOf, formOf, solve, solveFromPanel, switchKind, open, openById, compareTwo, showCompare, start,
+    state, store, defaultFor, schemaOf, formOf, solve, solveFromPanel, solveWindow, setWindow, canWindow, switchKind, open, openById, compareTwo, showCompare, start,
     attach(parts) { ui = parts; },
   };
 }

@@ -35,7 +35,10 @@ export function createSpecEditor(el, { onSolve, defaultSpec }) {
   let shown = '';
 
   function setSpec(spec) {
-    shown = JSON.stringify(spec, null, 2);
+    const next = JSON.stringify(spec, null, 2);
+    // The same spec shown again (a motion arrived) keeps what is being typed over it.
+    if (next === shown && text.value !== shown) return;
+    shown = next;
     text.value = shown;
     text.rows = Math.min(Math.max(shown.split('\n').length, 6), 24);
   }

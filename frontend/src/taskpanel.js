@@ -84,7 +84,8 @@ export function createTaskPanel(el, { onKind, onModel, onEdit, onSolve, defaultS
     setSpec(s, formModel) {
       const kindChanged = spec?.kind !== s.kind;
       spec = s;
-      if (kindChanged || formModel !== form.model) form.setModel(formModel, modelField(schemaOf(s.kind)));
+      // A spacetime spec's window is the timeline's selection (spacewindow.js), not a form field.
+      if (kindChanged || formModel !== form.model) form.setModel(formModel, [modelField(schemaOf(s.kind)), s.kind === 'spacetime' && 'window']);
       form.setSpec(s);
       editor.setSpec(s);
       drawKinds();

@@ -1,11 +1,13 @@
 // Play, pause, single-step, scrub, speed and loop. The timeline owns the playhead: it advances
 // it while playing (as a viewport animator, so frames stop when playback stops) and announces
 // every move on the bus as `time`; the viewport and the plots follow. Under the scrubber, the
-// spec's phases (phasestrip.js) on the same time axis, and marks at moments of the motion
-// (a control graph's transitions) that name what happened there on hover and seek on a click.
+// spec's phases (phasestrip.js) on the same time axis, marks at moments of the motion (a control
+// graph's transitions, named on hover; a composed motion's seams, named always) that seek on a
+// click, and the spacetime window a drag selects (windowstrip.js).
 
 import { sampleIndex, sampleSeries, timeRange } from './playback.js';
 import { createPhaseStrip } from './phasestrip.js';
+import { createWindowStrip } from './windowstrip.js';
 
 const SPEEDS = [0.1, 0.25, 0.5, 1, 2];
 
@@ -20,7 +22,7 @@ const ICON = {
 const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const fmt = (v) => (Number.isFinite(v) ? (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(2) : v.toFixed(3)) : '–');
 
-export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () => {} }) {
+export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () => {}, onWindow = () => {}, onWindowSolve = () => {} }) {
   el.innerHTML = `
     <div class="timeline-row">
       <button class="icon" data-act="back" title="previous sample (,)" aria-label="previous sample">${ICON.back}</button>
@@ -33,6 +35,8 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
     </div>
     <div class="phase-row"><div class="phase-track"></div></div>
     <div class="mark-row"><div class="mark-track" hidden></div></div>
+    <div class="window-row"><div class="window-track" hidden></div></div>
+    <div class="window-tools" hidden></div>
     <div class="sample-readout"></div>`;
   const playBtn = el.querySelector('[data-act=play]');
   const slider = el.querySelector('.scrub');
@@ -45,10 +49,15 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
   const phaseRow = el.querySelector('.phase-row');
   const markRow = el.querySelector('.mark-row');
   const markTrack = el.querySelector('.mark-track');
+  const windowRow = el.querySelector('.window-row');
+  const windows = createWindowStrip(el.querySelector('.window-track'), el.querySelector('.window-tools'), {
+    onSelect: (w) => onWindow(w), onClear: () => onWindow(null), onSolve: () => onWindowSolve(),
+  });
+  bus.on('window', (w) => windows.set({ ...w, range }));
   function alignStrip() {
     const row = el.getBoundingClientRect();
     const r = slider.getBoundingClientRect();
-    for (const band of [phaseRow, markRow]) {
+    for (const band of [phaseRow, markRow, windowRow]) {
       band.style.paddingLeft = `${r.left - row.left}px`;
       band.style.paddingRight = `${row.right - r.right}px`;
     }
@@ -143,7 +152,7 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
     const shown = span > 0 ? marks.filter((m) => m.time >= range.start && m.time <= range.end) : [];
     markTrack.hidden = shown.length === 0;
     markTrack.innerHTML = shown.map((m) => `
-      <div class="time-mark" style="left:${(100 * (m.time - range.start)) / span}%;--mark-color:${esc(m.color ?? '#ffb454')}"
+      <div class="time-mark${m.kind === 'seam' ? ' seam' : ''}" style="left:${(100 * (m.time - range.start)) / span}%;--mark-color:${esc(m.color ?? '#ffb454')}"
            data-time="${m.time}" title="${esc(m.title ?? m.label)}"><span class="mark-label">${esc(m.label)}</span></div>`).join('');
   }
   markTrack.addEventListener('click', (e) => {
@@ -173,6 +182,7 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
     setPhases: (phases) => strip.set(phases, range),
     setMarks: (list) => { marks = list ?? []; drawMarks(); },
     get phaseStrip() { return strip; },
+    get windowStrip() { return windows; },
     toggle: () => (playing ? pause() : play()),
     get time() { return time; },
     get playing() { return playing; },

@@ -51,9 +51,10 @@ export function createViewport(container) {
   scene.add(sun, sun.target);
   const { ground, setGrid } = createGround(scene);
 
+  const movers = new Set(); // other things a playback step moves (ghostview.js): () => [objects]
   const loop = createRenderLoop({
     container, renderer, scene, camera, labels, software, params, fullRatio, sun, ground,
-    moving: () => [current?.bodies, current?.arrowsGroup, compare?.bodies, compare?.arrowsGroup],
+    moving: () => [current?.bodies, current?.arrowsGroup, compare?.bodies, compare?.arrowsGroup, ...[...movers].flatMap((f) => f())],
   });
   const { requestRender, addAnimator, stats } = loop;
   const orbit = new OrbitControls(camera, renderer.domElement);
@@ -233,6 +234,7 @@ export function createViewport(container) {
   return {
     scene, camera, renderer, orbit, stats,
     requestRender, addAnimator, setMotion, setCompare, seek, project, setPosePreview,
+    addMoving: (f) => { movers.add(f); return () => movers.delete(f); },
     renderNow: loop.renderNow,
     reframe: () => { if (current) frameBounds(motionBounds(current.motion)); requestRender(); },
     get sceneRadius() { return sceneRadius; },
