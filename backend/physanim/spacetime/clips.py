@@ -18,8 +18,9 @@ from physanim.dynamics.figure import Figure
 
 IN_CONTACT_M = 0.01  # a point this close to y = 0 ...
 NEAR_LOWEST_M = 0.005  # ... and this close to the clip's lowest point touches the ground
-HELD_M = 0.001  # of a body's touching points, those this close to its lowest one carry it (a tilted foot
-# stands on its heel, not on heel and toe at once)
+HELD_M = 1e-6  # of a body's touching points, those level with its lowest one carry it: a foot tilted by
+# a fraction of a millimetre stands on its lowest point and may roll flat (held on two points at different
+# heights, it could never meet a flat foot at the other seam)
 
 
 @dataclass(frozen=True)
@@ -65,7 +66,7 @@ def ground_contacts(figure: Figure, q: np.ndarray) -> list[str]:
 
 
 def carrying_points(figure: Figure, q: np.ndarray, points: list[str]) -> list[str]:
-    """Of the points on the ground, per body those within a millimetre of its lowest one."""
+    """Of the points on the ground, per body its lowest one (and those level with it)."""
     if not points:
         return []
     h = dict(zip(figure.contacts, contact_heights(figure, q), strict=True))

@@ -27,10 +27,14 @@ from scipy.optimize import lsq_linear
 
 from physanim.dynamics.figure import Figure
 from physanim.models.schema import Model
+from physanim.progress import ReportFn, StopFn, never_stop, no_report
+from physanim.spacetime import solve as engine
 from physanim.spacetime.clips import Clip, carrying_points, contact_heights, ground_contacts
 from physanim.spacetime.problem import Phase, Problem
+from physanim.spacetime.solve import Solution
 from physanim.spacetime.terms import contact_wrench
-from physanim.spacetime.transcription import Guess
+from physanim.spacetime.transcription import Guess, default_layout
+from physanim.spacetime.transcription.base import force_layout
 
 BASE_WEIGHT = 1e3  # the root's equations first, then the least torque
 
@@ -80,11 +84,12 @@ def declare(model: Model, s: Seams, *, steps: int, duration: float | None, min_d
     if two:
         phases.append(Phase(name="enter", contacts=s.entering, steps=counts[1], impact=False, **timing()))
     end_q = {n: float(s.q_enter[k]) for k, n in enumerate(names) if k not in s.free}
+    pinned = independent_velocities(Figure.of(model), s.q_enter, s.entering)
     constraints: list[dict] = [
         {"type": "pose", "name": "seam A", "at": "start", "q": dict(zip(names, s.q_leave.tolist(), strict=True)),
          "v": dict(zip(velocities, s.v_leave.tolist(), strict=True))},
         {"type": "pose", "name": "seam B", "at": "end", "q": end_q,
-         "v": dict(zip(velocities, s.v_enter.tolist(), strict=True))},
+         "v": {velocities[k]: float(s.v_enter[k]) for k in pinned}},
         {"type": "torque_limits"}]
     figure = Figure.of(model)
     if figure.contacts:
@@ -94,6 +99,24 @@ def declare(model: Model, s: Seams, *, steps: int, duration: float | None, min_d
     return Problem.model_validate({"model": model.model_dump(), "phases": [p.model_dump() for p in phases],
                                    "constraints": constraints, "objectives": objectives,
                                    "contact_height": "as_posed"})
+
+
+def independent_velocities(figure: Figure, q: np.ndarray, points: list[str]) -> list[int]:
+    """The velocities the end pose pins: the last node holds the stance points at rest already, which
+    fixes some (pinning those too would repeat rows, which leaves IPOPT's multipliers undetermined and
+    stalls it). Root velocities first, then the joints', while each adds a rank."""
+    if not points:
+        return list(range(figure.nv))
+    v = ca.SX.sym("v", figure.nv)
+    velocity = figure.contact_function()(q, v)[1]
+    rows = ca.vertcat(*[velocity[axis, figure.contacts.index(c)] for c, axis in force_layout(figure, points)])
+    J = np.asarray(ca.Function("J", [v], [ca.jacobian(rows, v)])(np.zeros(figure.nv)))
+    held = np.linalg.matrix_rank(J, tol=1e-9)
+    chosen: list[int] = []
+    for k in range(figure.nv):
+        if np.linalg.matrix_rank(np.vstack([J, np.eye(figure.nv)[chosen + [k]]]), tol=1e-9) == held + len(chosen) + 1:
+            chosen.append(k)
+    return chosen
 
 
 def hermite(s: Seams, shift: np.ndarray, duration: float, tau: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -172,10 +195,29 @@ def figures(prefix: str, n: Needs) -> dict[str, float]:
             f"{prefix}_unexplained_base_moment_rms_Nm": float(np.sqrt(np.mean(n.base_moment**2)))}
 
 
-def hermite_guess(s: Seams, duration: float, shift: np.ndarray) -> Guess:
-    """The Hermite baseline as the solver's first guess."""
-    tau = np.linspace(0.0, duration, 41)
-    return Guess(tau, hermite(s, shift, duration, tau)[0])
+def solve_transition(model: Model, a: Clip, leave: float, b: Clip, enter: float, *, steps: int,
+                     duration: float | None, min_duration: float | None = None, max_duration: float | None = None,
+                     control_points: int | None = None, max_iterations: int = 500, report: ReportFn = no_report,
+                     should_stop: StopFn = never_stop) -> tuple[Solution, Seams, dict[str, Solution]]:
+    """The transition's solution, its seams, and every start's solution. The problem is not convex
+    (a leg may swing forward or back): it is solved from both baselines and the better optimum kept."""
+    s = seams(model, a, leave, b, enter)
+    problem = declare(model, s, steps=steps, duration=duration, min_duration=min_duration, max_duration=max_duration)
+    layout = default_layout(problem, None if control_points is None else
+                            [min(control_points, p.steps + 3) for p in problem.phases])
+    D = duration or 0.5 * (min_duration + max_duration)  # type: ignore[operator]
+    shift, tau = guess_shift(model, s), np.linspace(0.0, D, 41)
+    starts = {"crossfade": Guess(tau, crossfade(a, leave, b, enter, shift, D, tau)[0]),
+              "hermite": Guess(tau, hermite(s, shift, D, tau)[0])}
+    tries: dict[str, Solution] = {}
+    for name, guess in starts.items():
+        tries[name] = engine.solve(problem, transcription="bspline", layout=layout, guess=guess,
+                                   max_iterations=max_iterations, report=report, should_stop=should_stop)
+        if tries[name].result.status == "cancelled":
+            break
+    rank = {"succeeded": 0, "infeasible": 1}  # then a start that proved (local) infeasibility over one that ran out
+    best = min(tries.values(), key=lambda z: (rank.get(z.result.status, 2), z.result.objective))
+    return best, s, tries
 
 
 def clip_shift(model: Model, s: Seams, b_end_q: np.ndarray) -> np.ndarray:

@@ -22,11 +22,9 @@ from physanim.models.schema import Model
 from physanim.motion import BodyTrack, Ghost, Seam
 from physanim.motion.build import articulated_motion, contact_series
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
-from physanim.spacetime import solve as engine
 from physanim.spacetime import transition as tr
 from physanim.spacetime.clips import Clip, ground_contacts
 from physanim.spacetime.motion import solution_motion
-from physanim.spacetime.transcription import default_layout
 from physanim.tasks.base import Lookup, Solved, SpecBase, SpecReferenceError, TaskKind, with_examples
 
 
@@ -145,15 +143,11 @@ def solve(spec: TransitionSpec, *, report: ReportFn = no_report, should_stop: St
     figure, names = Figure.of(model), model.coordinate_names()
     a, b = spec.first.clip(names), spec.second.clip(names)
     leave, enter = spec.first.leave, spec.second.enter
-    seams = tr.seams(model, a, leave, b, enter)
-    problem = tr.declare(model, seams, steps=spec.steps, duration=spec.duration, min_duration=spec.min_duration,
-                         max_duration=spec.max_duration)
-    layout = default_layout(problem, None if spec.control_points is None else
-                            [min(spec.control_points, p.steps + 3) for p in problem.phases])
-    guess_duration = spec.duration or 0.5 * (spec.min_duration + spec.max_duration)  # type: ignore[operator]
-    solution = engine.solve(problem, transcription="bspline", layout=layout, max_iterations=spec.max_iterations,
-                            guess=tr.hermite_guess(seams, guess_duration, tr.guess_shift(model, seams)),
-                            report=report, should_stop=should_stop)
+    solution, seams, tries = tr.solve_transition(
+        model, a, leave, b, enter, steps=spec.steps, duration=spec.duration, min_duration=spec.min_duration,
+        max_duration=spec.max_duration, control_points=spec.control_points, max_iterations=spec.max_iterations,
+        report=report, should_stop=should_stop)
+    problem = solution.problem
     keep = solution.unique()
     tau, q_t = solution.t[keep], solution.q[keep]
     D = float(solution.durations.sum())
@@ -165,7 +159,8 @@ def solve(spec: TransitionSpec, *, report: ReportFn = no_report, should_stop: St
     validity = tr.figures("transition", own) | {
         "transition_duration_s": D, "clip_b_shift_x_m": float(shift[seams.free[0]]) if seams.free else 0.0,
         "clip_b_shift_y_m": float(shift[seams.free[1]]) if len(seams.free) > 1 else 0.0,
-        "transition_own_torque_rms_Nm": float(np.sqrt(np.mean(solution.u[keep] ** 2)))}
+        "transition_own_torque_rms_Nm": float(np.sqrt(np.mean(solution.u[keep] ** 2)))} | {
+        f"start_{name}_objective": float(z.result.objective) for name, z in tries.items()}
     needs = {}
     for name, (q, v, acc) in baselines.items():
         needs[name] = tr.needs(model, q, v, acc, phase_contacts)

@@ -94,7 +94,7 @@ def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
                 impulse_at += size
             assemble.add_junction(rows, figure, nodes, column, impulse)
         hold_contacts(rows, figure, nodes, column, per_phase[i], contacts[i], contacts[i - 1] if i > 0 else [],
-                      i in impacts, level=problem.contact_height == "zero")
+                      i in impacts, level=problem.contact_height == "zero", held_by="position")
         start, column = start + T[i], column + per_phase[i]
 
     assemble.add_dynamics(rows, figure, nodes)

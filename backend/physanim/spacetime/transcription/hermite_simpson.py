@@ -19,6 +19,8 @@ friction cone (`impact` rows); with `impact: false` v is continuous and the poin
 
 from __future__ import annotations
 
+from typing import Literal
+
 import casadi as ca
 import numpy as np
 
@@ -139,31 +141,48 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
 
 
 def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, count: int, points: list[str],
-                  before: list[str], impact: bool, *, level: bool = True) -> None:
+                  before: list[str], impact: bool, *, level: bool = True,
+                  held_by: Literal["acceleration", "position"] = "acceleration") -> None:
     """Arriving points at height 0 (`level`; else where the poses put them, and the first phase's
-    points carried on from the start state, coming to rest over the first interval); at rest after
+    points carried on from the start state, at rest from the second node on); at rest after
     touchdown: after an impact every stance point, after a soft landing the arriving ones
-    (tangentially once per rigid group not already held). Zero contact acceleration at every node
-    of the stance."""
+    (tangentially once per rigid group not already held). Then, at every later node of the stance,
+    zero contact acceleration (Hermite-Simpson, whose velocities are variables tied to q by
+    collocation), or (`held_by="position"`) the points where they were at the phase's first node: a
+    spline's q between nodes is not tied to the nodes' accelerations, so zero acceleration at the
+    nodes alone lets a foot drift between them; and at rest at the stance's last node (velocity
+    rows at every node would over-determine a span per interval: a foot's 3 rows twice, on the
+    planar biped's 9 new control points per node)."""
     if not points:
         return
+    settle = not level and column == 0 and count > 1
+    if settle:  # carried on from the start state as it is: a clip's feet on a soft ground still move by mm/s,
+        column += 1  # so they come to rest by the next node (their acceleration is free at the start)
+        count -= 1
     first = nodes[column]
     position, velocity = figure.contact_function()(first.q, first.v)
-    settle = not level and column == 0
-    if settle:  # carried on from the start state as it is: a clip's feet on a soft ground still move by
-        before = points  # mm/s, so they come to rest over the first interval (acceleration free at node 0)
     arriving = [c for c in points if c not in before]
     for point in arriving if level else []:
         rows.add("contact_height", position[1, figure.contacts.index(point)], node=column, labels=[point])
-    at_rest = force_layout(figure, points) if impact else (
+    at_rest = force_layout(figure, points) if impact or settle else (
         [(c, 1) for c in arriving] + [(g[0], axis) for g in tangential_groups(figure, points) if set(g) <= set(arriving)
                                       for axis in tangential_axes(figure)])
     for point, axis in at_rest:
         rows.add("touchdown_velocity", velocity[axis, figure.contacts.index(point)], node=column,
                  labels=[f"{point}.{'xyz'[axis]}"])
-    for k in range(column + (1 if settle else 0), column + count):
+    layout = force_layout(figure, points)
+    if held_by == "position":
+        for k in range(column + 1, column + count):
+            p, v = figure.contact_function()(nodes[k].q, nodes[k].v)
+            for point, axis in layout:
+                i, label = figure.contacts.index(point), [f"{point}.{'xyz'[axis]}"]
+                rows.add("contact_position", p[axis, i] - position[axis, i], node=k, labels=label)
+                if k == column + count - 1:  # at rest where the stance ends, too (else the spline's end slope
+                    rows.add("liftoff_velocity", v[axis, i], node=k, labels=label)  # launches it for free)
+        return
+    for k in range(column, column + count):
         n = nodes[k]
         accel = figure.contact_acceleration_function()(n.q, n.v, n.a)
-        for point, axis in force_layout(figure, points):
+        for point, axis in layout:
             rows.add("contact_acceleration", accel[axis, figure.contacts.index(point)], node=k,
                      labels=[f"{point}.{'xyz'[axis]}"])

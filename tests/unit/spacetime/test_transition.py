@@ -1,0 +1,85 @@
+"""Transitions between given motions: seams continuous, far less torque than the two baselines,
+too short a transition reported infeasible by name, clips checked against the model."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+from physanim import tasks
+from physanim.spacetime import transition as tr
+
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+
+
+def example(name: str, **changes: object) -> tasks.TaskSpec:
+    return tasks.parse_spec({**json.loads((EXAMPLES / name).read_text()), **changes})
+
+
+@pytest.fixture(scope="module", params=["transition_hops.json", "transition_walk_squat.json"])
+def solved(request: pytest.FixtureRequest) -> tuple:
+    spec = example(request.param)
+    return spec, tasks.solve(spec).motion
+
+
+def test_the_seams_are_continuous(solved: tuple) -> None:
+    """The transition starts at clip A's q and v where it leaves A and ends at B's (moved along the
+    floor) where it enters B: solved again here through the domain functions, and read off the Motion."""
+    spec, motion = solved
+    model = spec.the_model()
+    names = model.coordinate_names()
+    a, b = spec.first.clip(names), spec.second.clip(names)
+    solution, seams, _ = tr.solve_transition(model, a, spec.first.leave, b, spec.second.enter, steps=spec.steps,
+                                             duration=spec.duration, max_iterations=spec.max_iterations)
+    assert solution.result.status == "succeeded"
+    qa, va, _ = a.state(spec.first.leave)
+    qb, vb, _ = b.state(spec.second.enter)
+    shift = tr.clip_shift(model, seams, solution.q[-1])
+    np.testing.assert_allclose(solution.q[0], qa, atol=1e-6)
+    np.testing.assert_allclose(solution.v[0], va, atol=1e-4)
+    np.testing.assert_allclose(solution.q[-1], qb + shift, atol=1e-6)
+    np.testing.assert_allclose(solution.v[-1], vb, atol=1e-4)
+    assert np.abs(shift[[2, *range(3, len(names))]]).max() == 0.0  # only the root's x and y move clip B
+    times = np.asarray(motion.times)
+    q = np.stack([motion.coordinates[n] for n in names], axis=1)
+    seam_a, seam_b = (np.argmin(np.abs(times - s.time)) for s in motion.seams)
+    np.testing.assert_allclose(q[seam_a], qa, atol=1e-6)
+    np.testing.assert_allclose(q[seam_b], qb + shift, atol=1e-6)
+    assert np.all(np.diff(times) > 0)
+
+
+def test_the_transition_needs_far_less_torque_than_the_baselines(solved: tuple) -> None:
+    _, motion = solved
+    v = motion.validity
+    assert motion.solver.status == "succeeded"
+    assert v["transition_torque_rms_Nm"] <= 0.7 * v["crossfade_torque_rms_Nm"]
+    assert v["transition_torque_rms_Nm"] < v["hermite_torque_rms_Nm"]
+    assert v["transition_unexplained_base_force_rms_N"] < 1e-3  # its contact forces explain its root motion
+    assert v["crossfade_unexplained_base_force_rms_N"] > 0.1  # the cross-fade's cannot
+    assert {g.name for g in motion.ghosts} == {"crossfade", "hermite"}
+    for ghost in motion.ghosts:
+        assert all(len(series) == len(motion.times) for series in ghost.coordinates.values())
+        assert set(ghost.bodies) == set(motion.bodies)
+
+
+def test_a_transition_shorter_than_physics_allows_is_infeasible_by_name() -> None:
+    motion = tasks.solve(example("transition_hops.json", duration=0.05)).motion
+    assert motion.solver.status == "infeasible"
+    names = {v.name.split()[0] for v in motion.violated_constraints}
+    assert names & {"dynamics", "contact_acceleration", "friction", "torque_limits"}, names
+
+
+def test_bad_clips_are_refused_by_field() -> None:
+    spec = json.loads((EXAMPLES / "transition_hops.json").read_text())
+    lacking = {**spec, "first": {**spec["first"], "coordinates": {k: v for k, v in spec["first"]["coordinates"].items()
+                                                                   if k != "knee"}}}
+    with pytest.raises(ValidationError, match="first.coordinates: the clip lacks knee"):
+        tasks.parse_spec(lacking)
+    with pytest.raises(ValidationError, match="first.leave: 5.0 s is outside the clip"):
+        tasks.parse_spec({**spec, "first": {**spec["first"], "leave": 5.0}})
+    with pytest.raises(ValidationError, match="second.enter: 9.0 s is outside the clip"):
+        tasks.parse_spec({**spec, "second": {**spec["second"], "enter": 9.0}})
+    with pytest.raises(ValidationError, match="give a job id, or times and coordinates"):
+        tasks.parse_spec({**spec, "first": {"leave": 0.5}})
