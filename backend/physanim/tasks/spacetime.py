@@ -13,6 +13,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
+from physanim.models.checks import FieldErrors
 from physanim.models.library import UnknownModelError, load_model
 from physanim.models.schema import Model
 from physanim.motion import Handle
@@ -54,7 +55,7 @@ class WindowSpec(SpecBase):
     @model_validator(mode="after")
     def _ordered(self) -> WindowSpec:
         if self.t1 <= self.t0:
-            raise ValueError(f"window.t1 ({self.t1} s) must come after window.t0 ({self.t0} s)")
+            raise ValueError(f"t1 ({self.t1} s) must come after t0 ({self.t0} s)")
         return self
 
 
@@ -121,33 +122,39 @@ class SpacetimeSpec(SpecBase):
             raise ValueError("; ".join(e["msg"].removeprefix("Value error, ") for e in err.errors())) from err
         if self.solver == "seed-sqp" and (why := engine.sqp_refusal(problem)):
             raise ValueError(why)
-        self._check_control_points()
+        errors = FieldErrors()
+        self._check_control_points(errors)
         if self.window is not None:
             if self.warm_start is None:
-                raise ValueError("window: a window re-solves part of an earlier result: give its job id as warm_start")
+                errors.add(("window",), None, "value_error", "a window re-solves part of an earlier result: give "
+                                                             "its job id as warm_start")
             if self.transcription == "finite_differences" or self.solver != "ipopt":
-                raise ValueError("window: windows are re-solved by ipopt with the hermite_simpson or bspline "
-                                 "transcription")
+                errors.add(("window",), None, "value_error", "windows are re-solved by ipopt with the "
+                                                             "hermite_simpson or bspline transcription")
             if self.refine is not None:
-                raise ValueError("window: a window re-solve keeps the earlier result's control points; drop refine")
+                errors.add(("window",), None, "value_error", "a window re-solve keeps the earlier result's "
+                                                             "control points; drop refine")
+        errors.raise_if_any("SpacetimeSpec")
         return self
 
-    def _check_control_points(self) -> None:
+    def _check_control_points(self, errors: FieldErrors) -> None:
         if self.transcription != "bspline":
             for name in ("control_points", "refine"):
                 if getattr(self, name) is not None:
-                    raise ValueError(f"{name}: only the bspline transcription has control points")
+                    errors.add((name,), None, "value_error", "only the bspline transcription has control points")
             return
         counts = self.control_points_per_phase()
         if counts is None:
             return
         if len(counts) != len(self.phases):
-            raise ValueError(f"control_points: {len(counts)} counts for {len(self.phases)} phases")
+            errors.add(("control_points",), counts, "value_error", f"{len(counts)} counts for {len(self.phases)} "
+                                                                   "phases")
+            return
         for k, (count, phase) in enumerate(zip(counts, self.phases, strict=True)):
             if not 4 <= count <= phase.steps + 3:
-                raise ValueError(f"control_points: phase {k} ({phase.name}) may have 4 to steps + 3 = "
-                                 f"{phase.steps + 3} control points (a span per collocation interval at most), "
-                                 f"got {count}")
+                errors.add(("control_points",), count, "value_error",
+                           f"phase {k} ({phase.name}) may have 4 to steps + 3 = {phase.steps + 3} control points "
+                           f"(a span per collocation interval at most), got {count}")
 
     def control_points_per_phase(self) -> list[int] | None:
         if self.control_points is None:

@@ -17,6 +17,7 @@ from pydantic import Field, model_validator
 
 from physanim.dynamics.api import body_poses
 from physanim.dynamics.figure import Figure
+from physanim.models.checks import FieldErrors
 from physanim.models.library import UnknownModelError, load_model
 from physanim.models.schema import Model
 from physanim.motion import BodyTrack, Ghost, Seam
@@ -81,31 +82,35 @@ class TransitionSpec(SpecBase):
 
     @model_validator(mode="after")
     def _consistent(self) -> TransitionSpec:
+        errors = FieldErrors()
         if isinstance(self.model, str):
             try:
                 load_model(self.model)
             except UnknownModelError as err:
-                raise ValueError(f"model: {err}") from err
+                errors.add(("model",), self.model, "unknown_model", str(err))
+                errors.raise_if_any("TransitionSpec")
         if self.duration is None and (self.min_duration is None or self.max_duration is None):
-            raise ValueError("duration: give a duration, or min_duration and max_duration for a free one")
-        if self.duration is None and self.min_duration > self.max_duration:  # type: ignore[operator]
-            raise ValueError("min_duration is above max_duration")
+            errors.add(("duration",), None, "missing", "give a duration, or min_duration and max_duration for a "
+                                                        "free one")
+        elif self.duration is None and self.min_duration > self.max_duration:  # type: ignore[operator]
+            errors.add(("min_duration",), self.min_duration, "value_error", "min_duration is above max_duration")
         names = self.the_model().coordinate_names()
-        for field, clip, at in (("first", self.first, self.first.leave), ("second", self.second, self.second.enter)):
+        for field, clip, which in (("first", self.first, "leave"), ("second", self.second, "enter")):
             if clip.times is None:
                 continue  # a job's clip, checked once copied in
             missing = [n for n in names if n not in (clip.coordinates or {})]
             if missing:
-                raise ValueError(f"{field}.coordinates: the clip lacks {', '.join(missing)} of model "
-                                 f"{self.the_model().name} (it needs {', '.join(names)})")
+                errors.add((field, "coordinates"), sorted(clip.coordinates or {}), "missing_coordinates",
+                           f"the clip lacks {', '.join(missing)} of model {self.the_model().name} (it needs "
+                           f"{', '.join(names)})")
+            at = getattr(clip, which)
             if not clip.times[0] <= at <= clip.times[-1]:
-                which = "leave" if field == "first" else "enter"
-                raise ValueError(f"{field}.{which}: {at} s is outside the clip ({clip.times[0]} to {clip.times[-1]} s)")
-        if self.control_points is not None:
-            shortest = self.steps // 2
-            if self.control_points > shortest + 3:
-                raise ValueError(f"control_points: at most {shortest + 3} (a span per collocation interval of the "
-                                 "shortest contact phase)")
+                errors.add((field, which), at, "outside_clip",
+                           f"{at} s is outside the clip ({clip.times[0]} to {clip.times[-1]} s)")
+        if self.control_points is not None and self.control_points > self.steps // 2 + 3:
+            errors.add(("control_points",), self.control_points, "value_error",
+                       f"at most {self.steps // 2 + 3} (a span per collocation interval of the shortest contact phase)")
+        errors.raise_if_any("TransitionSpec")
         return self
 
     def the_model(self) -> Model:

@@ -81,15 +81,15 @@ def test_a_window_needs_an_earlier_result_of_the_same_structure() -> None:
 
 
 def test_a_window_of_finite_differences_is_refused_by_the_spec() -> None:
-    with pytest.raises(ValueError, match="window: windows are re-solved by ipopt with the hermite_simpson or bspline"):
+    with pytest.raises(ValueError, match="windows are re-solved by ipopt with the hermite_simpson or bspline"):
         _pendulum("finite_differences", window={"t0": 0.5, "t1": 1.5}, warm_start="abc")
-    with pytest.raises(ValueError, match="window: a window re-solves part of an earlier result"):
+    with pytest.raises(ValueError, match="a window re-solves part of an earlier result"):
         _pendulum("bspline", window={"t0": 0.5, "t1": 1.5})
     with pytest.raises(ValueError, match="must come after"):
         _pendulum("bspline", window={"t0": 1.5, "t1": 0.5}, warm_start="abc")
-    with pytest.raises(ValueError, match="control_points: only the bspline"):
+    with pytest.raises(ValueError, match="only the bspline"):
         _pendulum("hermite_simpson", control_points=10)
-    with pytest.raises(ValueError, match="control_points: phase 0 .* 4 to steps"):
+    with pytest.raises(ValueError, match="phase 0 .* 4 to steps"):
         _pendulum("bspline", control_points=3)
 
 

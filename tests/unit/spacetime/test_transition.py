@@ -75,11 +75,14 @@ def test_bad_clips_are_refused_by_field() -> None:
     spec = json.loads((EXAMPLES / "transition_hops.json").read_text())
     lacking = {**spec, "first": {**spec["first"], "coordinates": {k: v for k, v in spec["first"]["coordinates"].items()
                                                                    if k != "knee"}}}
-    with pytest.raises(ValidationError, match="first.coordinates: the clip lacks knee"):
-        tasks.parse_spec(lacking)
-    with pytest.raises(ValidationError, match="first.leave: 5.0 s is outside the clip"):
-        tasks.parse_spec({**spec, "first": {**spec["first"], "leave": 5.0}})
-    with pytest.raises(ValidationError, match="second.enter: 9.0 s is outside the clip"):
-        tasks.parse_spec({**spec, "second": {**spec["second"], "enter": 9.0}})
+    for bad, loc, words in ((lacking, ("first", "coordinates"), "the clip lacks knee"),
+                            ({**spec, "first": {**spec["first"], "leave": 5.0}}, ("first", "leave"),
+                             "5.0 s is outside the clip"),
+                            ({**spec, "second": {**spec["second"], "enter": 9.0}}, ("second", "enter"),
+                             "9.0 s is outside the clip")):
+        with pytest.raises(ValidationError) as caught:
+            tasks.parse_spec(bad)
+        (error,) = caught.value.errors()
+        assert error["loc"][-len(loc):] == loc and words in error["msg"]
     with pytest.raises(ValidationError, match="give a job id, or times and coordinates"):
         tasks.parse_spec({**spec, "first": {"leave": 0.5}})
