@@ -44,6 +44,7 @@ paths:
               - $ref: '#/components/schemas/FishBehaviourSpec'
               - $ref: '#/components/schemas/SpacetimeSpec'
               - $ref: '#/components/schemas/JumpSpec'
+              - $ref: '#/components/schemas/TransitionSpec'
               discriminator:
                 propertyName: kind
                 mapping:
@@ -60,6 +61,7 @@ paths:
                   fish_behaviour: '#/components/schemas/FishBehaviourSpec'
                   spacetime: '#/components/schemas/SpacetimeSpec'
                   jump: '#/components/schemas/JumpSpec'
+                  transition: '#/components/schemas/TransitionSpec'
               title: Spec
       responses:
         '202':
@@ -1178,6 +1180,44 @@ components:
           speed: 0.5
         q0:
           base_y: 0.8
+    ControlPoints:
+      properties:
+        times:
+          items:
+            type: number
+          type: array
+          title: Times
+          description: 's: each control point''s Greville abscissa, phase after phase'
+        phase:
+          items:
+            type: integer
+          type: array
+          title: Phase
+          description: the phase of each control point
+        coordinates:
+          additionalProperties:
+            items:
+              type: number
+            type: array
+          type: object
+          title: Coordinates
+          description: coordinate name -> each control point's value
+      type: object
+      required:
+      - times
+      - phase
+      - coordinates
+      title: ControlPoints
+      description: 'The control points of a control-point (B-spline) spacetime solution: each coordinate
+        is, phase by
+
+        phase, a cubic B-spline; its control point j sits on a plot at its Greville abscissa (the mean
+        of its
+
+        knots). Dragging one on the page asks the curve to pass through the new value at that time (a
+        `pose`
+
+        constraint, a keyframe), and re-solves.'
     DisplayModel:
       properties:
         name:
@@ -1410,6 +1450,46 @@ components:
       - name
       - model
       title: Figure
+    FirstClip:
+      properties:
+        job:
+          anyOf:
+          - type: string
+            maxLength: 64
+          - type: 'null'
+          title: Job
+          description: id of a finished job whose Motion this is
+        times:
+          anyOf:
+          - items:
+              type: number
+            type: array
+            maxItems: 20000
+            minItems: 4
+          - type: 'null'
+          title: Times
+          description: s, increasing
+        coordinates:
+          anyOf:
+          - additionalProperties:
+              items:
+                type: number
+              type: array
+            type: object
+          - type: 'null'
+          title: Coordinates
+          description: coordinate -> value per time
+        leave:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: Leave
+          description: 's, in this clip''s time: where the transition starts'
+      additionalProperties: false
+      type: object
+      required:
+      - leave
+      title: FirstClip
     FishBehaviourSpec:
       properties:
         kind:
@@ -1903,6 +1983,46 @@ components:
       - size
       title: Geometry
       description: One visual shape attached to a body, posed in the body's frame.
+    Ghost:
+      properties:
+        name:
+          type: string
+          title: Name
+        label:
+          type: string
+          title: Label
+          default: ''
+        coordinates:
+          additionalProperties:
+            items:
+              type: number
+            type: array
+          type: object
+          title: Coordinates
+          description: one value per sample of the Motion
+        forces:
+          additionalProperties:
+            items:
+              type: number
+            type: array
+          type: object
+          title: Forces
+          description: what this motion needs, per sample
+        bodies:
+          additionalProperties:
+            $ref: '#/components/schemas/BodyTrack'
+          type: object
+          title: Bodies
+      type: object
+      required:
+      - name
+      - coordinates
+      - bodies
+      title: Ghost
+      description: 'Another motion over the same sample times, drawn faint beside the result (a baseline
+        it is
+
+        compared with).'
     Graph:
       properties:
         parameters:
@@ -2212,9 +2332,10 @@ components:
         min_height:
           type: number
           maximum: 100.0
-          minimum: 0.0
+          minimum: -0.05
           title: Min Height
-          description: clearance (m)
+          description: clearance (m); a few millimetres below zero for a motion that continues clips on
+            a soft ground (their feet sink)
           default: 0.0
       additionalProperties: false
       type: object
@@ -2896,6 +3017,7 @@ components:
           enum:
           - finite_differences
           - hermite_simpson
+          - bspline
           title: Transcription
           default: hermite_simpson
         steps:
@@ -3345,6 +3467,23 @@ components:
           - $ref: '#/components/schemas/SurfaceTrace'
           - type: 'null'
           description: the skin and muscles of a deforming body, for motions of a mass-spring body
+        control_points:
+          anyOf:
+          - $ref: '#/components/schemas/ControlPoints'
+          - type: 'null'
+          description: the control points of a control-point (bspline) spacetime solution
+        seams:
+          items:
+            $ref: '#/components/schemas/Seam'
+          type: array
+          title: Seams
+          description: where the parts of a composed motion meet
+        ghosts:
+          items:
+            $ref: '#/components/schemas/Ghost'
+          type: array
+          title: Ghosts
+          description: baselines drawn beside the result
         solver_state:
           anyOf:
           - additionalProperties: true
@@ -4365,6 +4504,30 @@ components:
       - duration
       title: PushSpec
       description: An external force on a body's centre of mass, world frame, during [start, start + duration).
+    RefineSpec:
+      properties:
+        levels:
+          type: integer
+          maximum: 6.0
+          minimum: 1.0
+          title: Levels
+          description: solves, the first on the coarse space
+          default: 3
+        tolerance:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Tolerance
+          description: 'N m (or N): a span is split when the equations of motion miss by more than this
+            between its nodes'
+          default: 1.0
+      additionalProperties: false
+      type: object
+      title: RefineSpec
+      description: 'Hierarchical refinement (Liu, Gortler & Cohen 1994): solve on few control points,
+        then split the spans
+
+        where the motion between collocation nodes still breaks the equations of motion, and solve again.'
     Rest:
       properties:
         command:
@@ -4602,6 +4765,21 @@ components:
       - skill
       - speed
       title: ScriptStep
+    Seam:
+      properties:
+        time:
+          type: number
+          title: Time
+          description: s
+        label:
+          type: string
+          title: Label
+      type: object
+      required:
+      - time
+      - label
+      title: Seam
+      description: An instant where one part of a composed motion meets the next (a clip and a transition).
     SearchSettings:
       properties:
         seed:
@@ -4690,6 +4868,46 @@ components:
       type: object
       title: SearchSettings
       description: How a network is searched for.
+    SecondClip:
+      properties:
+        job:
+          anyOf:
+          - type: string
+            maxLength: 64
+          - type: 'null'
+          title: Job
+          description: id of a finished job whose Motion this is
+        times:
+          anyOf:
+          - items:
+              type: number
+            type: array
+            maxItems: 20000
+            minItems: 4
+          - type: 'null'
+          title: Times
+          description: s, increasing
+        coordinates:
+          anyOf:
+          - additionalProperties:
+              items:
+                type: number
+              type: array
+            type: object
+          - type: 'null'
+          title: Coordinates
+          description: coordinate -> value per time
+        enter:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: Enter
+          description: 's, in this clip''s time: where the transition ends'
+      additionalProperties: false
+      type: object
+      required:
+      - enter
+      title: SecondClip
     SeparationRule:
       properties:
         type:
@@ -4995,8 +5213,30 @@ components:
           enum:
           - finite_differences
           - hermite_simpson
+          - bspline
           title: Transcription
           default: hermite_simpson
+        control_points:
+          anyOf:
+          - type: integer
+          - items:
+              type: integer
+            type: array
+          - type: 'null'
+          title: Control Points
+          description: 'bspline: control points per coordinate, for every phase or one count per phase
+            (at least 4; default a span per collocation interval, steps + 3)'
+        refine:
+          anyOf:
+          - $ref: '#/components/schemas/RefineSpec'
+          - type: 'null'
+          description: 'bspline: hierarchical refinement, starting from `control_points` (default a span
+            per four collocation intervals)'
+        window:
+          anyOf:
+          - $ref: '#/components/schemas/WindowSpec'
+          - type: 'null'
+          description: re-solve only this window of the warm_start job
         solver:
           type: string
           enum:
@@ -5450,6 +5690,110 @@ components:
       - to
       - condition
       title: Transition
+    TransitionSpec:
+      properties:
+        kind:
+          type: string
+          const: transition
+          title: Kind
+        model:
+          anyOf:
+          - type: string
+          - $ref: '#/components/schemas/Model'
+          title: Model
+          description: a built-in model's name, or a model given inline
+        first:
+          $ref: '#/components/schemas/FirstClip'
+        second:
+          $ref: '#/components/schemas/SecondClip'
+        duration:
+          anyOf:
+          - type: number
+            maximum: 20.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Duration
+          description: 's; none: free within the bounds'
+        min_duration:
+          anyOf:
+          - type: number
+            maximum: 20.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Min Duration
+          description: s, for a free duration
+        max_duration:
+          anyOf:
+          - type: number
+            maximum: 20.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Max Duration
+          description: s, for a free duration
+        steps:
+          type: integer
+          maximum: 400.0
+          minimum: 4.0
+          title: Steps
+          description: collocation intervals of the transition
+          default: 30
+        control_points:
+          anyOf:
+          - type: integer
+            maximum: 403.0
+            minimum: 4.0
+          - type: 'null'
+          title: Control Points
+          description: per coordinate and contact phase; default a span per collocation interval
+        max_iterations:
+          type: integer
+          maximum: 5000.0
+          minimum: 1.0
+          title: Max Iterations
+          default: 500
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      - model
+      - first
+      - second
+      title: TransitionSpec
+      description: A transition between two given motions, found by spacetime constraints.
+      examples:
+      - duration: 1.0
+        first:
+          coordinates:
+            hinge:
+            - 0
+            - 0.2
+            - 0.4
+            - 0.6
+            - 0.8
+          leave: 1.0
+          times:
+          - 0
+          - 0.5
+          - 1
+          - 1.5
+          - 2
+        kind: transition
+        model: pendulum
+        second:
+          coordinates:
+            hinge:
+            - 2.0
+            - 2.0
+            - 2.0
+            - 2.0
+            - 2.0
+          enter: 0.5
+          times:
+          - 0
+          - 0.5
+          - 1
+          - 1.5
+          - 2
     TuneSpec:
       properties:
         kind:
@@ -5730,6 +6074,28 @@ components:
       - size
       title: ViolatedConstraint
       description: A constraint that the returned iterate does not satisfy.
+    WindowSpec:
+      properties:
+        t0:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: T0
+          description: s, the window's start
+        t1:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: T1
+          description: s, the window's end (after t0)
+      additionalProperties: false
+      type: object
+      required:
+      - t0
+      - t1
+      title: WindowSpec
+      description: 'A spacetime window (Cohen 1992): re-solve only the motion between t0 and t1 of the
+        `warm_start` job.'
     physanim__control__creatures__Servo:
       properties:
         kp:
