@@ -106,12 +106,17 @@ class IpoptSolver:
         ubx: np.ndarray,
         lam_x0: np.ndarray | None = None,
         lam_g0: np.ndarray | None = None,
+        lbg: np.ndarray | None = None,
+        ubg: np.ndarray | None = None,
         report: ReportFn = no_report,
         should_stop: StopFn = never_stop,
     ) -> SolveResult:
+        """lbg, ubg: other row bounds than the NLP's (a window drops the rows it cannot change)."""
         self._callback.report, self._callback.should_stop = report, should_stop
         self._callback.iteration = 0
-        args: dict[str, Any] = {"x0": x0, "p": p, "lbx": lbx, "ubx": ubx, "lbg": self.nlp.lbg, "ubg": self.nlp.ubg}
+        args: dict[str, Any] = {"x0": x0, "p": p, "lbx": lbx, "ubx": ubx,
+                                "lbg": self.nlp.lbg if lbg is None else lbg,
+                                "ubg": self.nlp.ubg if ubg is None else ubg}
         if lam_x0 is not None:
             args["lam_x0"] = lam_x0
         if lam_g0 is not None:

@@ -13,8 +13,10 @@ import time
 from dataclasses import dataclass, replace
 from typing import Any, Literal
 
+import casadi as ca
 import numpy as np
 from pydantic import BaseModel, Field
+from scipy import sparse
 
 from physanim import cache
 from physanim.motion import ViolatedConstraint
@@ -63,6 +65,7 @@ class Prepared:
         self._ipopt: dict[tuple[bool, int, bool], IpoptSolver] = {}
         self._sqp: SeedSQP | None = None
         self._derivatives: dict | None = None
+        self._sparsity: sparse.csc_matrix | None = None
 
     def ipopt(self, warm: bool, max_iterations: int = 500, window: bool = False) -> IpoptSolver:
         key = (warm, max_iterations, window)
@@ -73,6 +76,14 @@ class Prepared:
                 self._derivatives = structured_derivatives(self.transcribed.nlp, self.transcribed.groups)
             self._ipopt[key] = IpoptSolver(self.transcribed.nlp, options, self._derivatives)
         return self._ipopt[key]
+
+    def rows_of_columns(self) -> sparse.csc_matrix:
+        """The constraint Jacobian's sparsity (rows x variables), built once per structure."""
+        if self._sparsity is None:
+            pattern = ca.jacobian_sparsity(self.transcribed.nlp.g, self.transcribed.nlp.x)
+            rows, cols = pattern.get_triplet()
+            self._sparsity = sparse.csc_matrix((np.ones(len(rows), bool), (rows, cols)), shape=pattern.shape)
+        return self._sparsity
 
     def sqp(self) -> SeedSQP:
         if self._sqp is None:
@@ -159,8 +170,14 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
     lbx, ubx = variable_bounds(problem, tr)
     warm = warm_start is not None and warm_start.structure == tr.key and len(warm_start.x) == lbx.size
     x0 = np.asarray(warm_start.x, float) if warm else tr.pack(guess or default_guess(problem))
+    lbg = ubg = None
     if window is not None:
         lbx, ubx = window_bounds(tr, x0, p, lbx, ubx, window, warm)
+        # rows of fixed variables only are constants: unbounded, IPOPT gives each a free slack, where as
+        # equalities they would be zero rows of the Jacobian (hundreds of them) and stall it
+        fixed_rows = prepared.rows_of_columns()[:, lbx < ubx].getnnz(axis=1) == 0
+        lbg, ubg = tr.nlp.lbg.copy(), tr.nlp.ubg.copy()
+        lbg[fixed_rows], ubg[fixed_rows] = -np.inf, np.inf
     if solver == "seed-sqp":
         refusal = sqp_refusal(problem)
         if refusal:
@@ -169,7 +186,7 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
     else:
         ipopt = prepared.ipopt(warm, max_iterations, window is not None)
         x0 = np.clip(x0, lbx, ubx)
-        result = ipopt.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, report=report, should_stop=should_stop,
+        result = ipopt.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, report=report, should_stop=should_stop,
                              lam_x0=np.asarray(warm_start.lam_x, float) if warm else None,
                              lam_g0=np.asarray(warm_start.lam_g, float) if warm else None)
     return _solution(problem, tr, replace(result, setup_s=setup), p, lbx, ubx, warm)

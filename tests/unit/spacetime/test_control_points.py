@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from physanim.spacetime import solve as engine
+from physanim.spacetime.luxo import LuxoJump, initial_guess, problem_of
 from physanim.spacetime.refine import carried_over, finer_layout, midpoint_residuals, solve_refined
 from physanim.spacetime.transcription import Knots, SplineLayout
 from physanim.tasks.spacetime import SpacetimeSpec
@@ -125,3 +126,23 @@ def test_each_level_is_no_worse_than_the_last() -> None:
     for before, after in zip(levels, levels[1:], strict=False):
         assert after.objective <= before.objective * (1 + 1e-6)
     assert sum(solution.transcribed.layout.sizes) == levels[-1].control_points[0]
+
+
+@pytest.mark.parametrize("transcription", ["hermite_simpson", "bspline"])
+def test_a_window_inside_a_stance_re_solves_the_landing_alone(transcription: str) -> None:
+    """The lamp's last pose edited (neck -0.5 -> -0.2 rad) and only [0.75 s, end] of the landing re-solved:
+    the rows of the fixed part are constants there, which must not stall the solver."""
+    spec = LuxoJump(transcription=transcription, steps=40)
+    problem = problem_of(spec)
+    first = engine.solve(problem, transcription=transcription, guess=initial_guess(spec, problem))
+    constraints = [c.model_copy(update={"q": {**c.q, "neck": -0.2}}) if c.name == "end" else c
+                   for c in problem.constraints]
+    edited = problem.model_copy(update={"constraints": constraints})
+    again = engine.solve(edited, transcription=transcription, warm_start=first.warm_start(),
+                         window=(0.75, float(first.t[-1]) + 1.0))
+    assert again.result.status == "succeeded"
+    neck = problem.model.coordinate_names().index("neck")
+    assert again.q[-1, neck] == pytest.approx(-0.2, abs=1e-8)
+    before = first.t < 0.75
+    np.testing.assert_allclose(again.q[before], first.q[before], atol=1e-9)
+    np.testing.assert_allclose(again.v[before], first.v[before], atol=1e-9)

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -19,6 +18,7 @@ import numpy as np
 from physanim.dynamics.figure import Figure
 from physanim.spacetime.nlp import NLP, ConstraintBlock
 from physanim.spacetime.problem import Problem
+from physanim.spacetime.transcription.splines import SplineLayout
 
 
 class Variables:
@@ -309,7 +309,7 @@ class Transcribed:
     groups: list[tuple[int, int]] = field(default_factory=list)  # rows of g written together (one node's, say)
     elastic: list[ElasticRow] = field(default_factory=list)
     constants: dict[str, list[float]] = field(default_factory=dict)  # parameter blocks the transcription fixes
-    layout: Any = None  # the spline spaces of a control-point transcription (splines.SplineLayout)
+    layout: SplineLayout | None = None  # the spline spaces of a control-point transcription
     reach: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None  # (x, p) -> (n_variables, 2): the
     # time interval (s) each variable moves the motion on; a spacetime window frees those inside it
 
