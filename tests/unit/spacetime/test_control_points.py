@@ -5,6 +5,7 @@ the equations of motion are missed between nodes."""
 import numpy as np
 import pytest
 
+from physanim import tasks
 from physanim.spacetime import solve as engine
 from physanim.spacetime.luxo import LuxoJump, initial_guess, problem_of
 from physanim.spacetime.refine import carried_over, finer_layout, midpoint_residuals, solve_refined
@@ -146,3 +147,16 @@ def test_a_window_inside_a_stance_re_solves_the_landing_alone(transcription: str
     before = first.t < 0.75
     np.testing.assert_allclose(again.q[before], first.q[before], atol=1e-9)
     np.testing.assert_allclose(again.v[before], first.v[before], atol=1e-9)
+
+
+def test_a_refined_spec_reports_every_level() -> None:
+    spec = _pendulum("bspline", control_points=5, refine={"levels": 3, "tolerance": 0.003})
+    messages: list[str] = []
+    motion = tasks.solve(spec, report=lambda progress: messages.append(progress.message)).motion
+    assert motion.solver.status == "succeeded"
+    levels = sorted(k for k in motion.validity if k.endswith("_variables"))
+    assert levels == ["level_1_variables", "level_2_variables", "level_3_variables"]
+    counts = [motion.validity[k] for k in levels]
+    assert counts == sorted(counts) and counts[0] < counts[-1]
+    assert any(m.startswith("level 1 of 3") for m in messages) and any(m.startswith("level 3 of 3") for m in messages)
+    assert len(motion.control_points.times) == counts[-1] - 41  # the variables: control points, 41 torques
