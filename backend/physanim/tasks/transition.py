@@ -167,9 +167,13 @@ def solve(spec: TransitionSpec, *, report: ReportFn = no_report, should_stop: St
         "transition_own_torque_rms_Nm": float(np.sqrt(np.mean(solution.u[keep] ** 2)))} | {
         f"start_{name}_objective": float(z.result.objective) for name, z in tries.items()}
     needs = {}
+    motions = {"transition": (q_t, solution.v[keep])} | {n: (q, v) for n, (q, v, _) in baselines.items()}
     for name, (q, v, acc) in baselines.items():
         needs[name] = tr.needs(model, q, v, acc, phase_contacts)
         validity |= tr.figures(name, needs[name])
+    for name, (_, v) in motions.items():  # a jump in velocity at a seam is an impulse no figure of the above
+        validity[f"{name}_seam_velocity_jump"] = float(max(np.abs(v[0] - seams.v_leave).max(),  # counts
+                                                           np.abs(v[-1] - seams.v_enter).max()))
 
     # the composed motion: A before its seam, the transition, B after its seam (moved by `shift`)
     before, after = a.times < leave, b.times > enter

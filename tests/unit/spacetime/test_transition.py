@@ -2,6 +2,8 @@
 too short a transition reported infeasible by name, clips checked against the model."""
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -58,17 +60,27 @@ def test_the_transition_needs_far_less_torque_than_the_baselines(solved: tuple) 
     assert v["transition_torque_rms_Nm"] < v["hermite_torque_rms_Nm"]
     assert v["transition_unexplained_base_force_rms_N"] < 1e-3  # its contact forces explain its root motion
     assert v["crossfade_unexplained_base_force_rms_N"] > 0.1  # the cross-fade's cannot
+    assert v["transition_seam_velocity_jump"] < 1e-4 and v["hermite_seam_velocity_jump"] < 1e-9
+    assert v["crossfade_seam_velocity_jump"] > 0.01  # and it jumps in velocity at its seams (an impulse)
     assert {g.name for g in motion.ghosts} == {"crossfade", "hermite"}
     for ghost in motion.ghosts:
         assert all(len(series) == len(motion.times) for series in ghost.coordinates.values())
         assert set(ghost.bodies) == set(motion.bodies)
 
 
-def test_a_transition_shorter_than_physics_allows_is_infeasible_by_name() -> None:
-    motion = tasks.solve(example("transition_hops.json", duration=0.05)).motion
-    assert motion.solver.status == "infeasible"
-    names = {v.name.split()[0] for v in motion.violated_constraints}
-    assert names & {"dynamics", "contact_acceleration", "friction", "torque_limits"}, names
+def test_a_transition_shorter_than_physics_allows_is_infeasible_by_name(tmp_path: Path) -> None:
+    """Run as a job runs, in a process of its own: IPOPT's linear solver keeps what it learnt (its pivot
+    tolerance) from one solve to the next in a process, so an infeasible problem met after others may
+    end at the iteration limit instead of being detected."""
+    spec = {**json.loads((EXAMPLES / "transition_hops.json").read_text()), "duration": 0.05}
+    (tmp_path / "short.json").write_text(json.dumps(spec))
+    done = subprocess.run([sys.executable, "-m", "physanim.cli", "solve", str(tmp_path / "short.json"), "-o",
+                           str(tmp_path / "motion.json")], capture_output=True, text=True, timeout=300)
+    motion = json.loads((tmp_path / "motion.json").read_text())
+    assert motion["solver"]["status"] == "infeasible", done.stderr
+    names = {v["name"].split()[0] for v in motion["violated_constraints"]}
+    assert names & {"dynamics", "contact_acceleration", "contact_position", "torque_limits"}, names
+    assert "infeasible" in done.stderr and "worst: dynamics" in done.stderr
 
 
 def test_bad_clips_are_refused_by_field() -> None:
