@@ -9,6 +9,7 @@ store keeps it beside the job's result, not inside the Motion.
 
 from __future__ import annotations
 
+import hashlib
 import time
 from dataclasses import dataclass, replace
 from typing import Any, Literal
@@ -48,10 +49,12 @@ PREPARED = 8  # built structures kept per process
 
 
 class WarmStart(BaseModel):
-    """An earlier solution's primal and dual values, for a solve of the same structure."""
+    """An earlier solution's primal and dual values, for a solve of the same structure; or its primal
+    values alone, for a problem whose variables are laid out alike (a constraint added: a keyframe)."""
 
     structure: str = Field(description="the structure key of the problem it solved")
     transcription: str
+    variables: str = Field(default="", description="the layout of its variables (names and sizes), a key")
     x: list[float]
     lam_x: list[float]
     lam_g: list[float]
@@ -123,16 +126,19 @@ class Solution:
     durations: np.ndarray  # (n_phases,) s
     violated: list[ViolatedConstraint]
     warm_started: bool
+    started_from_earlier: bool = False  # primal values of an earlier solution of another structure
 
     def solver_state(self) -> dict[str, Any]:
-        """What the Motion says of the solve: its structure, transcription, and whether it was warm-started."""
+        """What the Motion says of the solve: its structure, transcription, and whether it was warm-started
+        (or started from an earlier motion's variables, after a constraint was added)."""
         return {"structure": self.transcribed.key, "transcription": self.transcribed.method,
-                "warm_started": self.warm_started}
+                "warm_started": self.warm_started, "started_from_earlier": self.started_from_earlier}
 
     def warm_start(self) -> WarmStart:
         """What a later solve of the same structure starts from."""
         r = self.result
-        return WarmStart(structure=self.transcribed.key, transcription=self.transcribed.method, x=r.x.tolist(),
+        return WarmStart(structure=self.transcribed.key, transcription=self.transcribed.method,
+                         variables=variable_layout(self.transcribed), x=r.x.tolist(),
                          lam_x=r.lam_x.tolist(), lam_g=r.lam_g.tolist())
 
     def unique(self) -> np.ndarray:
@@ -169,7 +175,9 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
     p = tr.parameter_vector(problem)
     lbx, ubx = variable_bounds(problem, tr)
     warm = warm_start is not None and warm_start.structure == tr.key and len(warm_start.x) == lbx.size
-    x0 = np.asarray(warm_start.x, float) if warm else tr.pack(guess or default_guess(problem))
+    primal = (not warm and warm_start is not None and window is None and len(warm_start.x) == lbx.size
+              and warm_start.variables == variable_layout(tr) != "")
+    x0 = np.asarray(warm_start.x, float) if warm or primal else tr.pack(guess or default_guess(problem))
     lbg = ubg = None
     if window is not None:
         lbx, ubx = window_bounds(tr, x0, p, lbx, ubx, window, warm)
@@ -189,7 +197,8 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
         result = ipopt.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, report=report, should_stop=should_stop,
                              lam_x0=np.asarray(warm_start.lam_x, float) if warm else None,
                              lam_g0=np.asarray(warm_start.lam_g, float) if warm else None)
-    return _solution(problem, tr, replace(result, setup_s=setup), p, lbx, ubx, warm)
+    return replace(_solution(problem, tr, replace(result, setup_s=setup), p, lbx, ubx, warm),
+                   started_from_earlier=primal)
 
 
 def _solution(problem: Problem, tr: Transcribed, result: SolveResult, p: np.ndarray, lbx: np.ndarray,
@@ -214,6 +223,16 @@ def _solution(problem: Problem, tr: Transcribed, result: SolveResult, p: np.ndar
                     repeats=np.array([n.same_time_as_previous for n in nodes], dtype=bool),
                     q=q.T, v=v.T, a=a.T, u=u.T, force=force.T.reshape(t.size, nc, 3),
                     durations=np.asarray(tr.durations(result.x, p)).ravel(), violated=violated, warm_started=warm)
+
+
+def variable_layout(tr: Transcribed) -> str:
+    """A key of how x is laid out: the transcription, its spline layout, every block's name and size. Two
+    problems alike but for their rows (a pose constraint added) share it, so one's solution is the
+    other's first guess."""
+    blocks = [(name, where.stop - where.start) for name, where in tr.nlp.variables.items()]
+    nodes = [(n.phase, n.pinned, tuple(n.forces)) for n in tr.nodes]
+    text = f"{tr.method} {tr.layout.key() if tr.layout is not None else ''} {blocks} {nodes}"
+    return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
 def window_bounds(tr: Transcribed, x0: np.ndarray, p: np.ndarray, lbx: np.ndarray, ubx: np.ndarray,

@@ -7,6 +7,7 @@ import pytest
 
 from physanim import tasks
 from physanim.spacetime import solve as engine
+from physanim.spacetime.constraints import PoseConstraint
 from physanim.spacetime.luxo import LuxoJump, initial_guess, problem_of
 from physanim.spacetime.refine import carried_over, finer_layout, midpoint_residuals, solve_refined
 from physanim.spacetime.transcription import Knots, SplineLayout
@@ -160,3 +161,21 @@ def test_a_refined_spec_reports_every_level() -> None:
     assert counts == sorted(counts) and counts[0] < counts[-1]
     assert any(m.startswith("level 1 of 3") for m in messages) and any(m.startswith("level 3 of 3") for m in messages)
     assert len(motion.control_points.times) == counts[-1] - 41  # the variables: control points, 41 torques
+
+
+@pytest.mark.parametrize("transcription", ["hermite_simpson", "bspline"])
+def test_a_keyframe_added_starts_from_the_earlier_motion(transcription: str) -> None:
+    """A constraint added (what dragging a control point does the first time) is a new structure, but its
+    variables are laid out as before: the earlier solution is its first guess (not its multipliers)."""
+    spec = LuxoJump(transcription=transcription, steps=40)
+    problem = problem_of(spec)
+    first = engine.solve(problem, transcription=transcription, guess=initial_guess(spec, problem))
+    k, neck = int(np.argmin(np.abs(first.t - 0.5))), problem.model.coordinate_names().index("neck")
+    keyframe = PoseConstraint(type="pose", name="keyframe", at=float(first.t[k]), q={"neck": first.q[k, neck] + 0.1})
+    keyed = problem.model_copy(update={"constraints": [*problem.constraints, keyframe]})
+    cold = engine.solve(keyed, transcription=transcription, guess=initial_guess(spec, keyed))
+    again = engine.solve(keyed, transcription=transcription, warm_start=first.warm_start())
+    assert again.started_from_earlier and not again.warm_started and not cold.started_from_earlier
+    assert again.result.status == cold.result.status == "succeeded"
+    assert again.q[k, neck] == pytest.approx(first.q[k, neck] + 0.1, abs=1e-6)
+    assert again.result.iterations < cold.result.iterations

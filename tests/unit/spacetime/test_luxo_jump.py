@@ -100,7 +100,8 @@ def test_the_motion_plays(jump) -> None:
             "contact:toe:tangent_x", "contact:toe:normal"} <= set(motion.forces)
     assert all(len(b.position) == n == len(b.quaternion) for b in motion.bodies.values())
     assert motion.solver_state == {"structure": solution.transcribed.key, "transcription": "hermite_simpson",
-                                   "warm_started": False}  # the primal and dual values stay beside it
+                                   "warm_started": False,  # the primal and dual values stay beside it
+                                   "started_from_earlier": False}
     assert len(solution.warm_start().x) == solution.result.x.size
 
 
