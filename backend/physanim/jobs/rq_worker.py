@@ -82,6 +82,20 @@ class PhysanimWorker(Worker):
                     pass
         self.connection.set(alive_key(job.id), self.name, ex=max(1, round(3 * get_settings().heartbeat_s)))
 
+    def wait_for_horse(self) -> tuple[int | None, int | None, Any]:
+        """RQ waits in one blocking wait4, which its monitoring alarm interrupts by raising: an alarm landing
+        as the horse's death is collected loses its exit status (the next wait finds no child, "waitpid
+        returned None"), so a killed job could not say which signal killed it. Polling without blocking
+        leaves the alarm only sleeps to interrupt."""
+        while True:
+            try:
+                pid, status, rusage = os.wait4(self.horse_pid, os.WNOHANG)
+            except ChildProcessError:
+                return None, None, None
+            if pid:
+                return pid, status, rusage
+            time.sleep(0.02)
+
     def maintain_heartbeats(self, job: Any) -> None:
         super().maintain_heartbeats(job)
         self.connection.set(alive_key(job.id), self.name, ex=max(1, round(3 * get_settings().heartbeat_s)))
