@@ -66,8 +66,8 @@ def test_a_jump_leaves_its_warm_start_beside_its_result_and_the_next_one_reads_i
     assert runner.run_job(store, first, lambda: False) == "succeeded"
     kind, text = store.warm_start_json(first)
     assert kind == "jump" and '"lam_g"' in text
-    assert set(json.loads(store.result_json(first))["solver_state"]) == {"structure", "transcription",
-                                                                         "warm_started"}  # not in the Motion
+    assert set(json.loads(store.result_json(first))["solver_state"]) == {  # the primal and dual values are not
+        "structure", "transcription", "warm_started", "started_from_earlier"}  # in the Motion
     moved = claimed(store, {"kind": "jump", "steps": 24, "target": {"x": 0.35}, "warm_start": first})
     assert runner.run_job(store, moved, lambda: False) == "succeeded"
     assert json.loads(store.result_json(moved))["solver_state"]["warm_started"]
