@@ -20,11 +20,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import statistics
 import time
 from pathlib import Path
 
 import numpy as np
+from spacetime_bench import median_time  # bench/ is on the path of a bench script
 
 from physanim import tasks
 from physanim.spacetime import solve as engine
@@ -33,15 +33,6 @@ from physanim.spacetime.problem import Problem
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 TRANSCRIPTIONS = ("finite_differences", "hermite_simpson", "bspline")
-
-
-def median_time(fn, repeats: int) -> tuple[float, object]:
-    samples, out = [], None
-    for _ in range(repeats):
-        started = time.perf_counter()
-        out = fn()
-        samples.append(time.perf_counter() - started)
-    return statistics.median(samples), out
 
 
 def luxo(transcription: str, steps: int, repeats: int) -> dict:

@@ -16,14 +16,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-import casadi as ca
 import numpy as np
 
 from physanim.dynamics.figure import Figure
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
 from physanim.spacetime.problem import Problem
 from physanim.spacetime.solve import Solution, WarmStart, solve
-from physanim.spacetime.terms import contact_wrench
+from physanim.spacetime.terms import contact_inverse_dynamics
 from physanim.spacetime.transcription import Guess, SplineLayout, structure_key
 
 
@@ -45,12 +44,7 @@ def midpoint_residuals(solution: Solution) -> list[np.ndarray]:
     """Per phase, per collocation interval: max |ID(q, v, a, f) - B u| at the interval's midpoint, q and its
     derivatives from the spline, u and the contact forces linear between the interval's nodes."""
     tr, figure = solution.transcribed, Figure.of(solution.problem.model)
-    q_sym, v_sym, a_sym = ca.SX.sym("q", figure.nq), ca.SX.sym("v", figure.nv), ca.SX.sym("a", figure.nv)
-    u_sym, f_sym = ca.SX.sym("u", figure.nu), ca.SX.sym("f", 3, len(figure.contacts))
-    forces = {c: f_sym[:, k] for k, c in enumerate(figure.contacts)}
-    wrench = contact_wrench(figure, q_sym, forces) if figure.contacts else ca.SX.zeros(6, len(figure.bodies))
-    residual = ca.Function("residual", [q_sym, v_sym, a_sym, u_sym, f_sym], [
-        figure.inverse_dynamics_function()(q_sym, v_sym, a_sym, wrench) - ca.mtimes(figure.actuation, u_sym)])
+    inverse = contact_inverse_dynamics(figure)
     points = solution.result.x[tr.q_index]  # (nq, all control points)
     out = []
     for i, (knots, phase) in enumerate(zip(tr.layout.phases, solution.problem.phases, strict=True)):
@@ -61,8 +55,8 @@ def midpoint_residuals(solution: Solution) -> list[np.ndarray]:
         q, qs, qss = (knots.basis(s, d) @ c for d in range(3))
         u = (solution.u[mine[:-1]] + solution.u[mine[1:]]) / 2
         f = (solution.force[mine[:-1]] + solution.force[mine[1:]]) / 2  # (steps, nc, 3)
-        r = [np.max(np.abs(np.asarray(residual(q[k], qs[k] / T, qss[k] / T**2, u[k], f[k].T))), initial=0.0)
-             for k in range(phase.steps)]
+        r = [np.max(np.abs(np.asarray(inverse(q[k], qs[k] / T, qss[k] / T**2, f[k].ravel())).ravel()
+                           - figure.actuation @ u[k]), initial=0.0) for k in range(phase.steps)]
         out.append(np.asarray(r))
     return out
 

@@ -24,6 +24,16 @@ def contact_wrench(figure: Figure, q: ca.SX, forces: dict[str, ca.SX]) -> ca.SX:
     return ca.horzcat(*columns.values())
 
 
+def contact_inverse_dynamics(figure: Figure) -> ca.Function:
+    """(q, v, a, f) -> the generalized forces the motion needs with ground forces f on every contact point
+    (stacked, 3 a point, world) helping: what is left for the actuators and, unactuated, unexplained."""
+    q, v, a = ca.SX.sym("q", figure.nq), ca.SX.sym("v", figure.nv), ca.SX.sym("a", figure.nv)
+    f = ca.SX.sym("f", 3 * len(figure.contacts))
+    forces = {c: f[3 * k: 3 * k + 3] for k, c in enumerate(figure.contacts)}
+    wrench = contact_wrench(figure, q, forces) if forces else ca.SX.zeros(6, len(figure.bodies))
+    return ca.Function("contact_inverse_dynamics", [q, v, a, f], [figure.inverse_dynamics_function()(q, v, a, wrench)])
+
+
 def actuator_velocity(figure: Figure, v: ca.SX) -> ca.SX:
     """Velocity at each actuator's DOF, times its gear (so that power = u * this)."""
     return ca.mtimes(figure.actuation.T, v)
