@@ -32,7 +32,7 @@ from physanim.spacetime import solve as engine
 from physanim.spacetime.clips import Clip, carrying_points, contact_heights, ground_contacts
 from physanim.spacetime.problem import Phase, Problem
 from physanim.spacetime.solve import Solution
-from physanim.spacetime.terms import contact_wrench
+from physanim.spacetime.terms import contact_inverse_dynamics
 from physanim.spacetime.transcription import Guess, default_layout
 from physanim.spacetime.transcription.base import force_layout
 
@@ -101,6 +101,30 @@ def declare(model: Model, s: Seams, *, steps: int, duration: float | None, min_d
                                    "contact_height": "as_posed"})
 
 
+def seam_limits(model: Model, s: Seams) -> dict[str, tuple[float, float]]:
+    """The model's joint limits, widened to hold both seams (a clip may stand a little past them). Not
+    imposed: with them the walk's transition found only optima needing 55-80 N m RMS, worse than both
+    baselines; without them its light swinging foot turns freely (two whole turns). `limit_excess` says
+    how far a transition goes past them, so a result never hides it."""
+    names = model.coordinate_names()
+    out = {}
+    for body in model.bodies:
+        j = body.joint
+        if j.lower is not None and j.upper is not None and j.name in names:
+            k = names.index(j.name)
+            out[j.name] = (min(j.lower, s.q_leave[k], s.q_enter[k]), max(j.upper, s.q_leave[k], s.q_enter[k]))
+    return out
+
+
+def limit_excess(model: Model, s: Seams, q: np.ndarray) -> float:
+    """The largest distance (rad or m) a motion q (N, nq) goes past the joint limits (seam-widened)."""
+    names, worst = model.coordinate_names(), 0.0
+    for name, (lo, hi) in seam_limits(model, s).items():
+        z = q[:, names.index(name)]
+        worst = max(worst, float(np.max(lo - z, initial=0.0)), float(np.max(z - hi, initial=0.0)))
+    return worst
+
+
 def independent_velocities(figure: Figure, q: np.ndarray, points: list[str]) -> list[int]:
     """The velocities the end pose pins: the last node holds the stance points at rest already, which
     fixes some (pinning those too would repeat rows, which leaves IPOPT's multipliers undetermined and
@@ -153,9 +177,7 @@ def needs(model: Model, q: np.ndarray, v: np.ndarray, a: np.ndarray, contacts: l
     nc = len(figure.contacts)
     qs, vs, as_, fs = (ca.SX.sym(n, k) for n, k in (("q", figure.nq), ("v", figure.nv), ("a", figure.nv),
                                                     ("f", 3 * nc)))
-    wrench = contact_wrench(figure, qs, {c: fs[3 * k: 3 * k + 3] for k, c in enumerate(figure.contacts)}) \
-        if nc else ca.SX.zeros(6, len(figure.bodies))
-    tau = figure.inverse_dynamics_function()(qs, vs, as_, wrench)
+    tau = contact_inverse_dynamics(figure)(qs, vs, as_, fs)
     inverse = ca.Function("needs", [qs, vs, as_, fs], [ca.substitute(tau, fs, ca.DM.zeros(3 * nc)),
                                                      ca.jacobian(tau, fs)])
     B = figure.actuation

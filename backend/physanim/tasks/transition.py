@@ -171,6 +171,8 @@ def solve(spec: TransitionSpec, *, report: ReportFn = no_report, should_stop: St
     for name, (q, v, acc) in baselines.items():
         needs[name] = tr.needs(model, q, v, acc, phase_contacts)
         validity |= tr.figures(name, needs[name])
+    for name, (q, _) in motions.items():  # past the model's joint limits (not imposed): said, never hidden
+        validity[f"{name}_joint_limit_excess"] = tr.limit_excess(model, seams, q)
     for name, (_, v) in motions.items():  # a jump in velocity at a seam is an impulse no figure of the above
         validity[f"{name}_seam_velocity_jump"] = float(max(np.abs(v[0] - seams.v_leave).max(),  # counts
                                                            np.abs(v[-1] - seams.v_enter).max()))
