@@ -96,7 +96,8 @@ def transition(name: str) -> dict:
     motion = tasks.solve(spec).motion
     v = motion.validity
     return {"example": name, "solve_s": time.perf_counter() - started, "status": motion.solver.status,
-            **{k: v[f"{k}_torque_rms_Nm"] for k in ("transition", "crossfade", "hermite")}}
+            **{k: v[f"{k}_torque_rms_Nm"] for k in ("transition", "crossfade", "hermite")},
+            **{f"{k}_phantom": v[f"{k}_unexplained_base_force_rms_N"] for k in ("transition", "crossfade", "hermite")}}
 
 
 def main() -> None:
@@ -128,10 +129,11 @@ def main() -> None:
     for r in out["window"]:
         print(f"{r['transcription']:33} {r['window_s']:7.3f} ({r['window_iterations']:3d}) {r['full_warm_s']:9.3f}"
               f" ({r['full_iterations']:3d}) {r['ratio']:11.2f} {r['outside_change']:14.1e}")
-    print("\ntransition example           solve s   torque RMS N m: transition  cross-fade  Hermite")
+    print("\ntransition example           solve s   torque RMS N m (unexplained base force RMS N): transition"
+          "  cross-fade  Hermite")
     for r in out["transition"]:
-        print(f"{r['example']:28} {r['solve_s']:7.2f} {r['transition']:27.2f} {r['crossfade']:11.2f}"
-              f" {r['hermite']:8.2f}")
+        print(f"{r['example']:28} {r['solve_s']:7.2f} " + "  ".join(
+            f"{r[k]:.2f} ({r[k + '_phantom']:.0f})" for k in ("transition", "crossfade", "hermite")))
     for r in out.get("ladder", []):
         print(f"ladder {r['transcription']:16} {r['steps']:4d} steps {r['variables']:6d} variables, "
               f"cost {r['cost']:.3f}")

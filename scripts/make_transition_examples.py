@@ -3,8 +3,8 @@
 - examples/transition_hops.json: the Luxo lamp from its hop to 0.3 m (left while it lands) into its
   hop to 0.5 m (entered while it crouches);
 - examples/transition_walk_squat.json: the planar biped from the SIMBICON walk (examples/
-  control_graph_walk.json without its push; left at mid-stance) into the squat of examples/
-  inverse_biped_squat.json (entered on the way down).
+  control_graph_walk.json without its push; left as the swinging foot passes the standing one)
+  into the squat of examples/inverse_biped_squat.json (entered on the way down), in 1.5 s.
 
 A clip could name a job instead (`"job": "<id>"`); examples cannot, so they carry the samples.
 Run: .venv/bin/python scripts/make_transition_examples.py
@@ -60,8 +60,8 @@ def walk_squat() -> None:
     squatting = {"times": squat["times"],
                  "coordinates": {n: squat["values"].get(n, [0.0] * len(squat["times"])) for n in names}}
     write("transition_walk_squat.json", {
-        "kind": "transition", "model": "biped", "duration": 1.0, "steps": 30,
-        "first": {**clip(walking, 2.9, 4.5, every=3), "leave": 3.44}, "second": {**squatting, "enter": 0.3}})
+        "kind": "transition", "model": "biped", "duration": 1.5, "steps": 40,
+        "first": {**clip(walking, 2.9, 4.5, every=3), "leave": 3.33}, "second": {**squatting, "enter": 0.3}})
 
 
 if __name__ == "__main__":

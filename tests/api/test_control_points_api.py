@@ -86,7 +86,9 @@ def test_the_examples_run_as_they_are(live_server) -> None:
             _, motion = solved(client, json.loads((EXAMPLES / name).read_text()))
             if name.startswith("transition"):
                 v = motion["validity"]
-                assert v["transition_torque_rms_Nm"] <= 0.7 * v["crossfade_torque_rms_Nm"], name
+                assert v["transition_unexplained_base_force_rms_N"] < 1e-3, name  # physical, and cheaper than
+                assert v["transition_torque_rms_Nm"] < v["hermite_torque_rms_Nm"], name  # the smooth baseline
+                assert v["transition_joint_limit_excess"] < 1e-6, name
             else:
                 assert motion["control_points"] and motion["solver_state"]["transcription"] == "bspline"
                 assert motion["validity"]["resimulated_flight_landing_error_m"] < 0.01

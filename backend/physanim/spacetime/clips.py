@@ -18,9 +18,6 @@ from physanim.dynamics.figure import Figure
 
 IN_CONTACT_M = 0.01  # a point this close to y = 0 ...
 NEAR_LOWEST_M = 0.005  # ... and this close to the clip's lowest point touches the ground
-HELD_M = 1e-6  # of a body's touching points, those level with its lowest one carry it: a foot tilted by
-# a fraction of a millimetre stands on its lowest point and may roll flat (held on two points at different
-# heights, it could never meet a flat foot at the other seam)
 
 
 @dataclass(frozen=True)
@@ -63,15 +60,3 @@ def ground_contacts(figure: Figure, q: np.ndarray) -> list[str]:
         return []
     h = contact_heights(figure, q)
     return [c for c, y in zip(figure.contacts, h, strict=True) if y < IN_CONTACT_M and y < h.min() + NEAR_LOWEST_M]
-
-
-def carrying_points(figure: Figure, q: np.ndarray, points: list[str]) -> list[str]:
-    """Of the points on the ground, per body its lowest one (and those level with it)."""
-    if not points:
-        return []
-    h = dict(zip(figure.contacts, contact_heights(figure, q), strict=True))
-    lowest: dict[str, float] = {}
-    for c in points:
-        body = figure.contact_body[c]
-        lowest[body] = min(lowest.get(body, np.inf), h[c])
-    return [c for c in points if h[c] <= lowest[figure.contact_body[c]] + HELD_M]

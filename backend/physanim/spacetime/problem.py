@@ -107,6 +107,10 @@ class Problem(BaseModel):
         "as_posed: they are held, from touchdown, wherever the poses put them (the first phase's from the start "
         "state, with no height or rest rows): for motions that continue given clips, whose feet a soft ground "
         "let sink by millimetres")
+    ground_give: float = Field(
+        default=0.0, ge=0.0, le=0.01, description="m: how far a held contact point may sink or rise from where it "
+        "was held (a soft ground's give), so that a foot standing tilted on two points may roll flat with both "
+        "pushing; the control-point (bspline) transcription only, which holds contacts by position")
 
     @model_validator(mode="after")
     def _names_exist(self) -> Problem:
@@ -169,7 +173,8 @@ class Problem(BaseModel):
                        for p in self.phases],
             "constraints": [c.structure() | {"node": _node(self, c)} for c in self.constraints],
             "objectives": [o.type for o in self.objectives],
-        } | ({"contact_height": self.contact_height} if self.contact_height != "zero" else {})
+        } | ({"contact_height": self.contact_height} if self.contact_height != "zero" else {}) | (
+            {"ground_give": self.ground_give} if self.ground_give else {})  # a bound of compiled rows
 
     def structure_key(self, transcription: str) -> str:
         text = json.dumps({"problem": self.structure(), "transcription": transcription}, sort_keys=True)

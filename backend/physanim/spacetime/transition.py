@@ -29,7 +29,7 @@ from physanim.dynamics.figure import Figure
 from physanim.models.schema import Model
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.spacetime import solve as engine
-from physanim.spacetime.clips import Clip, carrying_points, contact_heights, ground_contacts
+from physanim.spacetime.clips import IN_CONTACT_M, Clip, contact_heights, ground_contacts
 from physanim.spacetime.problem import Phase, Problem
 from physanim.spacetime.solve import Solution
 from physanim.spacetime.terms import contact_inverse_dynamics
@@ -37,6 +37,8 @@ from physanim.spacetime.transcription import Guess, default_layout
 from physanim.spacetime.transcription.base import force_layout
 
 BASE_WEIGHT = 1e3  # the root's equations first, then the least torque
+LEVEL_M = 1e-6  # held points this close in height stand level
+GIVE_MARGIN_M = 1e-3
 
 
 @dataclass(frozen=True)
@@ -50,20 +52,32 @@ class Seams:
     leaving: list[str]  # points holding A at its seam
     entering: list[str]  # points on the ground in B at its seam
     free: list[int]  # coordinates free at the end: the root's translation that moves clip B
+    give: float  # m a held point may sink or rise: a foot a soft ground left tilted rolls flat on both points
 
 
 def seams(model: Model, a: Clip, leave: float, b: Clip, enter: float) -> Seams:
     figure = Figure.of(model)
     qa, va, _ = a.state(leave)
     qb, vb, _ = b.state(enter)
-    leaving = carrying_points(figure, qa, ground_contacts(figure, qa))
-    entering = ground_contacts(figure, qb)
+    leaving, entering = ground_contacts(figure, qa), ground_contacts(figure, qb)
     root = model.bodies[0].joint
     free = []
     if root.type == "planar" and model.bodies[0].parent is None:
         names = model.coordinate_names()
         free = [names.index(f"{root.name}_x")] + ([names.index(f"{root.name}_y")] if entering else [])
-    return Seams(qa, va, qb, vb, leaving, entering, free)
+    return Seams(qa, va, qb, vb, leaving, entering, free, max(tilt(figure, qa, leaving), tilt(figure, qb, entering)))
+
+
+def tilt(figure: Figure, q: np.ndarray, points: list[str]) -> float:
+    """The give (m) that lets each body's held points come level: half the spread of their heights, and a
+    millimetre (none when they are level). Held on one point instead, a foot is a pivot: a planar figure
+    then balances only by whirling its limbs (the walk's transition turned its swinging foot two turns)."""
+    h = dict(zip(figure.contacts, contact_heights(figure, q), strict=True))
+    spread = 0.0
+    for body in {figure.contact_body[c] for c in points}:
+        z = [h[c] for c in points if figure.contact_body[c] == body]
+        spread = max(spread, max(z) - min(z))
+    return 0.5 * spread + GIVE_MARGIN_M if spread > LEVEL_M else 0.0
 
 
 def declare(model: Model, s: Seams, *, steps: int, duration: float | None, min_duration: float | None,
@@ -91,21 +105,20 @@ def declare(model: Model, s: Seams, *, steps: int, duration: float | None, min_d
         {"type": "pose", "name": "seam B", "at": "end", "q": end_q,
          "v": {velocities[k]: float(s.v_enter[k]) for k in pinned}},
         {"type": "torque_limits"}]
+    if limits := seam_limits(model, s):
+        constraints.append({"type": "joint_limits", "limits": {k: list(v) for k, v in limits.items()}})
     figure = Figure.of(model)
     if figure.contacts:
         lowest = min(0.0, *(float(contact_heights(figure, q).min()) for q in (s.q_leave, s.q_enter)))
-        constraints.append({"type": "ground_clearance", "min_height": max(-0.05, lowest - 0.001)})
+        constraints.append({"type": "ground_clearance", "min_height": max(-0.05, lowest - s.give - 0.001)})
     objectives = [{"type": "torque_squared"}] + ([{"type": "duration", "weight": 1.0}] if duration is None else [])
     return Problem.model_validate({"model": model.model_dump(), "phases": [p.model_dump() for p in phases],
                                    "constraints": constraints, "objectives": objectives,
-                                   "contact_height": "as_posed"})
+                                   "contact_height": "as_posed", "ground_give": s.give})
 
 
 def seam_limits(model: Model, s: Seams) -> dict[str, tuple[float, float]]:
-    """The model's joint limits, widened to hold both seams (a clip may stand a little past them). Not
-    imposed: with them the walk's transition found only optima needing 55-80 N m RMS, worse than both
-    baselines; without them its light swinging foot turns freely (two whole turns). `limit_excess` says
-    how far a transition goes past them, so a result never hides it."""
+    """The model's joint limits, widened to hold both seams (a clip may stand a little past them)."""
     names = model.coordinate_names()
     out = {}
     for body in model.bodies:
@@ -206,6 +219,14 @@ def needs(model: Model, q: np.ndarray, v: np.ndarray, a: np.ndarray, contacts: l
         base_force[i] = float(np.linalg.norm(residual[translational]))
         base_moment[i] = float(np.linalg.norm(residual[rotational]))
     return Needs(u, force, base_force, base_moment)
+
+
+def touching(figure: Figure, q: np.ndarray, scheduled: list[list[str]]) -> list[list[str]]:
+    """Per sample, the scheduled points that touch the ground there (below IN_CONTACT_M): an
+    interpolated foot lifted off or sunk through the floor cannot push, which the transition's held
+    feet always can."""
+    h = np.stack([contact_heights(figure, x) for x in q]) if len(figure.contacts) else np.zeros((len(q), 0))
+    return [[c for c in points if h[i, figure.contacts.index(c)] < IN_CONTACT_M] for i, points in enumerate(scheduled)]
 
 
 def figures(prefix: str, n: Needs) -> dict[str, float]:

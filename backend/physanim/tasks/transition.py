@@ -169,7 +169,7 @@ def solve(spec: TransitionSpec, *, report: ReportFn = no_report, should_stop: St
     needs = {}
     motions = {"transition": (q_t, solution.v[keep])} | {n: (q, v) for n, (q, v, _) in baselines.items()}
     for name, (q, v, acc) in baselines.items():
-        needs[name] = tr.needs(model, q, v, acc, phase_contacts)
+        needs[name] = tr.needs(model, q, v, acc, tr.touching(figure, q, phase_contacts))
         validity |= tr.figures(name, needs[name])
     for name, (q, _) in motions.items():  # past the model's joint limits (not imposed): said, never hidden
         validity[f"{name}_joint_limit_excess"] = tr.limit_excess(model, seams, q)

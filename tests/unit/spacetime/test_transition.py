@@ -1,4 +1,4 @@
-"""Transitions between given motions: seams continuous, far less torque than the two baselines,
+"""Transitions between given motions: seams continuous, physical, less torque than the baselines,
 too short a transition reported infeasible by name, clips checked against the model."""
 
 import json
@@ -52,20 +52,56 @@ def test_the_seams_are_continuous(solved: tuple) -> None:
     assert np.all(np.diff(times) > 0)
 
 
-def test_the_transition_needs_far_less_torque_than_the_baselines(solved: tuple) -> None:
-    _, motion = solved
+def test_the_transition_is_physical_and_needs_less_torque_than_the_baselines(solved: tuple) -> None:
+    """The transition's contact forces explain its root, it stays within the joint limits and has no
+    impulse at its seams, and it needs less torque than the Hermite interpolation (30 % less than the
+    cross-fade for the hops). The walk's baselines stand on feet that are in the air (a baseline's foot
+    pushes only where it touches the floor): their torques are low because a phantom force holds them
+    up, which is why the cross-fade is not beaten there in torque alone."""
+    spec, motion = solved
     v = motion.validity
     assert motion.solver.status == "succeeded"
-    assert v["transition_torque_rms_Nm"] <= 0.7 * v["crossfade_torque_rms_Nm"]
-    assert v["transition_torque_rms_Nm"] < v["hermite_torque_rms_Nm"]
     assert v["transition_unexplained_base_force_rms_N"] < 1e-3  # its contact forces explain its root motion
-    assert v["crossfade_unexplained_base_force_rms_N"] > 0.1  # the cross-fade's cannot
+    assert v["transition_unexplained_base_moment_rms_Nm"] < 1e-3
+    assert v["transition_joint_limit_excess"] < 1e-6  # no foot whirling past its ankle's range
+    assert v["transition_torque_rms_Nm"] < v["hermite_torque_rms_Nm"]
     assert v["transition_seam_velocity_jump"] < 1e-4 and v["hermite_seam_velocity_jump"] < 1e-9
-    assert v["crossfade_seam_velocity_jump"] > 0.01  # and it jumps in velocity at its seams (an impulse)
+    assert v["crossfade_seam_velocity_jump"] > 0.01  # the cross-fade jumps in velocity at its seams (an impulse)
+    if spec.model == "luxo":
+        assert v["transition_torque_rms_Nm"] <= 0.7 * v["crossfade_torque_rms_Nm"]
+        assert v["crossfade_unexplained_base_moment_rms_Nm"] > 0.1  # the cross-fade's contacts cannot explain it
+    else:
+        assert v["crossfade_unexplained_base_force_rms_N"] > 100.0  # held up by a phantom: its stance foot
+        assert v["hermite_unexplained_base_force_rms_N"] > 10.0  # lifts 6 cm, the Hermite's 1.5 cm
     assert {g.name for g in motion.ghosts} == {"crossfade", "hermite"}
     for ghost in motion.ghosts:
         assert all(len(series) == len(motion.times) for series in ghost.coordinates.values())
         assert set(ghost.bodies) == set(motion.bodies)
+
+
+def test_a_standing_foot_is_held_on_all_its_points_with_the_grounds_give(solved: tuple) -> None:
+    """The walk stands on a foot the soft ground left tilted (heel and toe mm apart in height): both
+    points hold it, each within the give of where it was held and still horizontally, so that the foot
+    rolls flat with both pushing (held on its heel alone it was a pivot the figure balanced on by
+    whirling its other foot)."""
+    spec, motion = solved
+    model = spec.the_model()
+    names = model.coordinate_names()
+    seams = tr.seams(model, spec.first.clip(names), spec.first.leave, spec.second.clip(names), spec.second.enter)
+    if spec.model == "luxo":
+        assert seams.give == 0.0  # a spacetime clip stands level
+        return
+    assert sorted(seams.leaving) == ["heel_r", "toe_r"] and len(seams.entering) == 4
+    assert 1e-3 < seams.give < 5e-3
+    figure = tr.Figure.of(model)
+    times = np.asarray(motion.times)
+    inside = (times >= motion.seams[0].time + 0.05) & (times <= motion.seams[1].time)  # after it settles
+    q = np.stack([motion.coordinates[n] for n in names], axis=1)[inside]
+    position = np.stack([np.asarray(figure.contact_function()(x, np.zeros(figure.nv))[0]) for x in q])
+    for point in seams.leaving:  # held at the nodes; between them the spline may drift a tenth of a millimetre
+        k = figure.contacts.index(point)
+        assert np.ptp(position[:, 0, k]) < 5e-4
+        assert np.ptp(position[:, 1, k]) <= 2 * seams.give + 5e-4
 
 
 def test_a_transition_shorter_than_physics_allows_is_infeasible_by_name(tmp_path: Path) -> None:

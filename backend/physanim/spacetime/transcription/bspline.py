@@ -69,6 +69,7 @@ def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
     event_node: dict[NodeRef, int] = {}
     constants: list[np.ndarray] = []
     start, offset, column, impulse_at = ca.SX(0), 0, 0, 0
+    anchors: dict[str, ca.SX] = {}  # where each standing point is held, across phases
     for i, p in enumerate(phases):
         h = T[i] / p.steps
         knots, base = layout.phases[i], layout.offsets[i]
@@ -94,7 +95,8 @@ def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
                 impulse_at += size
             assemble.add_junction(rows, figure, nodes, column, impulse)
         hold_contacts(rows, figure, nodes, column, per_phase[i], contacts[i], contacts[i - 1] if i > 0 else [],
-                      i in impacts, level=problem.contact_height == "zero", held_by="position")
+                      i in impacts, level=problem.contact_height == "zero", held_by="position",
+                      give=problem.ground_give, anchors=anchors)
         start, column = start + T[i], column + per_phase[i]
 
     assemble.add_dynamics(rows, figure, nodes)

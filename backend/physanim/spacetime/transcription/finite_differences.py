@@ -44,6 +44,8 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     if problem.contact_height != "zero":
         raise ValueError("contact_height: finite differences hold contact points at height 0 only; use "
                          "hermite_simpson or bspline")
+    if problem.ground_give:
+        raise ValueError("ground_give: finite differences hold contact points with no give; use bspline")
     figure = Figure.of(problem.model)
     phases = problem.phases
     last = len(phases) - 1

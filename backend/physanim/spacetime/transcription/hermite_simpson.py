@@ -47,6 +47,9 @@ from physanim.spacetime.transcription.guess import pack_hermite_simpson
 
 
 def transcribe(problem: Problem, key: str) -> Transcribed:
+    if problem.ground_give:
+        raise ValueError("ground_give: Hermite-Simpson holds contact points by their acceleration, with no give; "
+                         "use bspline")
     figure = Figure.of(problem.model)
     phases = problem.phases
     per_phase = [2 * p.steps + 1 for p in phases]
@@ -142,7 +145,8 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
 
 def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, count: int, points: list[str],
                   before: list[str], impact: bool, *, level: bool = True,
-                  held_by: Literal["acceleration", "position"] = "acceleration") -> None:
+                  held_by: Literal["acceleration", "position"] = "acceleration", give: float = 0.0,
+                  anchors: dict[str, ca.SX] | None = None) -> None:
     """Arriving points at height 0 (`level`; else where the poses put them, and the first phase's
     points carried on from the start state, at rest from the second node on); at rest after
     touchdown: after an impact every stance point, after a soft landing the arriving ones
@@ -152,7 +156,10 @@ def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, co
     spline's q between nodes is not tied to the nodes' accelerations, so zero acceleration at the
     nodes alone lets a foot drift between them; and at rest at the stance's last node (velocity
     rows at every node would over-determine a span per interval: a foot's 3 rows twice, on the
-    planar biped's 9 new control points per node)."""
+    planar biped's 9 new control points per node). `give` (m) lets a point held by position move
+    vertically that far from where it was held: a soft ground's give. `anchors` carries where each
+    point was held from one phase to the next, so that a point standing through several phases is
+    held to one place (with a give, a new place per phase would let it sink by a give each time)."""
     if not points:
         return
     settle = not level and column == 0 and count > 1
@@ -172,11 +179,17 @@ def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, co
                  labels=[f"{point}.{'xyz'[axis]}"])
     layout = force_layout(figure, points)
     if held_by == "position":
+        anchors = {} if anchors is None else anchors
+        for point in [c for c in anchors if c not in points or c not in before]:
+            del anchors[point]  # lifted off
+        for point in points:
+            anchors.setdefault(point, position[:, figure.contacts.index(point)])
         for k in range(column + 1, column + count):
             p, v = figure.contact_function()(nodes[k].q, nodes[k].v)
             for point, axis in layout:
                 i, label = figure.contacts.index(point), [f"{point}.{'xyz'[axis]}"]
-                rows.add("contact_position", p[axis, i] - position[axis, i], node=k, labels=label)
+                slack = give if axis == 1 else 0.0
+                rows.add("contact_position", p[axis, i] - anchors[point][axis], -slack, slack, node=k, labels=label)
                 if k == column + count - 1:  # at rest where the stance ends, too (else the spline's end slope
                     rows.add("liftoff_velocity", v[axis, i], node=k, labels=label)  # launches it for free)
         return
