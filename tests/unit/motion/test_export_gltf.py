@@ -1,6 +1,7 @@
-"""glTF export: the shapes are closed-looking meshes whose normals point out, and the exported scenes of a
-planar squat, the Luxo jump, a 3D humanoid and a particle pass the Khronos glTF validator with no error,
-as .gltf and as .glb. (tests/unit/motion/test_export_gltf_playback.py plays them in three.js.)"""
+"""glTF export: the shapes' triangles face the way their normals point; the exported scenes of a planar
+squat, the Luxo jump, a 3D humanoid and a particle pass the Khronos glTF validator with no error or
+warning, as .gltf and as .glb; and three.js's GLTFLoader and AnimationMixer play a .glb to the Motion's
+poses (frontend/tests/gltf_pose.mjs, in node)."""
 
 from __future__ import annotations
 
@@ -143,3 +144,24 @@ def test_a_motion_without_bodies_is_not_exportable(motions: dict[str, Motion]) -
     motion = motions["particle"].model_copy(update={"bodies": {}})
     with pytest.raises(NotExportable, match="no bodies"):
         write_glb(motion)
+
+
+@pytest.mark.parametrize("name", ["biped_squat", "luxo_jump", "humanoid_fall"])
+def test_three_plays_the_glb_to_the_motions_poses(node: str, motions: dict[str, Motion], tmp_path: Path,
+                                                 name: str) -> None:
+    motion = motions[name]
+    path = tmp_path / f"{name}.glb"
+    path.write_bytes(write_glb(motion))
+    samples = [len(motion.times) - 1, len(motion.times) // 2]  # the final pose, and one on the way
+    run = subprocess.run([node, "tests/gltf_pose.mjs", str(path), json.dumps([motion.times[k] for k in samples])],
+                         cwd=FRONTEND, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr[-3000:]
+    played = json.loads(run.stdout)["poses"]
+    for k, pose in zip(samples, played, strict=True):
+        assert set(pose["bodies"]) == set(motion.bodies)
+        for body, track in motion.bodies.items():
+            position = np.array(track.position[k])
+            quaternion = np.array(track.quaternion[k]) / np.linalg.norm(track.quaternion[k])
+            got_p, got_q = np.array(pose["bodies"][body]["position"]), np.array(pose["bodies"][body]["quaternion"])
+            assert np.abs(got_p - position).max() < 1e-6, (body, motion.times[k], got_p, position)
+            assert min(np.abs(got_q - quaternion).max(), np.abs(got_q + quaternion).max()) < 1e-6, (body, k)
