@@ -1,9 +1,10 @@
-"""physanim serve | solve SPEC.json [-o MOTION.json] | worker | migrate | openapi [-o openapi.yaml]"""
+"""physanim serve | solve SPEC.json [-o MOTION.json|.csv|.bvh|...] | worker | migrate | openapi [-o openapi.yaml]"""
 
 import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 from pydantic import ValidationError
 
@@ -20,6 +21,7 @@ def _solve(args: argparse.Namespace) -> int:
 
     from physanim import tasks
     from physanim.jobs.outcome import job_outcome
+    from physanim.motion.export import NotExportable
     from physanim.progress import Progress
 
     try:
@@ -33,6 +35,11 @@ def _solve(args: argparse.Namespace) -> int:
             path = ".".join(str(p) for p in e["loc"]) or "spec"
             print(f"physanim: {args.spec}: {path}: {e['msg']}", file=sys.stderr)
         return 2
+    try:
+        _output_format(args.output)
+    except ValueError as err:
+        print(f"physanim: {err}", file=sys.stderr)
+        return 2
     bar = tqdm(desc=f"{spec.kind}", unit="it", file=sys.stderr)
 
     def report(progress: Progress) -> None:
@@ -42,11 +49,14 @@ def _solve(args: argparse.Namespace) -> int:
     motion = tasks.solve(spec, report=report).motion
     bar.close()
     status, error = job_outcome(motion)
-    text = motion.model_dump_json()
     if args.output:
-        Path(args.output).write_text(text)
+        try:
+            Path(args.output).write_bytes(_written(motion, spec, Path(args.output).suffix))
+        except NotExportable as err:
+            print(f"physanim: cannot write {args.output}: {err}", file=sys.stderr)
+            return 2
     else:
-        sys.stdout.write(text + "\n")
+        sys.stdout.write(motion.model_dump_json() + "\n")
     s = motion.solver
     figures = [] if s.objective is None else [f"objective {s.objective:.6g}"]  # a simulation has none
     figures += [] if s.constraint_violation is None else [f"constraint violation {s.constraint_violation:.2e}"]
@@ -55,6 +65,30 @@ def _solve(args: argparse.Namespace) -> int:
     if error:
         print(f"physanim: {error['message']}", file=sys.stderr)
     return 0 if status == "succeeded" else 1
+
+
+def _output_format(output: str | None) -> str | None:
+    """The export format an output file's suffix names; None for .json (the Motion itself). An unknown
+    suffix is refused before solving, in words."""
+    from physanim.motion.export import FORMATS
+
+    suffix = Path(output).suffix.lower() if output else ".json"
+    if suffix == ".json":
+        return None
+    by_suffix = {f.suffix: f.name for f in FORMATS.values()}
+    if suffix not in by_suffix:
+        raise ValueError(f"cannot write {output}: the output's suffix picks the format, one of "
+                         f"{', '.join(['.json', *by_suffix])}")
+    return by_suffix[suffix]
+
+
+def _written(motion: Any, spec: Any, suffix: str) -> bytes:
+    """The Motion as the file the suffix asks for: its JSON, or an export format with the spec's model."""
+    from physanim.motion.export import FORMATS
+    from physanim.tasks import model_of
+
+    name = _output_format(f"motion{suffix}")
+    return motion.model_dump_json().encode() if name is None else FORMATS[name].write(motion, model_of(spec))
 
 
 def _worker(args: argparse.Namespace) -> int:
@@ -95,7 +129,8 @@ def main(argv: list[str] | None = None) -> int:
     serve.set_defaults(run=_serve)
     solve = sub.add_parser("solve", help="solve a task spec without the server")
     solve.add_argument("spec", help="task spec (JSON file)")
-    solve.add_argument("-o", "--output", help="write the Motion here (default: standard output)")
+    solve.add_argument("-o", "--output", help="write the Motion here (default: standard output as JSON); the suffix "
+                       "picks the format: .json, or an export format's (.csv, .bvh, ...)")
     solve.set_defaults(run=_solve)
     worker = sub.add_parser("worker", help="run an RQ worker (engine rq; PHYSANIM_REDIS_URL, PHYSANIM_DATABASE_URL)")
     worker.add_argument("--burst", action="store_true", help="stop when the queue is empty")

@@ -8,6 +8,9 @@ from pydantic import ValidationError
 from physanim import tasks
 from physanim.api.errors import Conflict, InvalidField, NotFound
 from physanim.jobs.store import Job, JobStore
+from physanim.models.schema import Model
+from physanim.motion import Motion
+from physanim.motion.export import FORMATS, Format, NotExportable
 
 
 class Engine(Protocol):
@@ -62,3 +65,22 @@ def job_result(store: JobStore, job_id: str) -> str:
         reason = job.error["message"] if job.error else job.status
         raise NotFound(f"job {job_id} finished as {job.status} without a result: {reason}")
     return motion
+
+
+def job_model(store: JobStore, job_id: str) -> Model | None:
+    """The articulated model of a job's stored spec (tasks.model_of); None without one, or for a spec that no
+    longer parses."""
+    try:
+        return tasks.model_of(tasks.parse_spec(get_job(store, job_id).spec))
+    except ValidationError:
+        return None
+
+
+def export_result(store: JobStore, job_id: str, name: str) -> tuple[bytes, Format]:
+    """A finished job's Motion written in the export format `name` (motion/export)."""
+    form = FORMATS[name]
+    motion = Motion.model_validate_json(job_result(store, job_id))
+    try:
+        return form.write(motion, job_model(store, job_id)), form
+    except NotExportable as error:
+        raise InvalidField(("format",), f"format={name}: {error}") from None

@@ -9,6 +9,8 @@ from typing import Annotated, Any, Union
 
 from pydantic import BaseModel, Field, TypeAdapter
 
+from physanim.models.library import list_models, load_model
+from physanim.models.schema import Model
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.tasks import (
     control_graph,
@@ -39,13 +41,24 @@ KINDS: dict[str, TaskKind] = {k.name: k for k in (
 TaskSpec = Annotated[Union[tuple(k.spec for k in KINDS.values())], Field(discriminator="kind")]  # noqa: UP007
 task_spec_adapter: TypeAdapter[Any] = TypeAdapter(TaskSpec)
 
-__all__ = ["KINDS", "Lookup", "Reference", "Solved", "SpecReferenceError", "TaskKind", "TaskSpec", "parse_spec",
-           "prepare", "resolve", "solve", "warm_start_of"]
+__all__ = ["KINDS", "Lookup", "Reference", "Solved", "SpecReferenceError", "TaskKind", "TaskSpec", "model_of",
+           "parse_spec", "prepare", "resolve", "solve", "warm_start_of"]
 
 
 def parse_spec(data: Any) -> Any:
     """Validate a spec given as plain data (dict) into its task's spec model."""
     return task_spec_adapter.validate_python(data)
+
+
+def model_of(spec: Any) -> Model | None:
+    """The articulated model a spec gives: its `the_model()`, or a `model` field that is a Model or a built-in's
+    name; None for a task without one (a particle, a mass-spring fish)."""
+    if hasattr(spec, "the_model"):
+        return spec.the_model()
+    model = getattr(spec, "model", None)
+    if isinstance(model, str) and model in list_models():
+        return load_model(model)
+    return model if isinstance(model, Model) else None
 
 
 def resolve(spec: Any, lookup: Lookup) -> Any:

@@ -27,9 +27,11 @@ class Format:
 
 
 # the writers import Format from here, so they come after it
-from physanim.motion.export import gltf  # noqa: E402
+from physanim.motion.export import bvh, csv, gltf  # noqa: E402
 
 FORMATS: dict[str, Format] = {f.name: f for f in (  # each writer module adds its Format here, one a line
+    csv.FORMAT,
+    bvh.FORMAT,
     gltf.GLTF,
     gltf.GLB,
 )}
