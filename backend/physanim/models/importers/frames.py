@@ -12,6 +12,8 @@ import numpy as np
 
 Y = np.array([0.0, 1.0, 0.0])
 # z up -> y up: a quarter turn about -x (z -> y, y -> -z); written out so the common case is exact
+# a capsule or cylinder lies along MuJoCo's and URDF's z, physanim's y: this turn maps one to the other
+Y_FROM_Z = np.array([np.sqrt(0.5), np.sqrt(0.5), 0.0, 0.0])
 Z_TO_Y = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
 
 
@@ -63,3 +65,11 @@ def up_rotation(gravity: np.ndarray | None) -> np.ndarray:
     k = axis / s
     K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
     return np.eye(3) + s * K + (1 - c) * K @ K
+
+
+def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The product a b of two quaternions [w, x, y, z]."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw])

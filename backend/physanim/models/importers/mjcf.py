@@ -15,13 +15,14 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from physanim.models.importers.frames import Y, rotation, up_rotation
+from physanim.models.importers.frames import Y_FROM_Z, Y, qmul, rotation, up_rotation
 from physanim.models.importers.tree import (
     FileActuator,
     FileBody,
     FileJoint,
     FileShape,
     Translated,
+    lowest_points,
     safe_name,
     translate,
 )
@@ -30,8 +31,6 @@ _JOINT_TYPES = {mujoco.mjtJoint.mjJNT_FREE: "free", mujoco.mjtJoint.mjJNT_BALL: 
                 mujoco.mjtJoint.mjJNT_SLIDE: "slide", mujoco.mjtJoint.mjJNT_HINGE: "hinge"}
 _G = mujoco.mjtGeom
 MARKER_RADIUS = 0.005  # physanim's export writes contact points as spheres of this radius
-# a capsule or cylinder lies along MuJoCo's z and physanim's y: this turn maps one to the other
-_Y_FROM_Z = np.array([np.sqrt(0.5), np.sqrt(0.5), 0.0, 0.0])
 
 
 class MjcfError(ValueError):
@@ -141,7 +140,7 @@ def _shapes(m: mujoco.MjModel, b: int, fb: FileBody, down: np.ndarray, *, leaf: 
             shape = FileShape("sphere", [float(size[0])], pos, quat, color)
         elif kind in (_G.mjGEOM_CAPSULE, _G.mjGEOM_CYLINDER):
             shape = FileShape("capsule" if kind == _G.mjGEOM_CAPSULE else "cylinder",
-                              [float(size[0]), 2 * float(size[1])], pos, _qmul(quat, _Y_FROM_Z), color)
+                              [float(size[0]), 2 * float(size[1])], pos, qmul(quat, Y_FROM_Z), color)
         elif kind == _G.mjGEOM_BOX:
             shape = FileShape("box", [2 * float(s) for s in size], pos, quat, color)
         elif kind in (_G.mjGEOM_ELLIPSOID, _G.mjGEOM_MESH):
@@ -154,32 +153,7 @@ def _shapes(m: mujoco.MjModel, b: int, fb: FileBody, down: np.ndarray, *, leaf: 
             continue
         fb.shapes.append(shape)
         if collides and leaf:
-            fb.feet += _lowest(shape, down)
-
-
-def _lowest(shape: FileShape, down: np.ndarray) -> list[np.ndarray]:
-    """The points of a shape lowest along `down` (body frame): a sphere's bottom, a capsule's lower end(s), a
-    box's lowest corners; ends or corners within 1 mm of the lowest all count (a foot lying flat)."""
-    R = rotation(shape.quat)
-    if shape.type == "sphere":
-        return [shape.position + shape.size[0] * down]
-    if shape.type in ("capsule", "cylinder"):
-        r, half = shape.size[0], shape.size[1] / 2
-        axis = R[:, 1]
-        ends = [shape.position + s * half * axis + (r * down if shape.type == "capsule" else 0) for s in (1, -1)]
-    else:
-        half = np.asarray(shape.size) / 2
-        ends = [shape.position + R @ (half * np.array([sx, sy, sz]))
-                for sx in (1, -1) for sy in (1, -1) for sz in (1, -1)]
-    depth = [float(e @ down) for e in ends]
-    return [e for e, h in zip(ends, depth, strict=True) if h >= max(depth) - 1e-3]
-
-
-def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw])
+            fb.feet += lowest_points(shape, down)
 
 
 def _actuators(m: mujoco.MjModel, joint_names: dict[int, str], warnings: list[str]) -> list[FileActuator]:

@@ -274,3 +274,21 @@ def _place_contacts(out: list[Body], bodies: list[FileBody], shift: dict[str, np
         named = [b.name for b in out if b.contacts]
         warnings.append(f"contact points at the lowest points of the colliding shapes of {', '.join(named)} "
                         "(give `contacts` to choose others)")
+
+
+def lowest_points(shape: FileShape, down: np.ndarray) -> list[np.ndarray]:
+    """The points of a shape lowest along `down` (body frame): a sphere's bottom, a capsule's lower end(s), a
+    box's lowest corners; ends or corners within 1 mm of the lowest all count (a foot lying flat)."""
+    R = rotation(shape.quat)
+    if shape.type == "sphere":
+        return [shape.position + shape.size[0] * down]
+    if shape.type in ("capsule", "cylinder"):
+        r, half = shape.size[0], shape.size[1] / 2
+        axis = R[:, 1]
+        ends = [shape.position + s * half * axis + (r * down if shape.type == "capsule" else 0) for s in (1, -1)]
+    else:
+        half = np.asarray(shape.size) / 2
+        ends = [shape.position + R @ (half * np.array([sx, sy, sz]))
+                for sx in (1, -1) for sy in (1, -1) for sz in (1, -1)]
+    depth = [float(e @ down) for e in ends]
+    return [e for e, h in zip(ends, depth, strict=True) if h >= max(depth) - 1e-3]
