@@ -91,6 +91,13 @@ export const api = {
     if (!res.ok) throw await failure(res, 'GET', url);
     return res.text();
   },
+  // A result written by the server in an export format (glb, gltf, bvh, csv: motion/export), as a Blob.
+  resultFile: async (id, format) => {
+    const url = `/api/jobs/${encodeURIComponent(id)}/result?format=${encodeURIComponent(format)}`;
+    const res = await send('GET', url);
+    if (!res.ok) throw await failure(res, 'GET', url);
+    return res.blob();
+  },
   tasks: () => request('GET', '/api/tasks'),
   models,
   model: (name) => request('GET', `/api/models/${encodeURIComponent(name)}`),

@@ -1,8 +1,17 @@
-// Exports of what the page shows: the current motion as glTF (its bodies and their animation,
-// written by three.js's GLTFExporter), the Motion as JSON (the server's own text when the motion
-// came from a job), and a screenshot of the view. Each returns what it saved, for tests.
+// Exports of the current result: the files the server writes from a job's Motion (glTF binary
+// and JSON, BVH, CSV: GET /api/jobs/{id}/result?format=...), the Motion as JSON (the server's own
+// text when the motion came from a job), and a screenshot of the view. Each returns what it saved,
+// for tests.
 
 import { api } from './api.js';
+
+// What the Export folder offers from the server, in its order: format name -> label.
+export const RESULT_FORMATS = {
+  glb: 'glTF binary (.glb)',
+  gltf: 'glTF (.gltf)',
+  bvh: 'BVH (.bvh)',
+  csv: 'CSV (.csv)',
+};
 
 export function download(filename, blob) {
   const url = URL.createObjectURL(blob);
@@ -18,24 +27,17 @@ export function download(filename, blob) {
 
 const stem = (motion, jobId) => `physanim-${motion?.kind ?? 'motion'}-${(jobId ?? 'local').slice(0, 8)}`;
 
-// The bodies of a layer (layer.js) and its clip -> a glTF 2.0 document (JSON, buffers embedded).
-// The exporter is loaded on first use: it is not needed to open the page.
-export async function motionToGltf(layer) {
-  const { GLTFExporter } = await import('three/addons/exporters/GLTFExporter.js');
-  // The bodies' group is exported with its own (identity) transform: a compared motion's
-  // offset belongs to the layer above it, not to the motion.
-  return new GLTFExporter().parseAsync(layer.bodies, { binary: false, animations: [layer.player.clip], trs: true, onlyVisible: false });
-}
-
 export function createExporters({ viewport, getMotion, getJobId }) {
   return {
-    async gltf() {
-      const layer = viewport.current;
-      if (!layer) throw new Error('no motion to export yet');
-      const gltf = await motionToGltf(layer);
-      gltf.asset = { ...gltf.asset, extras: { ...(gltf.asset?.extras ?? {}), physanim: { kind: getMotion()?.kind, job: getJobId() } } };
-      download(`${stem(getMotion(), getJobId())}.gltf`, new Blob([JSON.stringify(gltf)], { type: 'model/gltf+json' }));
-      return gltf;
+    // The server writes the file (the page's copy of a motion may be packed to float32, and only
+    // the server has the model a BVH skeleton needs); a motion that is no job's cannot be exported.
+    async result(format) {
+      const motion = getMotion();
+      const id = getJobId();
+      if (!motion || !id) throw new Error('no solved job to export yet');
+      const blob = await api.resultFile(id, format);
+      download(`${stem(motion, id)}.${format}`, blob);
+      return blob.size;
     },
     async json() {
       const motion = getMotion();

@@ -1,11 +1,12 @@
 // lil-gui bound to one plain settings object (time scale, loop, view toggles, compare mode, warm
 // start) plus actions. Other modules read `settings` directly; nothing is copied. The trail
 // folder lists the current motion's bodies, each with a checkbox; the ghost folder (shown only
-// for a motion with ghosts) a checkbox per ghost, bound to settings.ghosts[name].
+// for a motion with ghosts) a checkbox per ghost, bound to settings.ghosts[name]; the Export folder
+// a button per file the server writes (exportFormats), then JSON and a screenshot.
 
 import GUI from 'lil-gui';
 
-export function createGui(el, { settings, actions }) {
+export function createGui(el, { settings, actions, exportFormats = {} }) {
   const gui = new GUI({ container: el, title: 'Playback & view' });
   gui.add(settings, 'timeScale', 0.05, 2, 0.05).name('speed').onChange(actions.settingsChanged);
   gui.add(settings, 'loop').name('loop').onChange(actions.settingsChanged);
@@ -28,7 +29,9 @@ export function createGui(el, { settings, actions }) {
   edit.add(actions, 'undo').name('undo (Ctrl+Z)');
   edit.add(actions, 'redo').name('redo (Ctrl+Shift+Z)');
   const save = gui.addFolder('Export');
-  save.add(actions, 'exportGltf').name('glTF (.gltf)');
+  // one button per file the server writes: {format: label}, each calling actions.exportResult(format)
+  const results = Object.fromEntries(Object.keys(exportFormats).map((f) => [f, () => actions.exportResult(f)]));
+  for (const [format, label] of Object.entries(exportFormats)) save.add(results, format).name(label);
   save.add(actions, 'exportJson').name('Motion (.json)');
   save.add(actions, 'screenshot').name('screenshot (.png)');
 

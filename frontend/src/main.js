@@ -14,7 +14,7 @@ import { createHistory } from './history.js';
 import { createTaskPanel } from './taskpanel.js';
 import { createPosePanel } from './posepanel.js';
 import { createGui } from './gui.js';
-import { createExporters } from './exporters.js';
+import { RESULT_FORMATS, createExporters } from './exporters.js';
 import { createSession } from './session.js';
 import { createGraphView } from './graphview.js';
 import { createNetworkView } from './networkview.js';
@@ -71,6 +71,7 @@ const exporters = createExporters({ viewport, getMotion: () => state.motion, get
 const failed = (what) => (err) => jobs.showError({ code: 'export', message: `${what}: ${err.message}` });
 const gui = createGui($('gui'), {
   settings,
+  exportFormats: RESULT_FORMATS,
   actions: {
     stepBack: () => timeline.step(-1),
     stepForward: () => timeline.step(1),
@@ -85,7 +86,7 @@ const gui = createGui($('gui'), {
     setGhosts: () => bus.emit('ghosts', settings.ghosts),
     undo: () => commands.undo(),
     redo: () => commands.redo(),
-    exportGltf: () => exporters.gltf().catch(failed('glTF export')),
+    exportResult: (format) => exporters.result(format).catch(failed(`${RESULT_FORMATS[format]} export`)),
     exportJson: () => exporters.json().catch(failed('JSON export')),
     screenshot: () => exporters.screenshot().catch(failed('screenshot')),
   },

@@ -14,11 +14,11 @@ const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byt
 const gltf = await new GLTFLoader().parseAsync(buffer, '');
 
 // The loader renames nodes to unique, binding-safe names (and a node of one primitive becomes the Mesh
-// itself); its associations give back each glTF node. Node 0 is the root.
+// itself); its associations give back each glTF node.
 const bodies = [];
 gltf.scene.traverse((object) => {
   const index = gltf.parser.associations.get(object)?.nodes;
-  if (index !== undefined && index !== 0) bodies.push([gltf.parser.json.nodes[index].name, object]);
+  if (index !== undefined) bodies.push([gltf.parser.json.nodes[index].name, object]);
 });
 
 const mixer = new AnimationMixer(gltf.scene);

@@ -98,8 +98,8 @@ def test_jump_path_solve_drag_target_warm_resolve_undo_export(page: Page, physan
 
     with page.expect_download() as d:
         page.get_by_role("button", name="glTF (.gltf)").click()
-    tracks = gltf_animation(json.loads(open(d.value.path()).read()))
-    times, values = tracks[("body_base", "translation")]
+    tracks = gltf_animation(json.loads(open(d.value.path()).read()))  # the server's file of this job
+    times, values = tracks[("base", "translation")]
     shown = state(page, "motion")
     assert len(times) == len(shown["times"])
     assert max(abs(a - b) for a, b in zip(values[-1], shown["bodies"]["base"]["position"][-1], strict=True)) < 1e-6

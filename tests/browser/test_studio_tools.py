@@ -1,13 +1,13 @@
 """The studio's tools around a result: a URL that reopens a job, the jobs panel (reopen, compare
-two), and exports (glTF read back in Python and by three.js's own loader, the Motion as JSON,
-a screenshot), in real Chromium against a live server."""
+two), and exports (the Motion as JSON, a screenshot; the server's files: test_export_menu.py), in real
+Chromium against a live server."""
 
 import json
 import urllib.request
 
 import pytest
 from playwright.sync_api import Page, expect
-from studio_page import gltf_animation, state, submit_and_wait, unexpected
+from studio_page import state, submit_and_wait, unexpected
 
 SPEC = {"kind": "particle", "mass": 1.0, "start": 0.0, "duration": 1.0, "steps": 40}
 
@@ -58,41 +58,10 @@ def test_a_url_reopens_a_job_and_the_jobs_panel_compares_two(page: Page, physani
     assert unexpected(console_errors) == []
 
 
-def test_exports_gltf_json_and_a_screenshot(page: Page, physanim_server, two_jobs, console_errors):
+def test_exports_json_and_a_screenshot(page: Page, physanim_server, two_jobs, console_errors):
     a, _ = two_jobs
     page.goto(f"/?job={a['id']}")
     page.wait_for_function("id => physanim.state.motionJobId === id", arg=a["id"], timeout=30_000)
-    motion = state(page, "motion")
-
-    with page.expect_download() as d:
-        page.get_by_role("button", name="glTF (.gltf)").click()
-    assert d.value.suggested_filename.endswith(".gltf")
-    text = open(d.value.path()).read()
-    gltf = json.loads(text)
-    assert gltf["asset"]["version"] == "2.0"
-    assert "body_particle" in [n.get("name") for n in gltf["nodes"]]
-    tracks = gltf_animation(gltf)
-    times, values = tracks[("body_particle", "translation")]
-    assert len(times) == len(motion["times"])
-    assert abs(times[-1] - motion["times"][-1]) < 1e-6
-    positions = motion["bodies"]["particle"]["position"]
-    for k in (0, len(times) // 2, len(times) - 1):
-        assert max(abs(v - w) for v, w in zip(values[k], positions[k], strict=True)) < 1e-6
-    assert abs(values[-1][0] - 1.0) < 1e-6  # ends at the spec's end
-
-    # three.js's own loader reads the file back to the same clip.
-    loaded = page.evaluate("""async (text) => {
-        const { GLTFLoader } = await import('three/addons/loaders/GLTFLoader.js');
-        const gltf = await new GLTFLoader().parseAsync(text, '');
-        const clip = gltf.animations[0];
-        const t = clip.tracks.find((k) => k.name.endsWith('.position'));
-        return { duration: clip.duration, name: t.name, last: Array.from(t.values.slice(-3)), keys: t.times.length };
-    }""", text)
-    assert loaded["name"] == "body_particle.position"
-    assert loaded["keys"] == len(motion["times"])
-    assert abs(loaded["duration"] - motion["times"][-1]) < 1e-6
-    assert max(abs(v - w) for v, w in zip(loaded["last"], motion["bodies"]["particle"]["position"][-1],
-                                          strict=True)) < 1e-6
 
     # The Motion as JSON: exactly the server's stored result.
     with page.expect_download() as d:

@@ -124,11 +124,11 @@ def test_the_gltf_and_the_glb_hold_the_same_scene(motions: dict[str, Motion]) ->
 def test_the_animation_keys_each_body_at_the_motions_times(motions: dict[str, Motion]) -> None:
     motion = motions["humanoid_fall"]
     gltf, _ = document(motion)
-    names = [n["name"] for n in gltf["nodes"][1:]]
+    names = [n["name"] for n in gltf["nodes"]]
     assert set(names) == set(motion.bodies)
     channels = gltf["animations"][0]["channels"]
     assert {(c["target"]["node"], c["target"]["path"]) for c in channels} == \
-        {(i, p) for i in range(1, len(names) + 1) for p in ("translation", "rotation")}
+        {(i, p) for i in range(len(names)) for p in ("translation", "rotation")}
     times = gltf["accessors"][gltf["animations"][0]["samplers"][0]["input"]]
     assert times["count"] == len(motion.times) and times["max"] == [pytest.approx(motion.times[-1], abs=1e-6)]
 

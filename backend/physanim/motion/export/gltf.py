@@ -1,9 +1,10 @@
 """A Motion as an animated glTF 2.0 scene: `.gltf` (JSON, the buffer embedded as a data URI) or `.glb` (binary).
 
-One node per body under a root named after the model, carrying the body's display shapes as one mesh (a
-primitive per shape, a material per colour); one animation with a translation and, where the Motion has
-them, a rotation sampler per body (LINEAR, keyed at the Motion's sample times). Body poses are world poses,
-so the body nodes are siblings under an identity root, and each node's animated pose is its world pose.
+One node per body at the scene's top (no root node, nor a scene name, that could take a body's name),
+carrying the body's display shapes as one mesh (a primitive per shape, a material per colour); one
+animation with a translation and, where the Motion has them, a rotation sampler per body (LINEAR, keyed
+at the Motion's sample times). Body poses are world poses, so the body nodes have no parent, and each
+node's animated pose is its world pose.
 """
 
 from __future__ import annotations
@@ -109,7 +110,7 @@ def document(motion: Motion) -> tuple[dict, bytes]:
     names = [b.name for b in motion.model.bodies if b.name in motion.bodies or b.geometry] + \
         [name for name in motion.bodies if name not in shapes]
     buffer, materials = Buffer(), {}
-    nodes: list[dict] = [{"name": motion.model.name or "model", "children": list(range(1, len(names) + 1))}]
+    nodes: list[dict] = []
     meshes: list[dict] = []
     keep = keyframes(motion.times)
     times = buffer.accessor(np.asarray(motion.times, dtype=np.float32)[keep], "SCALAR", bounds=True)
@@ -135,7 +136,7 @@ def document(motion: Motion) -> tuple[dict, bytes]:
         "asset": {"version": "2.0", "generator": "physanim",
                   "extras": {"physanim": {"kind": motion.kind, "model": motion.model.name}}},
         "scene": 0,
-        "scenes": [{"name": motion.kind, "nodes": [0]}],
+        "scenes": [{"nodes": list(range(len(nodes)))}],
         "nodes": nodes,
         "meshes": meshes,
         "materials": [{"name": colour, "pbrMetallicRoughness": {
