@@ -50,7 +50,7 @@ def euler_matrices(order: Sequence[str], angles: np.ndarray) -> np.ndarray:
 def zxy_angles(R: np.ndarray) -> np.ndarray:
     """(N, 3, 3) rotations -> (N, 3) angles (a, b, c) rad with R = Rz(a) Rx(b) Ry(c); a and c are unwrapped
     along the samples (no jumps of 2 pi), b is in [-pi/2, pi/2]."""
-    b = np.arcsin(np.clip(R[:, 2, 1], -1.0, 1.0))
+    b = np.arctan2(R[:, 2, 1], np.hypot(R[:, 2, 0], R[:, 2, 2]))  # not arcsin: exact near +-pi/2 too
     a = np.arctan2(-R[:, 0, 1], R[:, 1, 1])
     c = np.arctan2(-R[:, 2, 0], R[:, 2, 2])
     return np.stack([np.unwrap(a), b, np.unwrap(c)], axis=1)

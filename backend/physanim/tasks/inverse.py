@@ -24,7 +24,7 @@ from physanim.motion.build import articulated_motion, contact_series
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation.validity import resimulation_defect
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
-from physanim.tasks.fields import Samples
+from physanim.tasks.fields import MotionCapture, Samples, samples_or_bvh
 
 
 class InverseSpec(SpecBase):
@@ -37,7 +37,9 @@ class InverseSpec(SpecBase):
     model: ModelRef = Field(default="double_pendulum", validate_default=True,
                             description="a built-in model's name (GET /api/models) or a whole model inline")
     trajectory: Samples = Field(description="the motion: sample times (s) and, per coordinate name, its values "
-                                "(m, rad; quaternion components); coordinates not named stay neutral")
+                                "(m, rad; quaternion components); coordinates not named stay neutral. Or a BVH "
+                                "clip, {\"bvh\": text, \"mapping\": {BVH joint: model joint}}, whose frames "
+                                "become the samples (the job keeps those)")
     differentiation: Literal["finite_difference", "spline"] = Field(
         default="finite_difference", description="how velocities and accelerations come from the samples: "
         "second-order finite differences, or the not-a-knot cubic spline through them")
@@ -53,6 +55,9 @@ class InverseSpec(SpecBase):
     stance: dict[str, list[tuple[float, float]]] | None = Field(
         default=None, description="contact schedule: per contact point, its stance intervals [start, end] (s); "
         "points not named are never in stance")
+
+    _bvh_clip = field_validator("trajectory", mode="before", json_schema_input_type=Samples | MotionCapture)(
+        samples_or_bvh)
 
     @field_validator("trajectory")
     @classmethod

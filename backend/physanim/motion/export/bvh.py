@@ -189,7 +189,9 @@ def write(motion: Motion, model: Model | None) -> bytes:
     frame_time, q = even_samples(np.asarray(motion.times), q, figure)
     values = frames(segments, figure, q)
     lines = ["HIERARCHY", *hierarchy(segments), "MOTION", f"Frames: {len(values)}", f"Frame Time: {frame_time:.9g}"]
-    lines += [_numbers(row, ".12g") for row in values]  # 12 digits: 1e-12 of a turn, well below any use
+    # in full precision (the shortest text that reads back to the same double): an importer that differentiates
+    # the frames twice (inverse dynamics) would turn a rounding in the 12th digit into forces of 1e-5 N
+    lines += [" ".join(map(repr, row)) for row in values.tolist()]
     return ("\n".join(lines) + "\n").encode()
 
 
