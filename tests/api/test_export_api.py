@@ -1,12 +1,16 @@
 """GET /api/jobs/{id}/result?format=csv|bvh (api/routes/packed.py over a real job store) and `physanim solve
 -o motion.csv|.bvh`: downloads named after the job, the job's model from its stored spec, and refusals in
-words (a particle has no skeleton; an unknown format lists the known ones)."""
+words (a particle has no skeleton; an unknown format lists the known ones); and a BVH download posted back as
+an inverse job's trajectory, over a live server."""
 
 import csv
 import io
 import json
+import time
 from pathlib import Path
 
+import httpx
+import numpy as np
 import pytest
 from bvh import Bvh
 from fastapi import FastAPI
@@ -101,3 +105,32 @@ def test_the_cli_picks_the_format_by_the_outputs_suffix(tmp_path, capsys) -> Non
     particle.write_text((EXAMPLES / "particle.json").read_text())
     assert main(["solve", str(particle), "-o", str(tmp_path / "p.bvh")]) == 2
     assert "has no skeleton" in capsys.readouterr().err
+
+
+def test_an_inverse_job_takes_the_bvh_another_job_exported(live_server) -> None:
+    spec = json.loads((EXAMPLES / "inverse_biped_squat.json").read_text())
+    with httpx.Client(base_url=live_server.url, timeout=60) as http:
+        first = finished(http, http.post("/api/jobs", json=spec).json()["id"])
+        clip = http.get(f"/api/jobs/{first['id']}/result", params={"format": "bvh"}).text
+        again = http.post("/api/jobs", json={**spec, "trajectory": {"bvh": clip}})
+        assert again.status_code == 202, again.text
+        second = finished(http, again.json()["id"])
+        a, b = (http.get(f"/api/jobs/{job['id']}/result").json()["forces"] for job in (first, second))
+        assert a.keys() == b.keys() and all(np.allclose(a[k], b[k], atol=1e-6) for k in a)
+        bad = http.post("/api/jobs", json={**spec, "trajectory": {"bvh": clip, "mapping": {"LeftKnee": "knee_l"}}})
+        assert bad.status_code == 422 and bad.json()["detail"][0]["field"] == "trajectory.mapping"
+        assert "'LeftKnee' is not in the BVH" in bad.json()["message"] and clip[:200] not in bad.text
+        broken = http.post("/api/jobs", json={**spec, "trajectory": {"bvh": clip.replace("CHANNELS 6", "CHANNELS 7")}})
+        assert broken.status_code == 422 and broken.json()["detail"][0]["field"] == "trajectory.bvh"
+        assert "says CHANNELS 7 but lists 6" in broken.json()["message"]
+
+
+def finished(http: httpx.Client, job_id: str, timeout: float = 120) -> dict:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        job = http.get(f"/api/jobs/{job_id}").json()
+        if job["status"] not in ("queued", "running"):
+            assert job["status"] == "succeeded", job
+            return job
+        time.sleep(0.05)
+    raise AssertionError(f"job {job_id} did not finish")
