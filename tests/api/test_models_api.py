@@ -19,7 +19,7 @@ def test_models_are_listed_served_and_exported(live_server) -> None:
             model = load_model(name)
             assert summary == {"name": name, "description": model.description, "planar": model.planar,
                                "bodies": len(model.bodies), "dofs": model.nv, "coordinates": model.nq,
-                               "actuators": model.nu}
+                               "actuators": model.nu, "stored": False}
         assert summaries["humanoid"]["planar"] is False and summaries["humanoid"]["dofs"] == 27
 
         served = client.get("/api/models/luxo")

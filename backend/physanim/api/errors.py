@@ -23,6 +23,10 @@ class Conflict(DomainError):
     status_code = 409
 
 
+class TooLarge(DomainError):
+    status_code = 413
+
+
 class InvalidField(DomainError):
     """A spec that passed validation but names something the server cannot use (e.g. an unknown job):
     a 422 shaped like a validation error, at the field."""

@@ -28,7 +28,10 @@ from sqlalchemy import (
     update,
 )
 from sqlalchemy.engine import Engine
+from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, sessionmaker
+
+from physanim.models.schema import Model
 
 FINISHED = ("succeeded", "infeasible", "failed", "cancelled")
 WITH_RESULT = ("succeeded", "infeasible", "failed", "cancelled")
@@ -75,6 +78,27 @@ class ResultRow(Base):
     motion: Mapped[str] = mapped_column(Text)  # the Motion as JSON text, served as it is
     # what a later solve of the same structure starts from (the kind's own typed state, as JSON text)
     warm_start: Mapped[str | None] = mapped_column(Text, nullable=True)
+
+
+class ModelRow(Base):
+    """An imported model, stored by name so that specs in any process (or host) can name it."""
+
+    __tablename__ = "models"
+
+    name: Mapped[str] = mapped_column(String(64), primary_key=True)
+    format: Mapped[str] = mapped_column(String(8))
+    model: Mapped[str] = mapped_column(Text)  # the physanim Model as JSON text
+    warnings: Mapped[list[str]] = mapped_column(JSON)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+
+
+@dataclass(frozen=True)
+class StoredModel:
+    name: str
+    format: str
+    model: Model
+    warnings: list[str]
+    created_at: datetime
 
 
 @dataclass(frozen=True)
@@ -257,6 +281,32 @@ class JobStore:
             row = s.execute(select(JobRow.kind, ResultRow.warm_start).join(ResultRow, ResultRow.job_id == JobRow.id)
                             .where(JobRow.id == job_id)).first()
             return None if row is None or row[1] is None else (str(row[0]), str(row[1]))
+
+    # -- imported models
+    def add_model(self, name: str, format: str, model: Model, warnings: list[str]) -> bool:
+        """Store an imported model under its name; False (nothing stored) when the name is taken."""
+        try:
+            with self.engine.begin() as connection:
+                connection.execute(insert(ModelRow).values(name=name, format=format, model=model.model_dump_json(),
+                                                           warnings=warnings, created_at=utcnow()))
+        except IntegrityError:
+            return False
+        return True
+
+    def stored_model(self, name: str) -> StoredModel | None:
+        with self._session() as s:
+            row = s.get(ModelRow, name)
+            return None if row is None else _stored(row)
+
+    def stored_models(self) -> list[StoredModel]:
+        """Every stored model, by name."""
+        with self._session() as s:
+            return [_stored(r) for r in s.scalars(select(ModelRow).order_by(ModelRow.name))]
+
+
+def _stored(row: ModelRow) -> StoredModel:
+    created = row.created_at if row.created_at.tzinfo else row.created_at.replace(tzinfo=UTC)
+    return StoredModel(row.name, row.format, Model.model_validate_json(row.model), list(row.warnings), created)
 
 
 def dumps(data: Any) -> str:

@@ -14,25 +14,29 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BeforeValidator, PlainSerializer, ValidationInfo
 
-from physanim.models.library import list_models, load_model
+from physanim.models.library import list_models, load_model, stored_model
 from physanim.models.schema import Model
 
 StateGiven = dict[str, float] | list[float] | None
 
 
 def _resolve_model(value: Any) -> Any:
-    """A built-in model's name becomes that model; anything else is validated as an inline Model."""
+    """A built-in or stored model's name becomes that model; anything else is validated as an inline Model."""
     if isinstance(value, str):
         known = list_models()
-        if value not in known:
-            raise ValueError(f"there is no built-in model named {value!r}; known models: {', '.join(known)} "
-                             "(or give a whole model inline)")
-        return load_model(value)
+        if value in known:
+            return load_model(value)
+        stored = stored_model(value)
+        if stored is None:
+            raise ValueError(f"there is no built-in model named {value!r} and no stored one; built-in models: "
+                             f"{', '.join(known)} (or import one, or give a whole model inline)")
+        return stored
     return value
 
 
 def _model_as_given(model: Model) -> Any:
-    """A built-in model left as it is serializes back to its name, so stored specs stay short."""
+    """A built-in model left as it is serializes back to its name, so stored specs stay short; any other model
+    (a stored one too) is written whole, so the job never depends on the model store."""
     if model.name in list_models() and model == load_model(model.name):
         return model.name
     return model.model_dump(mode="json")

@@ -1,15 +1,21 @@
-"""/api/models: the built-in figures, as summaries, as model JSON, and exported as MJCF."""
+"""/api/models: the built-in and the stored (imported) figures, as summaries, as model JSON, exported as MJCF;
+and importing MJCF or URDF."""
+
+from typing import Literal
 
 from fastapi import APIRouter
 from fastapi.responses import Response
 from pydantic import BaseModel, Field
 
-from physanim.api.errors import NotFound
-from physanim.api.schemas import ErrorPublic
-from physanim.models import Model, UnknownModelError, list_models, load_model, to_mjcf
+from physanim.api import stored_models
+from physanim.api.deps import StoreDep
+from physanim.api.schemas import ErrorPublic, ValidationErrorPublic
+from physanim.models import Model, to_mjcf
+from physanim.models.schema import Name
 
 router = APIRouter(prefix="/models", tags=["models"])
-NOT_FOUND = {404: {"model": ErrorPublic, "description": "no built-in model of that name"}}
+NOT_FOUND = {404: {"model": ErrorPublic, "description": "no built-in or stored model of that name"}}
+Point = tuple[float, float, float]
 
 
 class ModelSummary(BaseModel):
@@ -20,32 +26,58 @@ class ModelSummary(BaseModel):
     dofs: int = Field(description="degrees of freedom (generalized velocities)")
     coordinates: int = Field(description="generalized coordinates (a quaternion counts four)")
     actuators: int
+    stored: bool = Field(default=False, description="imported and stored (false: a built-in)")
 
 
-def _model(name: str) -> Model:
-    try:
-        return load_model(name)
-    except UnknownModelError as err:
-        raise NotFound(str(err)) from err
+class ModelImport(BaseModel):
+    """A model file to import (docs/models.md says what carries over)."""
+
+    format: Literal["mjcf", "urdf"]
+    text: str = Field(description="the file's text (at most 2 MB); files it includes or meshes are not at hand")
+    name: Name | None = Field(default=None, description="the name to store it under; default the file's")
+    contacts: dict[Name, list[Point]] | None = Field(
+        default=None, description="contact points by body name, in the imported body's frame (m); default the "
+                                  "lowest points of the colliding shapes of the leaf bodies")
+
+
+class ModelImported(BaseModel):
+    model: Model
+    warnings: list[str] = Field(description="what did not carry over, and what was approximated")
 
 
 @router.get("", response_model=list[ModelSummary], operation_id="models-list")
-def list_builtin_models() -> list[ModelSummary]:
-    """Every built-in model, in brief; a spec's `model` may name any of them."""
+def list_all_models(store: StoreDep) -> list[ModelSummary]:
+    """Every built-in model, then every stored one, in brief; a spec's `model` may name any of them."""
     return [ModelSummary(name=m.name, description=m.description, planar=m.planar, bodies=len(m.bodies), dofs=m.nv,
-                         coordinates=m.nq, actuators=m.nu) for m in map(load_model, list_models())]
+                         coordinates=m.nq, actuators=m.nu, stored=s)
+            for m, s in ((x.model, x.stored) for x in stored_models.all_models(store))]
+
+
+@router.post("", status_code=201, response_model=ModelImported, operation_id="models-import", responses={
+    409: {"model": ErrorPublic, "description": "the name is taken"},
+    413: {"model": ErrorPublic, "description": "the file is over 2 MB"},
+    422: {"model": ValidationErrorPublic, "description": "the file cannot be imported: where and why"}})
+def import_model(store: StoreDep, body: ModelImport) -> ModelImported:
+    """Import an MJCF or URDF file and store the model under its name, usable by name in every task."""
+    model, warnings = stored_models.import_and_store(store, body.format, body.text, name=body.name,
+                                                     contacts=_lists(body.contacts))
+    return ModelImported(model=model, warnings=warnings)
+
+
+def _lists(contacts: dict[str, list[Point]] | None) -> dict[str, list[list[float]]] | None:
+    return None if contacts is None else {k: [list(p) for p in v] for k, v in contacts.items()}
 
 
 @router.get("/{name}", response_model=Model, operation_id="models-get", responses=NOT_FOUND)
-def get_model(name: str) -> Model:
+def get_model(store: StoreDep, name: str) -> Model:
     """The whole model: bodies, joints, masses, inertias, contact points, actuators, display geometry."""
-    return _model(name)
+    return stored_models.find_model(store, name)
 
 
 @router.get("/{name}/mjcf", operation_id="models-mjcf", response_class=Response,
             responses={200: {"content": {"application/xml": {}}, "description": "the model as MJCF (MuJoCo XML)"},
                        **NOT_FOUND})
-def get_model_mjcf(name: str) -> Response:
+def get_model_mjcf(store: StoreDep, name: str) -> Response:
     """The model exported as MJCF, MuJoCo's format (see docs/dynamics.md for what carries over)."""
-    return Response(to_mjcf(_model(name)), media_type="application/xml",
+    return Response(to_mjcf(stored_models.find_model(store, name)), media_type="application/xml",
                     headers={"Content-Disposition": f'inline; filename="{name}.xml"'})
