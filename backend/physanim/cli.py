@@ -109,6 +109,30 @@ def _migrate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _import_model(args: argparse.Namespace) -> int:
+    from physanim.api.errors import DomainError
+    from physanim.api.stored_models import import_and_store
+    from physanim.jobs.store import JobStore
+    from physanim.settings import get_settings
+
+    path = Path(args.file)
+    store = JobStore(get_settings().database_url or "")
+    store.migrate()
+    try:  # the file's path lets MuJoCo and yourdfpy find what it includes (meshes, <include> files)
+        model, warnings = import_and_store(store, args.format or ("urdf" if path.suffix == ".urdf" else "mjcf"),
+                                           path.read_text(), name=args.name, path=path)
+    except DomainError as error:
+        print(f"physanim: {args.file}: {error.message}", file=sys.stderr)
+        return 2
+    finally:
+        store.close()
+    for warning in warnings:
+        print(f"physanim: warning: {warning}", file=sys.stderr)
+    print(f"physanim: stored '{model.name}' ({len(model.bodies)} bodies, {model.nv} DOFs, {model.nu} actuators)",
+          file=sys.stderr)
+    return 0
+
+
 def _openapi(args: argparse.Namespace) -> int:
     from physanim.api.openapi import openapi_yaml
 
@@ -138,6 +162,11 @@ def main(argv: list[str] | None = None) -> int:
     worker.set_defaults(run=_worker)
     migrate = sub.add_parser("migrate", help="apply the job store's migrations")
     migrate.set_defaults(run=_migrate)
+    imports = sub.add_parser("import-model", help="import an MJCF or URDF file into the job store (docs/models.md)")
+    imports.add_argument("file", help="the .xml (MJCF) or .urdf file")
+    imports.add_argument("--name", help="store it under this name (default: the file's model name)")
+    imports.add_argument("--format", choices=["mjcf", "urdf"], help="default: urdf for .urdf, else mjcf")
+    imports.set_defaults(run=_import_model)
     openapi = sub.add_parser("openapi", help="print the OpenAPI contract as YAML")
     openapi.add_argument("-o", "--output")
     openapi.set_defaults(run=_openapi)

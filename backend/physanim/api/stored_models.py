@@ -7,6 +7,7 @@ or a stored model already has, is an error and the store is unchanged.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 from physanim.api.errors import Conflict, InvalidField, NotFound, TooLarge
 from physanim.jobs.store import JobStore
@@ -38,13 +39,14 @@ def find_model(store: JobStore, name: str) -> Model:
 
 
 def import_and_store(store: JobStore, format: Format, text: str, *, name: str | None = None,
-                     contacts: Contacts | None = None) -> tuple[Model, list[str]]:
-    """Import the file's text and store the model under its name (the request's, else the file's)."""
+                     contacts: Contacts | None = None, path: Path | None = None) -> tuple[Model, list[str]]:
+    """Import the file's text and store the model under its name (the request's, else the file's); `path`, for a
+    file read from disk, lets the parser find the files it includes."""
     size = len(text.encode())
     if size > MAX_BYTES:
         raise TooLarge(f"the file has {size} bytes; at most {MAX_BYTES} are accepted")
     try:
-        imported = import_model(format, text, name=name, contacts=contacts)
+        imported = import_model(format, text, name=name, contacts=contacts, path=path)
     except ModelImportError as error:
         raise InvalidField(("text",) if contacts is None or "contacts" not in str(error) else ("contacts",),
                            str(error)) from None
