@@ -2,7 +2,8 @@
 // animation to each asked-for time, and every node's world pose is printed for the caller to compare
 // with the Motion's (tests/unit/motion/test_export_gltf.py does).
 // Usage: node tests/gltf_pose.mjs FILE.glb TIMES_JSON   (TIMES_JSON: "[0.0, 1.5]")
-// Prints {"poses": [{time, bodies: {name: {position: [x, y, z], quaternion: [w, x, y, z]}}}]}.
+// Prints {"poses": [{time, bodies: {name: {position: [x, y, z], quaternion: [w, x, y, z]}}, skins: {name:
+// [[x, y, z] per vertex]}}]}.
 
 import { readFile } from 'node:fs/promises';
 import { AnimationMixer, LoopOnce, Quaternion, Vector3 } from 'three';
@@ -37,6 +38,14 @@ const poses = JSON.parse(timesJson).map((time) => {
     const q = object.getWorldQuaternion(new Quaternion());
     out[name] = { position: p.toArray(), quaternion: [q.w, q.x, q.y, q.z] };
   }
-  return { time, bodies: out };
+  // a skinned mesh (a mass-spring body's surface): its vertices where three.js skins them, in the world
+  const skins = {};
+  gltf.scene.traverse((object) => {
+    if (!object.isSkinnedMesh) return;
+    const count = object.geometry.attributes.position.count;
+    skins[gltf.parser.json.nodes[gltf.parser.associations.get(object).nodes].name] = Array.from({ length: count }, (_, i) =>
+      object.getVertexPosition(i, new Vector3()).applyMatrix4(object.matrixWorld).toArray());
+  });
+  return { time, bodies: out, skins };
 });
 console.log(JSON.stringify({ poses }));

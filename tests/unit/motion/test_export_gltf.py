@@ -1,7 +1,8 @@
 """glTF export: the shapes' triangles face the way their normals point; the exported scenes of a planar
-squat, the Luxo jump, a 3D humanoid and a particle pass the Khronos glTF validator with no error or
-warning, as .gltf and as .glb; and three.js's GLTFLoader and AnimationMixer play a .glb to the Motion's
-poses (frontend/tests/gltf_pose.mjs, in node)."""
+squat, the Luxo jump, a 3D humanoid, a particle and a bending fish (its surface a skinned mesh) pass the
+Khronos glTF validator with no error or warning, as .gltf and as .glb; and three.js's GLTFLoader and
+AnimationMixer play a .glb to the Motion's poses, the fish's skin onto its nodes (frontend/tests/gltf_pose.mjs,
+in node)."""
 
 from __future__ import annotations
 
@@ -17,10 +18,13 @@ import pytest
 
 from physanim import tasks
 from physanim.models.geometry import Geometry
+from physanim.models.mass_spring import load_body
 from physanim.motion import Motion
+from physanim.motion.document import SolverReport
 from physanim.motion.export import FORMATS, NotExportable
 from physanim.motion.export.gltf import document, write_glb, write_gltf
 from physanim.motion.export.meshes import geometry_mesh
+from physanim.motion.mass_spring import mass_spring_motion
 
 REPO = Path(__file__).resolve().parents[3]
 FRONTEND = REPO / "frontend"
@@ -34,9 +38,24 @@ SPECS = {
 }
 
 
+def bending_fish() -> Motion:
+    """The built-in fish's nodes carried along a travelling wave (no physics: a shape that bends over 1 s)."""
+    body = load_body("fish")
+    rest = np.array([n.position for n in body.nodes])
+    t = np.arange(101) * 0.01
+    along = (rest[:, 0] - rest[:, 0].min()) / np.ptp(rest[:, 0])
+    nodes = np.repeat(rest[None], len(t), axis=0)
+    nodes[:, :, 2] += 0.05 * along[None] * np.sin(2 * np.pi * (t[:, None] - along[None]))
+    nodes[:, :, 0] += 0.3 * t[:, None]
+    x = np.concatenate([nodes.reshape(len(t), -1), np.zeros((len(t), 3 * len(rest)))], axis=1)
+    report = SolverReport(name="wave", status="succeeded", return_status="done", iterations=0, wall_time_s=0.0)
+    return mass_spring_motion("fish", body, 0.01, x, np.zeros((len(t) - 1, len(body.muscles))), report, every=1)
+
+
 @pytest.fixture(scope="session")
 def motions() -> dict[str, Motion]:
-    return {name: tasks.solve(tasks.parse_spec(spec)).motion for name, spec in SPECS.items()}
+    solved = {name: tasks.solve(tasks.parse_spec(spec)).motion for name, spec in SPECS.items()}
+    return solved | {"fish": bending_fish()}
 
 
 @pytest.fixture(scope="session")
@@ -86,7 +105,7 @@ def test_a_shape_lies_on_its_surface_and_its_normal_is_the_surfaces() -> None:
     assert np.ptp(p[:, 1]) == pytest.approx(length + 2 * radius)
 
 
-@pytest.mark.parametrize("name", SPECS)
+@pytest.mark.parametrize("name", [*SPECS, "fish"])
 @pytest.mark.parametrize("fmt", ["gltf", "glb"])
 def test_the_khronos_validator_finds_no_error(node: str, motions: dict[str, Motion], tmp_path: Path,
                                               name: str, fmt: str) -> None:
@@ -99,7 +118,9 @@ def test_the_khronos_validator_finds_no_error(node: str, motions: dict[str, Moti
     assert not warnings, f"validator warnings: {json.dumps(warnings[:20], indent=1)}"
     info = report["info"]
     assert info["animationCount"] == 1
-    assert info["drawCallCount"] == sum(len(b.geometry) for b in motions[name].model.bodies)
+    skinned = motions[name].surface is not None
+    assert info["drawCallCount"] == sum(len(b.geometry) for b in motions[name].model.bodies) + skinned
+    assert info["hasSkins"] == skinned
 
 
 def test_the_gltf_and_the_glb_hold_the_same_scene(motions: dict[str, Motion]) -> None:
@@ -146,7 +167,7 @@ def test_a_motion_without_bodies_is_not_exportable(motions: dict[str, Motion]) -
         write_glb(motion)
 
 
-@pytest.mark.parametrize("name", ["biped_squat", "luxo_jump", "humanoid_fall"])
+@pytest.mark.parametrize("name", ["biped_squat", "luxo_jump", "humanoid_fall", "fish"])
 def test_three_plays_the_glb_to_the_motions_poses(node: str, motions: dict[str, Motion], tmp_path: Path,
                                                  name: str) -> None:
     motion = motions[name]
@@ -158,7 +179,12 @@ def test_three_plays_the_glb_to_the_motions_poses(node: str, motions: dict[str, 
     assert run.returncode == 0, run.stderr[-3000:]
     played = json.loads(run.stdout)["poses"]
     for k, pose in zip(samples, played, strict=True):
-        assert set(pose["bodies"]) == set(motion.bodies)
+        skin_nodes = {f"{motion.model.name} nodes", f"{motion.model.name} skin"} if motion.surface else set()
+        assert set(pose["bodies"]) == set(motion.bodies) | skin_nodes
+        if motion.surface:  # the skin's vertex i is the body's node i, where the Motion has it
+            skinned = np.array(pose["skins"][f"{motion.model.name} skin"])
+            nodes = np.array([motion.bodies[n].position[k] for n in motion.surface.nodes])
+            assert np.abs(skinned - nodes).max() < 1e-6
         for body, track in motion.bodies.items():
             position = np.array(track.position[k])
             quaternion = np.array(track.quaternion[k]) / np.linalg.norm(track.quaternion[k])

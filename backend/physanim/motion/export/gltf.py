@@ -21,11 +21,12 @@ from physanim.motion.document import Motion
 from physanim.motion.export import Format, NotExportable
 from physanim.motion.export.meshes import geometry_mesh
 
-FLOAT, UINT16, UINT32 = 5126, 5123, 5125
+FLOAT, UINT8, UINT16, UINT32 = 5126, 5121, 5123, 5125
 ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
 GLB_MAGIC, GLB_JSON, GLB_BIN = 0x46546C67, 0x4E4F534A, 0x004E4942
 # what bodies.js gives MeshStandardMaterial, so the figure is lit as on the page
 ROUGHNESS, METALNESS = 0.45, 0.1
+SKIN_COLOUR, SKIN_OPACITY = "#6f9fc9", 0.85  # skin.js's
 
 
 class Buffer:
@@ -38,7 +39,8 @@ class Buffer:
         self.accessors: list[dict] = []
 
     def accessor(self, array: np.ndarray, kind: str, *, target: int | None = None, bounds: bool = False) -> int:
-        component = {np.dtype(np.float32): FLOAT, np.dtype(np.uint16): UINT16, np.dtype(np.uint32): UINT32}[array.dtype]
+        component = {np.dtype(np.float32): FLOAT, np.dtype(np.uint8): UINT8, np.dtype(np.uint16): UINT16,
+                     np.dtype(np.uint32): UINT32}[array.dtype]
         data = np.ascontiguousarray(array).tobytes()
         view = {"buffer": 0, "byteOffset": self.length, "byteLength": len(data)}
         if target is not None:
@@ -46,7 +48,7 @@ class Buffer:
         self.views.append(view)
         self.chunks.append(data + b"\0" * (-len(data) % 4))
         self.length += len(data) + (-len(data) % 4)
-        width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}[kind]
+        width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4, "MAT4": 16}[kind]
         rows = array.reshape(-1, width)
         accessor = {"bufferView": len(self.views) - 1, "componentType": component, "count": len(rows), "type": kind}
         if bounds:  # required on positions and animation inputs
@@ -100,6 +102,45 @@ def mesh(body: BodyDisplay, buffer: Buffer, materials: dict[str, int]) -> dict:
     return {"name": body.name, "primitives": primitives}
 
 
+def skin(motion: Motion, keep: np.ndarray, nodes: list[dict], buffer: Buffer) -> tuple[dict, dict, dict]:
+    """A mass-spring body's surface as a skinned mesh: each vertex is one node of the body, bound with weight 1
+    to that node's glTF node, so the skin follows the nodes' animation exactly. Bound at the first keyframe
+    (inverse bind matrices: the inverse of each node's pose then). Normals are the first keyframe's: a
+    skinned normal turns only with its joint, and these joints only move, so the shading does not follow the
+    bending (the page recomputes them at every seek). Returns the joints' root node, the mesh and the skin."""
+    index = {node["name"]: k for k, node in enumerate(nodes)}
+    joints = [index[name] for name in motion.surface.nodes]
+    bind = np.array([motion.bodies[name].position[keep[0]] for name in motion.surface.nodes])
+    faces = np.asarray(motion.surface.faces)
+    a, b, c = (bind[faces[:, k]] for k in range(3))
+    normals = np.zeros_like(bind)
+    for k in range(3):  # area-weighted: the cross product's length is twice the triangle's area
+        np.add.at(normals, faces[:, k], np.cross(b - a, c - a))
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+    # bodies of a surface carry no rotation, or the identity: the bind pose is a translation
+    inverse_bind = np.tile(np.eye(4), (len(joints), 1, 1))
+    inverse_bind[:, :3, 3] = -bind
+    influences = np.zeros((len(joints), 4), dtype=np.uint8 if len(joints) < 256 else np.uint16)
+    influences[:, 0] = np.arange(len(joints))
+    weights = np.zeros((len(joints), 4), dtype=np.float32)
+    weights[:, 0] = 1.0
+    vertices = {"target": ARRAY_BUFFER}
+    primitive = {
+        "attributes": {
+            "POSITION": buffer.accessor(bind.astype(np.float32), "VEC3", **vertices, bounds=True),
+            "NORMAL": buffer.accessor(normals.astype(np.float32), "VEC3", **vertices),
+            "JOINTS_0": buffer.accessor(influences, "VEC4", **vertices),
+            "WEIGHTS_0": buffer.accessor(weights, "VEC4", **vertices),
+        },
+        "indices": buffer.accessor(faces.astype(np.uint32 if len(joints) >= 65535 else np.uint16).ravel(), "SCALAR",
+                                   target=ELEMENT_ARRAY_BUFFER),
+    }
+    root = {"name": f"{motion.model.name} nodes", "children": joints}  # a skin's joints need a common root
+    matrices = buffer.accessor(inverse_bind.transpose(0, 2, 1).astype(np.float32).ravel(), "MAT4")  # column-major
+    return root, {"name": f"{motion.model.name} skin", "primitives": [primitive]}, \
+        {"joints": joints, "skeleton": len(nodes), "inverseBindMatrices": matrices}
+
+
 def document(motion: Motion) -> tuple[dict, bytes]:
     """The glTF JSON (without its buffer's uri) and the buffer's bytes."""
     if not motion.bodies:
@@ -132,16 +173,29 @@ def document(motion: Motion) -> tuple[dict, bytes]:
                 channels.append({"sampler": len(samplers), "target": {"node": len(nodes), "path": path}})
                 samplers.append({"input": times, "output": output, "interpolation": "LINEAR"})
         nodes.append(node)
+    gltf_materials = [{"name": colour, "pbrMetallicRoughness": {
+        "baseColorFactor": linear_rgb(colour), "metallicFactor": METALNESS, "roughnessFactor": ROUGHNESS}}
+        for colour in materials]
+    top, skins = list(range(len(nodes))), []
+    if motion.surface is not None and motion.surface.faces:
+        root, skin_mesh, skinning = skin(motion, keep, nodes, buffer)
+        top = [k for k in top if k not in set(root["children"])] + [len(nodes), len(nodes) + 1]
+        skin_mesh["primitives"][0]["material"] = len(gltf_materials)
+        gltf_materials.append({"name": "skin", "doubleSided": True, "alphaMode": "BLEND", "pbrMetallicRoughness": {
+            "baseColorFactor": linear_rgb(SKIN_COLOUR)[:3] + [SKIN_OPACITY], "metallicFactor": 0.05,
+            "roughnessFactor": 0.5}})
+        nodes += [root, {"name": skin_mesh["name"], "mesh": len(meshes), "skin": 0}]
+        meshes.append(skin_mesh)
+        skins.append(skinning)
     gltf = {
         "asset": {"version": "2.0", "generator": "physanim",
                   "extras": {"physanim": {"kind": motion.kind, "model": motion.model.name}}},
         "scene": 0,
-        "scenes": [{"nodes": list(range(len(nodes)))}],
+        "scenes": [{"nodes": top}],
         "nodes": nodes,
         "meshes": meshes,
-        "materials": [{"name": colour, "pbrMetallicRoughness": {
-            "baseColorFactor": linear_rgb(colour), "metallicFactor": METALNESS, "roughnessFactor": ROUGHNESS}}
-            for colour in materials],
+        "materials": gltf_materials,
+        "skins": skins,
         "animations": [{"name": motion.kind, "samplers": samplers, "channels": channels}] if channels else [],
         "bufferViews": buffer.views,
         "accessors": buffer.accessors,
