@@ -10,6 +10,7 @@ points; motors on joints -> actuators.
 
 from __future__ import annotations
 
+import warnings as warnings_module
 from pathlib import Path
 
 import mujoco
@@ -37,11 +38,17 @@ class MjcfError(ValueError):
     """MuJoCo refused the file: its message names the element and line."""
 
 
-def compile_mjcf(text: str, path: Path | None = None) -> mujoco.MjModel:
-    """MuJoCo's compiled model of the text (a file path lets it find included files and meshes)."""
+def compile_mjcf(text: str, path: Path | None = None, notes: list[str] | None = None) -> mujoco.MjModel:
+    """MuJoCo's compiled model of the text (a file path lets it find included files and meshes); MuJoCo's own
+    warnings (deprecated attributes) go to `notes`."""
     try:
-        spec = mujoco.MjSpec.from_file(str(path)) if path is not None else mujoco.MjSpec.from_string(text)
-        return spec.compile()
+        with warnings_module.catch_warnings(record=True) as caught:
+            warnings_module.simplefilter("always")
+            spec = mujoco.MjSpec.from_file(str(path)) if path is not None else mujoco.MjSpec.from_string(text)
+            compiled = spec.compile()
+        if notes is not None:
+            notes += [f"MuJoCo: {w.message}" for w in caught]
+        return compiled
     except Exception as error:  # mujoco raises ValueError (parse) or its own error type (compile)
         raise MjcfError("MuJoCo: " + "; ".join(line.strip() for line in str(error).splitlines() if line.strip())) \
             from None
@@ -50,8 +57,8 @@ def compile_mjcf(text: str, path: Path | None = None) -> mujoco.MjModel:
 def read_mjcf(text: str, *, name: str | None = None, contacts: dict[str, list[list[float]]] | None = None,
               path: Path | None = None) -> tuple[Translated, list[str], np.ndarray]:
     """The physanim model of an MJCF document, the warnings, and the turn `up` applied to its frames."""
-    m = compile_mjcf(text, path)
     warnings: list[str] = []
+    m = compile_mjcf(text, path, warnings)
     up = up_rotation(_down(m))
     d = mujoco.MjData(m)
     mujoco.mj_kinematics(m, d)  # body orientations at the file's zero, for the lowest points
