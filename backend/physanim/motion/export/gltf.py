@@ -19,7 +19,7 @@ from physanim.models.geometry import BodyDisplay
 from physanim.models.schema import Model
 from physanim.motion.document import Motion
 from physanim.motion.export import Format, NotExportable
-from physanim.motion.export.meshes import geometry_mesh
+from physanim.motion.export.meshes import geometry_mesh, rotation_matrix
 
 FLOAT, UINT8, UINT16, UINT32 = 5126, 5121, 5123, 5125
 ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
@@ -109,17 +109,22 @@ def skin(motion: Motion, keep: np.ndarray, nodes: list[dict], buffer: Buffer) ->
     skinned normal turns only with its joint, and these joints only move, so the shading does not follow the
     bending (the page recomputes them at every seek). Returns the joints' root node, the mesh and the skin."""
     index = {node["name"]: k for k, node in enumerate(nodes)}
+    missing = [name for name in motion.surface.nodes if name not in motion.bodies]
+    if missing:
+        raise NotExportable(f"the surface's nodes {missing[:3]} have no poses in the motion: no skin can follow them")
     joints = [index[name] for name in motion.surface.nodes]
-    bind = np.array([motion.bodies[name].position[keep[0]] for name in motion.surface.nodes])
+    tracks = [motion.bodies[name] for name in motion.surface.nodes]
+    bind = np.array([t.position[keep[0]] for t in tracks])
     faces = np.asarray(motion.surface.faces)
     a, b, c = (bind[faces[:, k]] for k in range(3))
     normals = np.zeros_like(bind)
     for k in range(3):  # area-weighted: the cross product's length is twice the triangle's area
         np.add.at(normals, faces[:, k], np.cross(b - a, c - a))
     normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
-    # bodies of a surface carry no rotation, or the identity: the bind pose is a translation
-    inverse_bind = np.tile(np.eye(4), (len(joints), 1, 1))
-    inverse_bind[:, :3, 3] = -bind
+    turns = np.array([rotation_matrix(*t.quaternion[keep[0]]) if t.quaternion else np.eye(3) for t in tracks])
+    inverse_bind = np.tile(np.eye(4), (len(joints), 1, 1))  # (R, p)^-1 = (R^T, -R^T p)
+    inverse_bind[:, :3, :3] = turns.transpose(0, 2, 1)
+    inverse_bind[:, :3, 3] = -np.einsum("kji,kj->ki", turns, bind)
     influences = np.zeros((len(joints), 4), dtype=np.uint8 if len(joints) < 256 else np.uint16)
     influences[:, 0] = np.arange(len(joints))
     weights = np.zeros((len(joints), 4), dtype=np.float32)
