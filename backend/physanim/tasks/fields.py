@@ -11,9 +11,7 @@ from typing import Any
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator
 
-from physanim.models.checks import FieldErrors
-from physanim.models.schema import Model
-from physanim.motion.bvh_read import BvhError, coordinates, read_bvh
+from physanim.motion.capture import MotionCapture
 from physanim.settings import get_settings
 from physanim.tasks.base import SpecBase
 
@@ -54,32 +52,10 @@ class Samples(SpecBase):
         return out
 
 
-class MotionCapture(SpecBase):
-    """A motion given as a BVH clip (a motion-capture file, or physanim's own BVH export), its joints mapped
-    onto the model's by name; physanim/motion/bvh_read.py says how channels become coordinates."""
-
-    bvh: str = Field(min_length=1, max_length=50_000_000, description="the BVH file's text")
-    mapping: dict[str, str] = Field(default_factory=dict, description="BVH joint name -> model joint name, for "
-                                    "the joints called otherwise in the clip; other BVH joints match by name, and "
-                                    "BVH joints no model joint takes are ignored")
-    scale: float = Field(default=1.0, gt=0.0, le=1e3, description="metres per BVH length unit (0.01 for a clip "
-                         "in centimetres)")
-
-    def samples(self, model: Model) -> Samples:
-        """The clip as samples of the model's coordinates, frame k at k * Frame Time; a ValidationError at `bvh`
-        or `mapping` says what does not fit."""
-        try:
-            times, values = coordinates(read_bvh(self.bvh), model, self.mapping, self.scale)
-        except BvhError as error:
-            errors = FieldErrors()
-            errors.add((error.part,), self.bvh if error.part == "bvh" else self.mapping, "value_error", str(error))
-            errors.raise_if_any("MotionCapture")
-        return Samples(times=times.tolist(), values={name: v.tolist() for name, v in values.items()})
-
-
 def samples_or_bvh(value: Any, info: ValidationInfo) -> Any:
     """A before-validator for a trajectory field (after the spec's `model`): a `{"bvh": ...}` clip becomes the
     Samples of the model's coordinates it gives; anything else is left to Samples' own checks."""
     if isinstance(value, dict) and "bvh" in value and (model := info.data.get("model")) is not None:
-        return MotionCapture.model_validate(value).samples(model)
+        times, values = MotionCapture.model_validate(value).coordinates(model)
+        return Samples(times=times.tolist(), values={name: v.tolist() for name, v in values.items()})
     return value

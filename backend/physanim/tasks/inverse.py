@@ -21,10 +21,11 @@ from physanim.dynamics.sampled import finite_differences, generalized_velocities
 from physanim.models.fields import ModelRef, check_names
 from physanim.motion import SolverReport
 from physanim.motion.build import articulated_motion, contact_series
+from physanim.motion.capture import MotionCapture
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation.validity import resimulation_defect
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
-from physanim.tasks.fields import MotionCapture, Samples, samples_or_bvh
+from physanim.tasks.fields import Samples, samples_or_bvh
 
 
 class InverseSpec(SpecBase):

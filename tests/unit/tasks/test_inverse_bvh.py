@@ -1,7 +1,7 @@
-"""A BVH clip as the `inverse` task's trajectory (tasks/fields.MotionCapture, motion/bvh_read.py): the clip a
-motion was exported to gives the same forces as that motion's own samples, renamed joints go through a
-mapping, and a clip that does not fit the model is refused at `trajectory.bvh` or `trajectory.mapping`,
-saying what is wrong."""
+"""A BVH clip as the `inverse` task's trajectory and as a tracking figure's reference (motion/capture.py,
+motion/bvh_read.py): the clip a motion was exported to gives the same forces (the same tracked motion) as
+that motion's own samples, renamed joints go through a mapping, and a clip that does not fit the model is
+refused at `trajectory.bvh` or `trajectory.mapping`, saying what is wrong."""
 
 import json
 import re
@@ -99,3 +99,22 @@ def test_a_clip_that_does_not_fit_is_refused_at_its_field_in_words(squat) -> Non
     assert loc == ("trajectory", "bvh") and "'knee_l' has no rotation channels" in msg
     loc, msg = refusal({**spec, "model": "humanoid"}, {"bvh": text})
     assert loc == ("trajectory", "bvh") and "no joint for" in msg
+
+
+def test_a_tracking_figure_follows_a_bvh_clip_as_it_follows_the_samples() -> None:
+    swing = {"kind": "simulate", "model": "double_pendulum", "duration": 0.5, "q0": [1.0, -0.5], "output_every": 10}
+    motion = tasks.solve(tasks.parse_spec(swing)).motion
+    text = FORMATS["bvh"].write(motion, load_model("double_pendulum")).decode()
+
+    def tracked(reference: dict) -> dict[str, list[float]]:
+        spec = {"kind": "tracking", "duration": 0.5, "objects": [
+            {"type": "figure", "name": "arm", "model": "double_pendulum", "reference": reference}]}
+        return tasks.solve(tasks.parse_spec(spec)).motion.coordinates
+
+    by_samples = tracked({"times": motion.times, "coordinates": motion.coordinates, "interpolation": "linear"})
+    by_clip = tracked({"bvh": text, "interpolation": "linear"})
+    assert by_samples.keys() == by_clip.keys()
+    for name in by_samples:
+        np.testing.assert_allclose(by_clip[name], by_samples[name], atol=1e-9, err_msg=name)
+    with pytest.raises(ValidationError, match="no joint for elbow"):
+        tracked({"bvh": text.replace("JOINT elbow", "JOINT Elbow")})

@@ -18,6 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 from physanim.control.paths import Interpolation, KeyframedPath
 from physanim.limits import DurationLimit, dt_within_step_limit
 from physanim.models.library import list_models, load_model
+from physanim.motion.capture import MotionCapture
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 Name = Annotated[str, Field(min_length=1, max_length=32, pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
@@ -104,7 +105,8 @@ class Figure(BaseModel):
     gravity_compensation: bool = Field(default=True, description="pd and cartesian: add g(q) to the servo")
     joints: dict[str, KeyframedPath] | None = Field(default=None, description="reference per coordinate (one value "
                                                                               "per keyframe); others hold q0")
-    reference: MotionReference | None = None
+    reference: MotionReference | None = Field(default=None, description="joint trajectories to track: samples, "
+                                              "a job's id, or a BVH clip {bvh, mapping, scale, interpolation}")
     end_effector: EndEffector | None = Field(default=None, description="cartesian: the point and its target")
 
     @field_validator("model")
@@ -113,6 +115,17 @@ class Figure(BaseModel):
         if name not in list_models():
             raise ValueError(f"unknown model '{name}'; built-in models: {', '.join(list_models())}")
         return name
+
+    @field_validator("reference", mode="before", json_schema_input_type=MotionReference | MotionCapture | None)
+    @classmethod
+    def _from_bvh(cls, value: Any, info: ValidationInfo) -> Any:
+        """A BVH clip becomes the reference's samples of the model's coordinates (the spec keeps those)."""
+        if isinstance(value, dict) and "bvh" in value and (name := info.data.get("model")) is not None:
+            clip = {k: v for k, v in value.items() if k != "interpolation"}
+            times, coordinates = MotionCapture.model_validate(clip).coordinates(load_model(name))
+            samples = {"times": times.tolist(), "coordinates": {n: v.tolist() for n, v in coordinates.items()}}
+            return samples | ({"interpolation": value["interpolation"]} if "interpolation" in value else {})
+        return value
 
     @model_validator(mode="after")
     def _consistent(self) -> Figure:
