@@ -36,7 +36,7 @@ def _solve(args: argparse.Namespace) -> int:
             print(f"physanim: {args.spec}: {path}: {e['msg']}", file=sys.stderr)
         return 2
     try:
-        _output_format(args.output)
+        form = _output_format(args.output)
     except ValueError as err:
         print(f"physanim: {err}", file=sys.stderr)
         return 2
@@ -51,7 +51,7 @@ def _solve(args: argparse.Namespace) -> int:
     status, error = job_outcome(motion)
     if args.output:
         try:
-            Path(args.output).write_bytes(_written(motion, spec, Path(args.output).suffix))
+            Path(args.output).write_bytes(_written(motion, spec, form))
         except NotExportable as err:
             print(f"physanim: cannot write {args.output}: {err}", file=sys.stderr)
             return 2
@@ -82,13 +82,12 @@ def _output_format(output: str | None) -> str | None:
     return by_suffix[suffix]
 
 
-def _written(motion: Any, spec: Any, suffix: str) -> bytes:
-    """The Motion as the file the suffix asks for: its JSON, or an export format with the spec's model."""
+def _written(motion: Any, spec: Any, form: str | None) -> bytes:
+    """The Motion as its JSON (form None) or in the export format `form`, with the spec's model."""
     from physanim.motion.export import FORMATS
     from physanim.tasks import model_of
 
-    name = _output_format(f"motion{suffix}")
-    return motion.model_dump_json().encode() if name is None else FORMATS[name].write(motion, model_of(spec))
+    return motion.model_dump_json().encode() if form is None else FORMATS[form].write(motion, model_of(spec))
 
 
 def _worker(args: argparse.Namespace) -> int:

@@ -27,7 +27,7 @@ quaternions renormalized.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -99,7 +99,8 @@ def _channels(joint_type: str, turn: np.ndarray, axis: np.ndarray, root: bool) -
     return ROTATION, 1.0  # ball
 
 
-def _with_end(segment: Segment, model: Model, placement: dict, segments: list[Segment]) -> Segment:
+def _with_end(segment: Segment, model: Model, placement: dict[str, tuple[np.ndarray, np.ndarray, str | None]],
+              segments: list[Segment]) -> Segment:
     """A leaf's End Site: its farthest welded body, else its farthest contact point, else its centre of mass."""
     if any(s.parent is not None and segments[s.parent] is segment for s in segments):
         return segment
@@ -107,7 +108,7 @@ def _with_end(segment: Segment, model: Model, placement: dict, segments: list[Se
     body = model.body(segment.body)
     points = welded or [np.array(c.position) for c in body.contacts] or [np.array(body.com)]
     end = max(points, key=lambda p: float(np.linalg.norm(p)))
-    return Segment(**{**segment.__dict__, "end": end})
+    return replace(segment, end=end)
 
 
 def frames(segments: list[Segment], figure: Figure, q: np.ndarray) -> np.ndarray:
