@@ -9,6 +9,7 @@ from typing import Annotated, Any, Union
 
 from pydantic import BaseModel, Field, TypeAdapter
 
+from physanim.control.creatures import CREATURES
 from physanim.models.library import list_models, load_model
 from physanim.models.schema import Model
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
@@ -51,10 +52,16 @@ def parse_spec(data: Any) -> Any:
 
 
 def model_of(spec: Any) -> Model | None:
-    """The articulated model a spec gives: its `the_model()`, or a `model` field that is a Model or a built-in's
-    name; None for a task without one (a particle, a mass-spring fish)."""
+    """The articulated model a spec gives: its `the_model()`, a `model` field that is a Model or a built-in's
+    name, or its creature's model; None for a task without one (a particle, a mass-spring fish, a tracking
+    scene of several objects)."""
     if hasattr(spec, "the_model"):
         return spec.the_model()
+    creature = getattr(spec, "creature", None)
+    if isinstance(getattr(creature, "model", None), Model):  # a sensor-actuator network's creature
+        return creature.model
+    if isinstance(creature, str) and creature in CREATURES:  # a gait creature of control/creatures.py
+        return CREATURES[creature].load()
     model = getattr(spec, "model", None)
     if isinstance(model, str) and model in list_models():
         return load_model(model)

@@ -174,3 +174,12 @@ def test_a_motion_without_a_skeleton_is_not_exportable_as_bvh(squat) -> None:
         FORMATS["bvh"].write(motion.model_copy(update={"kind": "particle"}), None)
     with pytest.raises(NotExportable, match="lacks the coordinates"):
         FORMATS["bvh"].write(motion, load_model("hopper"))
+
+
+@pytest.mark.parametrize(("example", "model"), [
+    ("inverse_biped_squat", "biped"), ("jump_default", "luxo"), ("transition_hops", "luxo"),  # model, the_model()
+    ("san_run", "quadruped"), ("tune_swimmer", "swimmer"),  # a creature's model
+    ("particle", None), ("fish_learn_swim", None), ("tracking_reference", None)])
+def test_the_model_a_job_is_exported_with_comes_from_its_spec(example: str, model: str | None) -> None:
+    found = tasks.model_of(tasks.parse_spec(json.loads((EXAMPLES / f"{example}.json").read_text())))
+    assert (found and found.name) == model
