@@ -33,8 +33,9 @@ class FileMuJoCo:
         for name, kind, qa, va in self.joints:
             ours = self.im.coordinates[name]
             if kind in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
-                qpos[qa] = q[self.qn.index(ours)] + self.im.zeros[name]
-                T[va, self.vn.index(ours)] = 1.0
+                sign = self.im.signs.get(name, 1.0)  # ours = sign * (theirs - zero)
+                qpos[qa] = sign * q[self.qn.index(ours)] + self.im.zeros[name]
+                T[va, self.vn.index(ours)] = sign
                 continue
             iq, iw = self.qn.index(f"{ours}_qw"), self.vn.index(f"{ours}_wx")
             R = rotation(q[iq:iq + 4])

@@ -25,7 +25,7 @@ def _samples(model, seed: int, n: int = 3) -> list:
     return [(*random_state(model, rng), rng.normal(size=model.nv)) for _ in range(n)]
 
 
-@pytest.mark.parametrize("name", ["cartpole", "acrobot", "cheetah", "walker", "humanoid"])
+@pytest.mark.parametrize("name", ["cartpole", "acrobot", "cheetah", "hopper", "walker", "humanoid"])
 def test_a_suite_model_agrees_with_mujoco_on_the_same_file(name: str) -> None:
     path = SUITE / f"{name}.xml"
     imported = import_model("mjcf", path.read_text(), path=path)
@@ -52,8 +52,13 @@ def test_the_humanoid_stands_up_in_y_and_says_what_it_left_out() -> None:
 
 def test_a_planar_suite_model_is_planar() -> None:
     path = SUITE / "cheetah.xml"
-    model = import_model("mjcf", path.read_text(), path=path).model
+    imported = import_model("mjcf", path.read_text(), path=path)
+    model = imported.model
     assert model.planar and model.nv == 9 and len(model.actuators) == 6
+    root = model.bodies[0]
+    assert root.name == "torso" and root.joint.type == "planar" and root.parent is None  # a floating base
+    assert imported.coordinates["rootz"] == "torso_y" and imported.zeros["rootz"] == pytest.approx(-0.7)
+    assert imported.signs["rooty"] == -1.0  # MuJoCo's pitch about y is a turn about -z in physanim's axes
 
 
 def _names_map(ours: list[str], theirs: list[str]) -> np.ndarray:

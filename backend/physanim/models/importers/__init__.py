@@ -28,13 +28,14 @@ class Imported:
     """An imported model, what did not carry over, and how the file's frames map to the model's.
 
     `coordinates` maps each of the file's joints to physanim's joint (or, for a piece of a planar joint,
-    its coordinate); physanim's coordinate is the file's minus `zeros[joint]`; `up` is the rotation
-    applied to every frame's basis (the file's up to +y)."""
+    its coordinate); a 1-DOF coordinate of physanim's is `signs[joint] * (the file's - zeros[joint])` (sign 1
+    where not given); `up` is the rotation applied to every frame's basis (the file's up to +y)."""
 
     model: Model
     warnings: list[str] = field(default_factory=list)
     coordinates: dict[str, str] = field(default_factory=dict)
     zeros: dict[str, float] = field(default_factory=dict)
+    signs: dict[str, float] = field(default_factory=dict)
     up: np.ndarray = field(default_factory=lambda: np.eye(3))
 
 
@@ -63,7 +64,7 @@ def import_model(format: Format, text: str, *, name: str | None = None, contacts
         raise
     except ValueError as error:
         raise ModelImportError(str(error)) from None
-    return Imported(translated.model, warnings, translated.coordinates, translated.zeros, up)
+    return Imported(translated.model, warnings, translated.coordinates, translated.zeros, translated.signs, up)
 
 
 def _well_formed(text: str, path: Path | None) -> None:

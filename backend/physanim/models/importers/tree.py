@@ -11,8 +11,9 @@ an anchor in the body frame; a URDF link has one). The translation:
 - a physanim body's frame sits at its (last) joint's anchor, so body-local positions (centre of
   mass, shapes, children, contact points) are shifted by that anchor;
 - physanim's coordinate is the file's minus its zero (`ref`, `qpos0`);
-- a root body with slides along x and y and a hinge about z at its origin (physanim's own export of
-  a planar joint) becomes a planar joint again.
+- a root body that slides along x and y and then turns about z (physanim's own export of a planar
+  joint, MuJoCo's suite's rootx, rootz, rooty) becomes a planar joint, its coordinates measured from
+  the world's origin and, where an axis runs against physanim's, with the opposite sign.
 """
 
 from __future__ import annotations
@@ -89,7 +90,8 @@ class FileActuator:
 class Translated:
     model: Model
     coordinates: dict[str, str]  # the file's joint name -> physanim's joint (1-DOF: coordinate) name
-    zeros: dict[str, float]  # the file's joint name -> its zero (physanim q = file q - zero)
+    zeros: dict[str, float]  # the file's joint name -> its zero (physanim q = sign * (file q - zero))
+    signs: dict[str, float] = field(default_factory=dict)  # the file's joint name -> +-1 (planar pieces); else 1
 
 
 def safe_name(raw: str | None, fallback: str, taken: set[str], warnings: list[str]) -> str:
@@ -125,9 +127,10 @@ def translate(name: str, description: str, bodies: list[FileBody], actuators: li
     out: list[Body] = []
     coordinates: dict[str, str] = {}
     zeros: dict[str, float] = {}
+    signs: dict[str, float] = {}
     for fb in bodies:
         parent_shift = shift.get(fb.parent, np.zeros(3)) if fb.parent else np.zeros(3)
-        chain = _joints(fb, parent_shift, up, coordinates, zeros, warnings)
+        chain = _joints(fb, parent_shift, up, coordinates, zeros, signs, warnings)
         anchor = fb.joints[-1].anchor if fb.joints and fb.joints[-1].type != "free" else np.zeros(3)
         shift[fb.name] = anchor
         parent = fb.parent
@@ -169,17 +172,18 @@ def translate(name: str, description: str, bodies: list[FileBody], actuators: li
             warnings.append(f"actuator '{a.name}' pushes a free joint along a world axis; physanim's free joint "
                             "takes body-frame forces: left out")
             continue
-        acts.append(Actuator(name=a.name, joint=body_joint, dof=dof, gear=a.gear, lower=a.lower, upper=a.upper))
+        gear = a.gear * signs.get(a.joint, 1.0)  # a planar piece's coordinate may run against the file's
+        acts.append(Actuator(name=a.name, joint=body_joint, dof=dof, gear=gear, lower=a.lower, upper=a.upper))
     fields = dict(name=name, description=description[:2000], gravity=_vec(up, gravity), bodies=out, actuators=acts)
     try:  # planar when every joint keeps the figure in the x-y plane (the schema's own check decides)
         model = Model(planar=True, **fields)
     except ValidationError:
         model = Model(planar=False, **fields)
-    return Translated(model, coordinates, zeros)
+    return Translated(model, coordinates, zeros, signs)
 
 
 def _joints(fb: FileBody, parent_shift: np.ndarray, up: np.ndarray, coordinates: dict[str, str],
-            zeros: dict[str, float], warnings: list[str]) -> list[tuple[str, Joint]]:
+            zeros: dict[str, float], signs: dict[str, float], warnings: list[str]) -> list[tuple[str, Joint]]:
     """(body name, joint) for each physanim body the file body becomes, the file body itself last."""
     origin = np.asarray(fb.position, dtype=float) - parent_shift
     if not fb.joints:
@@ -197,10 +201,16 @@ def _joints(fb: FileBody, parent_shift: np.ndarray, up: np.ndarray, coordinates:
         return [(fb.name, Joint(name=j.name, type="free", damping=j.damping))]
     planar = _as_planar(fb, origin, up)
     if planar is not None:
-        for j, suffix in zip(fb.joints, ("x", "y", "theta"), strict=True):
-            coordinates[j.name] = f"{planar.name}_{suffix}"
-            zeros[j.name] = 0.0
-        return [(fb.name, planar)]
+        joint, pieces = planar
+        for j, (suffix, sign, zero) in zip(fb.joints, pieces, strict=True):
+            coordinates[j.name] = f"{joint.name}_{suffix}"
+            zeros[j.name], signs[j.name] = zero, sign
+        start = {f"{joint.name}_{suffix}": round(-sign * (zero - j.zero), 4) + 0.0
+                 for j, (suffix, sign, zero) in zip(fb.joints, pieces, strict=True) if suffix != "theta"}
+        if any(start.values()):
+            warnings.append(f"planar joint '{joint.name}' measures from the world's origin; the file starts body "
+                            f"'{fb.name}' at {start}: give that in q0")
+        return [(fb.name, joint)]
     out, previous = [], np.zeros(3)
     for k, j in enumerate(fb.joints):
         if j.type == "free":
@@ -228,23 +238,36 @@ def _joints(fb: FileBody, parent_shift: np.ndarray, up: np.ndarray, coordinates:
     return out
 
 
-def _as_planar(fb: FileBody, origin: np.ndarray, up: np.ndarray) -> Joint | None:
-    """physanim's planar joint when the root body is exactly its export: slide x, slide y, hinge z at the origin."""
+def _as_planar(fb: FileBody, origin: np.ndarray, up: np.ndarray) -> tuple[Joint, list[tuple[str, float, float]]] | None:
+    """physanim's planar joint for a root body that slides along x and y and then turns about z (after the turn
+    `up`), unlimited and springless: physanim's own export (`<j>_x, <j>_y, <j>_theta` at the origin) and MuJoCo's
+    suite (cheetah, hopper, walker: rootx, rootz, rooty). Also, per file joint, its coordinate's suffix, sign and
+    zero (physanim's coordinate = sign * (the file's - zero): a slide's zero takes the body's start in the plane)."""
     js = fb.joints
-    if fb.parent is not None or [j.type for j in js] != ["slide", "slide", "hinge"]:
+    if fb.parent is not None or sorted(j.type for j in js[:2]) != ["slide", "slide"] or len(js) != 3 \
+            or js[2].type != "hinge" or not np.array_equal(fb.quat, [1.0, 0.0, 0.0, 0.0]):
         return None
-    axes = [up @ j.axis for j in js]
-    exact = all(np.array_equal(a, e) for a, e in zip(axes, np.eye(3), strict=True))
-    at_origin = not origin.any() and np.array_equal(fb.quat, [1.0, 0.0, 0.0, 0.0])
-    plain = all(not j.anchor.any() and j.zero == 0 and j.lower is None and j.upper is None and j.stiffness == 0
-                for j in js)
-    if not (exact and at_origin and plain) or len({j.damping for j in js}) != 1:
+    if any(j.lower is not None or j.upper is not None or j.stiffness for j in js) or len({j.damping for j in js}) != 1:
         return None
-    names = [j.name for j in js]
-    stem = names[0][:-2] if names[0].endswith("_x") else fb.name
-    if names != [f"{stem}_x", f"{stem}_y", f"{stem}_theta"]:
+    start = up @ (origin + js[2].anchor)  # the hinge's anchor: where physanim's planar body frame sits
+    if abs(start[2]) > 1e-12:
         return None
-    return Joint(name=stem, type="planar", damping=js[0].damping)
+    pieces: list[tuple[str, float, float]] = []
+    for j in js:
+        axis = up @ j.axis
+        k = int(np.argmax(np.abs(axis)))
+        sign = float(np.sign(axis[k]))
+        if abs(abs(axis[k]) - 1.0) > 1e-12 or k != (2 if j.type == "hinge" else k) or (j.type == "slide" and k == 2):
+            return None
+        offset = 0.0 if j.type == "hinge" else float(start[k])
+        pieces.append((("x", "y", "theta")[k], sign, j.zero - sign * offset))
+    if sorted(p[0] for p in pieces) != ["theta", "x", "y"]:
+        return None
+    names = {p[0]: j.name for p, j in zip(pieces, js, strict=True)}
+    stem = names["x"][:-2] if names["x"].endswith("_x") else fb.name
+    if names != {s: f"{stem}_{s}" for s in ("x", "y", "theta")}:
+        stem = fb.name
+    return Joint(name=stem, type="planar", damping=js[0].damping), pieces
 
 
 def _place_contacts(out: list[Body], bodies: list[FileBody], shift: dict[str, np.ndarray], up: np.ndarray,
