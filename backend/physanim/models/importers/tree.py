@@ -33,6 +33,7 @@ from physanim.models.schema import Actuator, Body, ContactPoint, Joint, Model
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_.-]*$")
 MAX_SHAPES = 16
 MAX_CONTACTS = 16
+MAX_GEAR, MAX_CONTROL = 1e3, 1e6  # schema.Actuator's bounds
 
 
 @dataclass
@@ -173,7 +174,14 @@ def translate(name: str, description: str, bodies: list[FileBody], actuators: li
                             "takes body-frame forces: left out")
             continue
         gear = a.gear * signs.get(a.joint, 1.0)  # a planar piece's coordinate may run against the file's
-        acts.append(Actuator(name=a.name, joint=body_joint, dof=dof, gear=gear, lower=a.lower, upper=a.upper))
+        lower, upper = a.lower, a.upper
+        if abs(gear) > MAX_GEAR:  # the same force, with the gear within physanim's bounds and the control wider
+            scale = abs(gear) / MAX_GEAR
+            gear, lower, upper = gear / scale, lower * scale, upper * scale
+        if lower < -MAX_CONTROL or upper > MAX_CONTROL:
+            warnings.append(f"actuator '{a.name}': its control range is clipped to +-{MAX_CONTROL:g}")
+            lower, upper = max(lower, -MAX_CONTROL), min(upper, MAX_CONTROL)
+        acts.append(Actuator(name=a.name, joint=body_joint, dof=dof, gear=gear, lower=lower, upper=upper))
     fields = dict(name=name, description=description[:2000], gravity=_vec(up, gravity), bodies=out, actuators=acts)
     try:  # planar when every joint keeps the figure in the x-y plane (the schema's own check decides)
         model = Model(planar=True, **fields)
