@@ -105,3 +105,25 @@ def test_an_unknown_joint_type_names_the_element() -> None:
 def test_a_file_over_the_limit_is_refused() -> None:
     with pytest.raises(ModelImportError, match="bytes"):
         import_model("mjcf", "<mujoco>" + " " * (3 * 1024 * 1024) + "</mujoco>")
+
+
+def test_a_motor_on_a_ball_joint_turns_about_the_same_axis_after_the_turn() -> None:
+    text = """<mujoco><worldbody><body name="b" pos="0 0 1"><joint name="j" type="ball"/>
+      <geom type="box" size="0.1 0.2 0.3" mass="1"/></body></worldbody>
+      <actuator><motor name="about_y" joint="j" gear="0 2 0 0 0 0"/><motor name="about_z" joint="j" gear="0 0 3 0 0 0"/>
+      </actuator></mujoco>"""
+    imported = import_model("mjcf", text)
+    model = imported.model
+    # the file's y is physanim's -z and its z is physanim's y (docs/models.md)
+    assert [(a.name, a.dof, a.gear) for a in model.actuators] == [("about_y", 2, -2.0), ("about_z", 1, 3.0)]
+    m = mujoco.MjModel.from_xml_string(text)
+    reference = FileMuJoCo(m, imported)
+    d = reference.d
+    for q, v, _ in _samples(model, 9):
+        qpos, T, _ = reference.state(q, v)
+        d.qpos[:], d.qvel[:], d.ctrl[:] = qpos, T @ v, [0.7, -0.4]
+        mujoco.mj_forward(m, d)
+        ours = np.zeros(3)
+        for a, u in zip(model.actuators, [0.7, -0.4], strict=True):
+            ours[a.dof] += a.gear * u
+        assert_close(ours, T.T @ d.qfrc_actuator, 1e-12)

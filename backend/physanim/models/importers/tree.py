@@ -174,6 +174,15 @@ def translate(name: str, description: str, bodies: list[FileBody], actuators: li
                             "takes body-frame forces: left out")
             continue
         gear = a.gear * signs.get(a.joint, 1.0)  # a planar piece's coordinate may run against the file's
+        if kind in ("ball", "free"):  # a torque about the file body's axis k is one about up's column k
+            first = 3 if kind == "free" else 0
+            column = up[:, dof - first]
+            m = int(np.argmax(np.abs(column)))
+            if abs(abs(column[m]) - 1.0) > 1e-12:
+                warnings.append(f"actuator '{a.name}' turns about an axis that is not one of physanim's body axes: "
+                                "left out")
+                continue
+            dof, gear = first + m, gear * float(np.sign(column[m]))
         lower, upper = a.lower, a.upper
         if abs(gear) > MAX_GEAR:  # the same force, with the gear within physanim's bounds and the control wider
             scale = abs(gear) / MAX_GEAR
