@@ -10,7 +10,7 @@ from typing import Annotated, Any, Union
 from pydantic import BaseModel, Field, TypeAdapter
 
 from physanim.control.creatures import CREATURES
-from physanim.models.library import list_models, load_model
+from physanim.models.library import list_models, load_model, stored_model
 from physanim.models.schema import Model
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.tasks import (
@@ -63,8 +63,8 @@ def model_of(spec: Any) -> Model | None:
     if isinstance(creature, str) and creature in CREATURES:  # a gait creature of control/creatures.py
         return CREATURES[creature].load()
     model = getattr(spec, "model", None)
-    if isinstance(model, str) and model in list_models():
-        return load_model(model)
+    if isinstance(model, str):  # a spec that keeps its model's name (spacetime): a built-in or a stored one
+        return load_model(model) if model in list_models() else stored_model(model)
     return model if isinstance(model, Model) else None
 
 
