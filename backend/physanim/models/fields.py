@@ -42,6 +42,16 @@ def _model_as_given(model: Model) -> Any:
     return model.model_dump(mode="json")
 
 
+def inline_if_stored(value: Any) -> Any:
+    """For specs whose `model` keeps a built-in's name (spacetime, transition): a stored model's name becomes the
+    model itself, so the job carries it inline; anything else is left as it is."""
+    if isinstance(value, str) and value not in list_models():
+        stored = stored_model(value)
+        if stored is not None:
+            return stored
+    return value
+
+
 ModelRef = Annotated[
     Model,
     BeforeValidator(_resolve_model, json_schema_input_type=str | Model),

@@ -14,6 +14,7 @@ import numpy as np
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from physanim.models.checks import FieldErrors
+from physanim.models.fields import inline_if_stored
 from physanim.models.library import UnknownModelError, load_model
 from physanim.models.schema import Model
 from physanim.motion import Handle
@@ -99,6 +100,7 @@ class SpacetimeSpec(SpecBase):
     @field_validator("model")
     @classmethod
     def _known_model(cls, value: str | Model) -> str | Model:
+        value = inline_if_stored(value)  # an imported model goes into the job whole
         if isinstance(value, str):
             try:
                 load_model(value)

@@ -13,11 +13,12 @@ from __future__ import annotations
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from physanim.dynamics.api import body_poses
 from physanim.dynamics.figure import Figure
 from physanim.models.checks import FieldErrors
+from physanim.models.fields import inline_if_stored
 from physanim.models.library import UnknownModelError, load_model
 from physanim.models.schema import Model
 from physanim.motion import BodyTrack, Ghost, Seam
@@ -79,6 +80,11 @@ class TransitionSpec(SpecBase):
     control_points: int | None = Field(default=None, ge=4, le=403, description="per coordinate and contact phase; "
                                        "default a span per collocation interval")
     max_iterations: int = Field(default=500, ge=1, le=5000)
+
+    @field_validator("model")
+    @classmethod
+    def _stored_inline(cls, value: str | Model) -> str | Model:
+        return inline_if_stored(value)  # an imported model goes into the job whole
 
     @model_validator(mode="after")
     def _consistent(self) -> TransitionSpec:

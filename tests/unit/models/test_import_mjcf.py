@@ -127,3 +127,24 @@ def test_a_motor_on_a_ball_joint_turns_about_the_same_axis_after_the_turn() -> N
         for a, u in zip(model.actuators, [0.7, -0.4], strict=True):
             ours[a.dof] += a.gear * u
         assert_close(ours, T.T @ d.qfrc_actuator, 1e-12)
+
+
+def test_a_stored_name_goes_inline_in_specs_that_keep_model_names() -> None:
+    from pydantic import TypeAdapter
+
+    from physanim.models.library import use_stored_models
+    from physanim.tasks import TaskSpec
+
+    stored = load_model("pendulum").model_copy(update={"name": "my_pendulum"})
+    use_stored_models(lambda name: stored if name == "my_pendulum" else None)
+    try:
+        spec = TypeAdapter(TaskSpec).validate_python({
+            "kind": "spacetime", "model": "my_pendulum", "phases": [{"name": "swing", "steps": 20, "duration": 1.0}],
+            "constraints": [{"type": "pose", "name": "up", "at": "end", "q": {"hinge": 3.0}}]})
+        simulate = TypeAdapter(TaskSpec).validate_python({"kind": "simulate", "model": "my_pendulum"})
+    finally:
+        use_stored_models(None)
+    assert spec.model == stored and spec.model_dump(mode="json")["model"]["name"] == "my_pendulum"
+    assert simulate.model == stored and simulate.model_dump(mode="json")["model"]["name"] == "my_pendulum"
+    with pytest.raises(ValueError, match="no built-in model named 'my_pendulum' and no stored one"):
+        TypeAdapter(TaskSpec).validate_python({"kind": "simulate", "model": "my_pendulum"})
