@@ -254,21 +254,35 @@ paths:
           enum:
           - json
           - packed
+          - csv
+          - bvh
+          - gltf
+          - glb
           type: string
-          description: 'json: the Motion as stored; packed: its number series as binary arrays'
+          description: 'json: the Motion as stored; packed: its number series as binary arrays; or an
+            export format as a file: csv: CSV (text/csv; charset=utf-8), bvh: BVH (application/x-bvh),
+            gltf: GLTF (model/gltf+json), glb: GLB (model/gltf-binary)'
           default: json
           title: Format
-        description: 'json: the Motion as stored; packed: its number series as binary arrays'
+        description: 'json: the Motion as stored; packed: its number series as binary arrays; or an export
+          format as a file: csv: CSV (text/csv; charset=utf-8), bvh: BVH (application/x-bvh), gltf: GLTF
+          (model/gltf+json), glb: GLB (model/gltf-binary)'
       responses:
         '200':
-          description: the Motion (JSON), or packed with format=packed
+          description: 'the Motion (JSON), packed with format=packed, or a download in an export format
+            (csv: CSV (text/csv; charset=utf-8), bvh: BVH (application/x-bvh), gltf: GLTF (model/gltf+json),
+            glb: GLB (model/gltf-binary))'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Motion'
             application/vnd.physanim.motion-packed: {}
+            text/csv; charset=utf-8: {}
+            application/x-bvh: {}
+            model/gltf+json: {}
+            model/gltf-binary: {}
         '404':
-          description: no such job
+          description: no such job, or it finished without a result
           content:
             application/json:
               schema:
@@ -280,11 +294,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/ErrorPublic'
         '422':
-          description: Validation Error
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/HTTPValidationError'
+          description: 'an unknown format, or a motion this format cannot hold (format=bvh of a task without
+            an articulated model: it has no skeleton)'
   /api/tasks:
     get:
       tags:
@@ -332,8 +343,9 @@ paths:
     get:
       tags:
       - models
-      summary: List Builtin Models
-      description: Every built-in model, in brief; a spec's `model` may name any of them.
+      summary: List All Models
+      description: Every built-in model, then every stored one, in brief; a spec's `model` may name any
+        of them.
       operationId: models-list
       responses:
         '200':
@@ -345,6 +357,44 @@ paths:
                   $ref: '#/components/schemas/ModelSummary'
                 type: array
                 title: Response Models-List
+    post:
+      tags:
+      - models
+      summary: Import Model
+      description: Import an MJCF or URDF file and store the model under its name, usable by name in every
+        task.
+      operationId: models-import
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ModelImport'
+        required: true
+      responses:
+        '201':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelImported'
+        '409':
+          description: the name is taken
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '413':
+          description: the file is over 2 MB
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '422':
+          description: 'the file cannot be imported: where and why'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ValidationErrorPublic'
   /api/models/{name}:
     get:
       tags:
@@ -368,7 +418,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Model'
         '404':
-          description: no built-in model of that name
+          description: no built-in or stored model of that name
           content:
             application/json:
               schema:
@@ -400,7 +450,7 @@ paths:
           content:
             application/xml: {}
         '404':
-          description: no built-in model of that name
+          description: no built-in or stored model of that name
           content:
             application/json:
               schema:
@@ -1437,7 +1487,10 @@ components:
         reference:
           anyOf:
           - $ref: '#/components/schemas/MotionReference'
+          - $ref: '#/components/schemas/MotionCapture'
           - type: 'null'
+          description: 'joint trajectories to track: samples, a job''s id, or a BVH clip {bvh, mapping,
+            scale, interpolation}'
         end_effector:
           anyOf:
           - $ref: '#/components/schemas/EndEffector'
@@ -2599,9 +2652,12 @@ components:
           description: a built-in model's name (GET /api/models) or a whole model inline
           default: double_pendulum
         trajectory:
-          $ref: '#/components/schemas/Samples'
+          anyOf:
+          - $ref: '#/components/schemas/Samples'
+          - $ref: '#/components/schemas/MotionCapture'
           description: 'the motion: sample times (s) and, per coordinate name, its values (m, rad; quaternion
-            components); coordinates not named stay neutral'
+            components); coordinates not named stay neutral. Or a BVH clip, {"bvh": text, "mapping": {BVH
+            joint: model joint}}, whose frames become the samples (the job keeps those)'
         differentiation:
           type: string
           enum:
@@ -3361,6 +3417,69 @@ components:
       - bodies
       title: Model
       description: 'An articulated figure: bodies, their joints, actuators, gravity and ground contact.'
+    ModelImport:
+      properties:
+        format:
+          type: string
+          enum:
+          - mjcf
+          - urdf
+          title: Format
+        text:
+          type: string
+          title: Text
+          description: the file's text (at most 2 MB); files it includes or meshes are not at hand
+        name:
+          anyOf:
+          - type: string
+            maxLength: 64
+            minLength: 1
+            pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          - type: 'null'
+          title: Name
+          description: the name to store it under; default the file's
+        contacts:
+          anyOf:
+          - patternProperties:
+              ^[A-Za-z_][A-Za-z0-9_.-]*$:
+                items:
+                  prefixItems:
+                  - type: number
+                  - type: number
+                  - type: number
+                  type: array
+                  maxItems: 3
+                  minItems: 3
+                type: array
+            propertyNames:
+              maxLength: 64
+              minLength: 1
+            type: object
+          - type: 'null'
+          title: Contacts
+          description: contact points by body name, in the imported body's frame (m); default the lowest
+            points of the colliding shapes of the leaf bodies
+      type: object
+      required:
+      - format
+      - text
+      title: ModelImport
+      description: A model file to import (docs/models.md says what carries over).
+    ModelImported:
+      properties:
+        model:
+          $ref: '#/components/schemas/Model'
+        warnings:
+          items:
+            type: string
+          type: array
+          title: Warnings
+          description: what did not carry over, and what was approximated
+      type: object
+      required:
+      - model
+      - warnings
+      title: ModelImported
     ModelSummary:
       properties:
         name:
@@ -3388,6 +3507,11 @@ components:
         actuators:
           type: integer
           title: Actuators
+        stored:
+          type: boolean
+          title: Stored
+          description: 'imported and stored (false: a built-in)'
+          default: false
       type: object
       required:
       - name
@@ -3504,6 +3628,37 @@ components:
       - solver
       title: Motion
       description: The result of every task.
+    MotionCapture:
+      properties:
+        bvh:
+          type: string
+          maxLength: 50000000
+          minLength: 1
+          title: Bvh
+          description: the BVH file's text
+        mapping:
+          additionalProperties:
+            type: string
+          type: object
+          title: Mapping
+          description: BVH joint name -> model joint name, for the joints called otherwise in the clip;
+            other BVH joints match by name, and BVH joints no model joint takes are ignored
+        scale:
+          type: number
+          maximum: 1000.0
+          exclusiveMinimum: 0.0
+          title: Scale
+          description: metres per BVH length unit (0.01 for a clip in centimetres)
+          default: 1.0
+      additionalProperties: false
+      type: object
+      required:
+      - bvh
+      title: MotionCapture
+      description: 'A motion given as a BVH clip (a motion-capture file, or physanim''s own BVH export),
+        its joints mapped
+
+        onto the model''s by name.'
     MotionReference:
       properties:
         job:
