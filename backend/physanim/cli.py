@@ -4,9 +4,12 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
+
+if TYPE_CHECKING:
+    from physanim.models.schema import Model
 
 
 def _serve(args: argparse.Namespace) -> int:
@@ -24,6 +27,7 @@ def _solve(args: argparse.Namespace) -> int:
     from physanim.motion.export import NotExportable
     from physanim.progress import Progress
 
+    _use_stored_models()
     try:
         data = json.loads(Path(args.spec).read_text())
         spec = tasks.parse_spec(data)
@@ -65,6 +69,31 @@ def _solve(args: argparse.Namespace) -> int:
     if error:
         print(f"physanim: {error['message']}", file=sys.stderr)
     return 0 if status == "succeeded" else 1
+
+
+def _use_stored_models() -> None:
+    """A spec may name an imported model: it is looked up, when a name is not a built-in's, in the job
+    store this machine's server keeps (its settings' database). No store (never served here, or its
+    database away): only built-in and inline models, and the spec's error says so."""
+    from physanim.api.stored_models import stored_lookup
+    from physanim.jobs.store import JobStore
+    from physanim.models.library import use_stored_models
+    from physanim.settings import get_settings
+
+    def lookup(name: str) -> "Model | None":
+        url = get_settings().database_url or ""
+        if url.startswith("sqlite:///") and not Path(url.removeprefix("sqlite:///")).exists():
+            return None  # opening it would create an empty store
+        try:
+            store = JobStore(url)
+            try:
+                return stored_lookup(store)(name)
+            finally:
+                store.close()
+        except Exception:  # noqa: BLE001 (a store without the models table, or a database away)
+            return None
+
+    use_stored_models(lookup)
 
 
 def _output_format(output: str | None) -> str | None:

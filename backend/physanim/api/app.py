@@ -1,6 +1,6 @@
 """The FastAPI app factory: store, engine and routes wired once; the page served at /."""
 
-from collections.abc import AsyncIterator, Callable
+from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
@@ -9,10 +9,10 @@ from fastapi.staticfiles import StaticFiles
 from physanim import __version__
 from physanim.api.errors import install_error_handlers
 from physanim.api.routes import bodies, graphs, health, jobs, models, packed, tasks
+from physanim.api.stored_models import stored_lookup
 from physanim.jobs.engines import make_job_engine
 from physanim.jobs.store import JobStore
 from physanim.models.library import use_stored_models
-from physanim.models.schema import Model
 from physanim.settings import Settings, get_settings
 from physanim.tasks import KINDS
 
@@ -27,7 +27,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         engine = make_job_engine(store, settings)
         engine.start()
         app.state.store, app.state.engine = store, engine
-        use_stored_models(_lookup(store))  # a spec may name an imported model; submission puts it inline
+        use_stored_models(stored_lookup(store))  # a spec may name an imported model; submission puts it inline
         try:
             yield
         finally:
@@ -49,11 +49,3 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     if settings.frontend_dir.is_dir():
         app.mount("/", StaticFiles(directory=settings.frontend_dir, html=True), name="studio")
     return app
-
-
-def _lookup(store: JobStore) -> Callable[[str], Model | None]:
-    def lookup(name: str) -> Model | None:
-        stored = store.stored_model(name)
-        return None if stored is None else stored.model
-
-    return lookup

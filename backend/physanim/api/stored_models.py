@@ -6,6 +6,7 @@ or a stored model already has, is an error and the store is unchanged.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,3 +57,13 @@ def import_and_store(store: JobStore, format: Format, text: str, *, name: str | 
     if not store.add_model(model.name, format, model, imported.warnings):
         raise Conflict(f"a stored model is already named '{model.name}'; give the import another `name`")
     return model, imported.warnings
+
+
+def stored_lookup(store: JobStore) -> Callable[[str], Model | None]:
+    """The store's models by name, for models.library.use_stored_models (the API app, the CLI's solve)."""
+
+    def lookup(name: str) -> Model | None:
+        stored = store.stored_model(name)
+        return None if stored is None else stored.model
+
+    return lookup
