@@ -395,6 +395,45 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ValidationErrorPublic'
+  /api/models/file:
+    post:
+      tags:
+      - models
+      summary: Import Model File
+      description: Import an uploaded MJCF or URDF file (a form with the file), as POST /api/models does
+        with its text.
+      operationId: models-import-file
+      requestBody:
+        content:
+          multipart/form-data:
+            schema:
+              $ref: '#/components/schemas/Body_models-import-file'
+        required: true
+      responses:
+        '201':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelImported'
+        '409':
+          description: the name is taken
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '413':
+          description: the file is over 2 MB
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '422':
+          description: 'the file cannot be imported: where and why'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ValidationErrorPublic'
   /api/models/{name}:
     get:
       tags:
@@ -982,6 +1021,41 @@ components:
       - quaternion
       title: BodyTrack
       description: World poses of one body, one row per sample (y up).
+    Body_models-import-file:
+      properties:
+        file:
+          type: string
+          contentMediaType: application/octet-stream
+          title: File
+          description: an MJCF (.xml) or URDF (.urdf) file, at most 2 MB
+        format:
+          anyOf:
+          - type: string
+            enum:
+            - mjcf
+            - urdf
+          - type: 'null'
+          title: Format
+          description: 'default: urdf for a .urdf file, else mjcf'
+        name:
+          anyOf:
+          - type: string
+            maxLength: 64
+            minLength: 1
+            pattern: ^[A-Za-z_][A-Za-z0-9_.-]*$
+          - type: 'null'
+          title: Name
+          description: 'default: the file''s model name'
+        contacts:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Contacts
+          description: 'JSON: contact points by body name, as in POST /api/models'
+      type: object
+      required:
+      - file
+      title: Body_models-import-file
     CMASettings:
       properties:
         generations:

@@ -98,3 +98,29 @@ def test_bad_files_name_what_is_wrong_and_store_nothing(live_server) -> None:
         assert builtin.status_code == 409
         assert client.get("/api/models").json() == before
         assert client.get("/api/models/arm").status_code == 404
+
+
+def test_an_uploaded_file_is_imported_as_its_text_is(live_server) -> None:
+    """POST /api/models/file: the same import from a form with the file (format from its suffix)."""
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        before = client.get("/api/models").json()
+        bad = client.post("/api/models/file", files={"file": ("arm.xml", ARM[:300].encode(), "application/xml")})
+        assert bad.status_code == 422 and "line" in bad.json()["message"], bad.text
+        assert bad.json()["detail"][0]["loc"][-1] == "file"
+        binary = client.post("/api/models/file", files={"file": ("arm.xml", b"\xff\xfe<mujoco/>", "application/xml")})
+        assert binary.status_code == 422 and "UTF-8" in binary.json()["message"]
+        huge = client.post("/api/models/file", files={"file": ("arm.xml", (ARM + " " * (2 << 20)).encode())})
+        assert huge.status_code == 413
+        contacts = client.post("/api/models/file", files={"file": ("arm.xml", ARM.encode())},
+                               data={"contacts": "[1, 2"})
+        assert contacts.status_code == 422 and "contacts must be JSON" in contacts.json()["message"]
+        assert client.get("/api/models").json() == before  # nothing stored by a refused upload
+
+        done = client.post("/api/models/file", files={"file": ("arm.xml", ARM.encode(), "application/xml")},
+                           data={"name": "uploaded_arm", "contacts": '{"lower": [[0, 0, -0.5]]}'})
+        assert done.status_code == 201, done.text
+        model = done.json()["model"]
+        assert model["name"] == "uploaded_arm" and [c["name"] for b in model["bodies"] for c in b["contacts"]]
+        by_text = client.post("/api/models", json={"format": "mjcf", "text": ARM, "name": "typed_arm",
+                                                   "contacts": {"lower": [[0, 0, -0.5]]}}).json()["model"]
+        assert {**model, "name": "typed_arm"} == by_text

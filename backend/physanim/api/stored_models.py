@@ -10,6 +10,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from pydantic import TypeAdapter, ValidationError
+
 from physanim.api.errors import Conflict, InvalidField, NotFound, TooLarge
 from physanim.jobs.store import JobStore
 from physanim.models.importers import MAX_BYTES, Contacts, Format, ModelImportError, import_model
@@ -57,6 +59,33 @@ def import_and_store(store: JobStore, format: Format, text: str, *, name: str | 
     if not store.add_model(model.name, format, model, imported.warnings):
         raise Conflict(f"a stored model is already named '{model.name}'; give the import another `name`")
     return model, imported.warnings
+
+
+def import_upload(store: JobStore, data: bytes, filename: str, *, format: Format | None, name: str | None,
+                  contacts: str | None) -> tuple[Model, list[str]]:
+    """An uploaded file (its bytes, read up to one past the limit) imported as `import_and_store` does; the
+    format from the file's suffix unless given, contacts as JSON text."""
+    if len(data) > MAX_BYTES:
+        raise TooLarge(f"the file is over {MAX_BYTES} bytes; at most {MAX_BYTES} are accepted")
+    try:
+        text = data.decode()
+    except UnicodeDecodeError as err:
+        raise InvalidField(("file",), f"the file is not UTF-8 text ({err.reason} at byte {err.start})") from err
+    points = None
+    if contacts is not None:
+        try:
+            points = TypeAdapter(dict[str, list[tuple[float, float, float]]]).validate_json(contacts)
+        except ValidationError as err:
+            raise InvalidField(("contacts",), "contacts must be JSON: {body name: [[x, y, z], ...]} ("
+                               f"{err.errors()[0]['msg']})") from err
+    chosen = format or ("urdf" if filename.lower().endswith(".urdf") else "mjcf")
+    try:
+        return import_and_store(store, chosen, text, name=name, contacts=None if points is None else
+                                {k: [list(p) for p in v] for k, v in points.items()})
+    except InvalidField as error:
+        if error.loc != ("text",):
+            raise
+        raise InvalidField(("file",), error.message) from None  # the form's field holds the file, not a text
 
 
 def stored_lookup(store: JobStore) -> Callable[[str], Model | None]:

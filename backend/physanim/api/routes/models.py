@@ -1,9 +1,9 @@
 """/api/models: the built-in and the stored (imported) figures, as summaries, as model JSON, exported as MJCF;
 and importing MJCF or URDF."""
 
-from typing import Literal
+from typing import Annotated, Literal
 
-from fastapi import APIRouter
+from fastapi import APIRouter, File, Form, UploadFile
 from fastapi.responses import Response
 from pydantic import BaseModel, Field
 
@@ -11,6 +11,7 @@ from physanim.api import stored_models
 from physanim.api.deps import StoreDep
 from physanim.api.schemas import ErrorPublic, ValidationErrorPublic
 from physanim.models import Model, to_mjcf
+from physanim.models.importers import MAX_BYTES
 from physanim.models.schema import Name
 
 router = APIRouter(prefix="/models", tags=["models"])
@@ -61,6 +62,24 @@ def import_model(store: StoreDep, body: ModelImport) -> ModelImported:
     """Import an MJCF or URDF file and store the model under its name, usable by name in every task."""
     model, warnings = stored_models.import_and_store(store, body.format, body.text, name=body.name,
                                                      contacts=_lists(body.contacts))
+    return ModelImported(model=model, warnings=warnings)
+
+
+@router.post("/file", status_code=201, response_model=ModelImported, operation_id="models-import-file", responses={
+    409: {"model": ErrorPublic, "description": "the name is taken"},
+    413: {"model": ErrorPublic, "description": "the file is over 2 MB"},
+    422: {"model": ValidationErrorPublic, "description": "the file cannot be imported: where and why"}})
+def import_model_file(
+        store: StoreDep,
+        file: Annotated[UploadFile, File(description="an MJCF (.xml) or URDF (.urdf) file, at most 2 MB")],
+        format: Annotated[Literal["mjcf", "urdf"] | None, Form(  # noqa: A002 (the form field's name)
+            description="default: urdf for a .urdf file, else mjcf")] = None,
+        name: Annotated[Name | None, Form(description="default: the file's model name")] = None,
+        contacts: Annotated[str | None, Form(description="JSON: contact points by body name, as in POST "
+                                                         "/api/models")] = None) -> ModelImported:
+    """Import an uploaded MJCF or URDF file (a form with the file), as POST /api/models does with its text."""
+    model, warnings = stored_models.import_upload(store, file.file.read(MAX_BYTES + 1), file.filename or "",
+                                                  format=format, name=name, contacts=contacts)
     return ModelImported(model=model, warnings=warnings)
 
 
