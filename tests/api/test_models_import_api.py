@@ -124,3 +124,28 @@ def test_an_uploaded_file_is_imported_as_its_text_is(live_server) -> None:
         by_text = client.post("/api/models", json={"format": "mjcf", "text": ARM, "name": "typed_arm",
                                                    "contacts": {"lower": [[0, 0, -0.5]]}}).json()["model"]
         assert {**model, "name": "typed_arm"} == by_text
+
+
+def test_a_control_graph_runs_on_a_stored_model_by_name(live_server) -> None:
+    """The biped exported to MJCF and imported under another name walks under the SIMBICON graph as the
+    built-in does: the graph's names are checked against the stored model, which the job carries inline."""
+    from physanim.models import load_model, to_mjcf
+
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        stored = client.post("/api/models", json={"format": "mjcf", "text": to_mjcf(load_model("biped")),
+                                                  "name": "biped_copy"})
+        assert stored.status_code == 201, stored.text
+        ground = load_model("biped").ground.model_dump()  # physanim's soft ground is not MJCF's: given to both
+        spec = {"kind": "control_graph", "graph": "simbicon_walk", "q0": {"base_y": 0.975}, "v0": {"base_x": 0.3},
+                "duration": 1.0, "dt": 0.001, "ground": ground}
+        jobs = [client.post("/api/jobs", json={**spec, "model": name}) for name in ("biped", "biped_copy")]
+        assert all(j.status_code == 202 for j in jobs), [j.text for j in jobs]
+        done = [finished(client, j.json()["id"]) for j in jobs]
+        assert [d["status"] for d in done] == ["succeeded", "succeeded"], done
+        assert client.get(f"/api/jobs/{done[1]['id']}").json()["spec"]["model"]["name"] == "biped_copy"
+        walked = [client.get(f"/api/jobs/{d['id']}/result").json()["coordinates"]["base_x"][-1] for d in done]
+        assert abs(walked[0] - walked[1]) < 1e-3, walked  # the same walk to 0.1 mm: the round trip's inertias
+        # differ in the 16th digit, and a second of heel strikes amplifies that
+        typo = client.post("/api/jobs", json={**spec, "model": "biped_copy", "graph": {
+            **client.get("/api/graphs/simbicon_walk").json()["graph"], "initial": "nowhere"}})
+        assert typo.status_code == 422

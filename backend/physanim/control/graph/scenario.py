@@ -22,6 +22,7 @@ from physanim.limits import DurationLimit, dt_within_step_limit
 from physanim.models import GroundContact, Model, list_models, load_model
 from physanim.models.checks import FieldErrors
 from physanim.models.fields import ModelRef, checked_initial_state, configuration, velocity
+from physanim.models.library import stored_model
 from physanim.motion import GraphEdge, GraphSwitch, GraphTrace, Motion, SolverReport
 from physanim.motion.build import articulated_motion, contact_series, recorded
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
@@ -44,7 +45,7 @@ class PushSpec(BaseModel):
 def _model_of(value: Any) -> Model | None:
     try:
         if isinstance(value, str):
-            return load_model(value) if value in list_models() else None
+            return load_model(value) if value in list_models() else stored_model(value)  # an imported one
         return Model.model_validate(value)
     except ValueError:
         return None
