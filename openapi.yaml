@@ -1510,9 +1510,10 @@ components:
           pattern: ^[A-Za-z_][A-Za-z0-9_]*$
           title: Name
         model:
-          type: string
-          title: Model
-          description: a built-in model
+          anyOf:
+          - type: string
+          - $ref: '#/components/schemas/Model'
+          description: a built-in or stored (imported) model's name, or a whole model inline
         origin:
           prefixItems:
           - type: number

@@ -63,7 +63,7 @@ BAD = [
     ({**TRACK, "objects": [{"type": "figure", "name": "arm", "model": "double_pendulum"}]}, "objects.0",
      "give joints or reference"),
     ({**TRACK, "objects": [{"type": "figure", "name": "arm", "model": "teapot"}]}, "objects.0.model",
-     "unknown model 'teapot'"),
+     "no built-in model named 'teapot' and no stored one"),
     ({**TRACK, "dt": 1e-5, "duration": 100.0}, "dt", "steps"),
     ({"kind": "tune", "tune": [{"name": "speed"}]}, "tune.0.name", "amplitude"),
     ({"kind": "tune", "controller": {"amplitude": [0.1, 0.2]}}, "controller", "one value per joint"),

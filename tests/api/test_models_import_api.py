@@ -149,3 +149,25 @@ def test_a_control_graph_runs_on_a_stored_model_by_name(live_server) -> None:
         typo = client.post("/api/jobs", json={**spec, "model": "biped_copy", "graph": {
             **client.get("/api/graphs/simbicon_walk").json()["graph"], "initial": "nowhere"}})
         assert typo.status_code == 422
+
+
+def test_a_tracking_figure_takes_a_stored_model_by_name(live_server) -> None:
+    """A figure of a tracking scene may name an imported model; the job carries it inline and tracks as the
+    built-in it came from does (no contact: the ground does not matter), while a built-in stays a name."""
+    import json
+
+    from physanim.models import load_model, to_mjcf
+
+    spec = json.loads((Path(__file__).resolve().parents[2] / "examples" / "tracking_reference.json").read_text())
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        stored = client.post("/api/models", json={"format": "mjcf", "text": to_mjcf(load_model("double_pendulum")),
+                                                  "name": "pendulum_copy"})
+        assert stored.status_code == 201, stored.text
+        copy = {**spec, "objects": [{**spec["objects"][0], "model": "pendulum_copy"}]}
+        jobs = [client.post("/api/jobs", json=s).json()["id"] for s in (spec, copy)]
+        done = [finished(client, j) for j in jobs]
+        assert [d["status"] for d in done] == ["succeeded", "succeeded"], done
+        specs = [client.get(f"/api/jobs/{j}").json()["spec"]["objects"][0]["model"] for j in jobs]
+        assert specs[0] == "double_pendulum" and specs[1]["name"] == "pendulum_copy"
+        ends = [client.get(f"/api/jobs/{j}/result").json()["coordinates"] for j in jobs]
+        assert max(abs(ends[0][n][-1] - ends[1][n][-1]) for n in ("arm.shoulder", "arm.elbow")) < 1e-9

@@ -15,7 +15,6 @@ from typing import Any, Literal
 from physanim.control.tracking.declaration import MotionReference, TrackingScenario
 from physanim.control.tracking.run import run_scene
 from physanim.control.tracking.scene import build_scene
-from physanim.models.library import load_model
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.tasks.base import Lookup, Solved, SpecBase, SpecReferenceError, TaskKind, with_examples
 
@@ -60,11 +59,11 @@ def resolve(spec: TrackingSpec, lookup: Lookup) -> TrackingSpec:
         found = lookup(ref.job or "")
         if found is None:
             raise SpecReferenceError(loc, f"no finished job {ref.job!r} with a Motion to track")
-        names = load_model(obj.model).coordinate_names()
+        names = obj.model.coordinate_names()
         coordinates = {n: v for n, v in (found.motion.get("coordinates") or {}).items() if n in names}
         if not coordinates:
             raise SpecReferenceError(loc, f"the Motion of job {ref.job!r} has none of the coordinates of model "
-                                           f"'{obj.model}' ({', '.join(names)})")
+                                           f"'{obj.model.name}' ({', '.join(names)})")
         reference = MotionReference(job=ref.job, times=found.motion["times"], coordinates=coordinates,
                                     interpolation=ref.interpolation)
         objects[k] = obj.model_copy(update={"reference": reference})

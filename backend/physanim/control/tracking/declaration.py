@@ -17,7 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 
 from physanim.control.paths import Interpolation, KeyframedPath
 from physanim.limits import DurationLimit, dt_within_step_limit
-from physanim.models.library import list_models, load_model
+from physanim.models.fields import ModelRef
 from physanim.motion.capture import MotionCapture
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
@@ -96,7 +96,7 @@ class Figure(BaseModel):
     model_config = _STRICT
     type: Literal["figure"]
     name: Name
-    model: str = Field(description="a built-in model")
+    model: ModelRef = Field(description="a built-in or stored (imported) model's name, or a whole model inline")
     origin: Vec3 = Field(default=(0.0, 0.0, 0.0), description="where its root joints sit in the world (m); models "
                                                               "with a floating base are placed by q0 instead")
     q0: dict[str, float] = Field(default_factory=dict, description="initial coordinates by name (others zero)")
@@ -109,20 +109,13 @@ class Figure(BaseModel):
                                               "a job's id, or a BVH clip {bvh, mapping, scale, interpolation}")
     end_effector: EndEffector | None = Field(default=None, description="cartesian: the point and its target")
 
-    @field_validator("model")
-    @classmethod
-    def _known(cls, name: str) -> str:
-        if name not in list_models():
-            raise ValueError(f"unknown model '{name}'; built-in models: {', '.join(list_models())}")
-        return name
-
     @field_validator("reference", mode="before", json_schema_input_type=MotionReference | MotionCapture | None)
     @classmethod
     def _from_bvh(cls, value: Any, info: ValidationInfo) -> Any:
         """A BVH clip becomes the reference's samples of the model's coordinates (the spec keeps those)."""
-        if isinstance(value, dict) and "bvh" in value and (name := info.data.get("model")) is not None:
+        if isinstance(value, dict) and "bvh" in value and (model := info.data.get("model")) is not None:
             clip = {k: v for k, v in value.items() if k != "interpolation"}
-            times, coordinates = MotionCapture.model_validate(clip).coordinates(load_model(name))
+            times, coordinates = MotionCapture.model_validate(clip).coordinates(model)
             samples = {"times": times.tolist(), "coordinates": {n: v.tolist() for n, v in coordinates.items()}}
             return samples | ({"interpolation": value["interpolation"]} if "interpolation" in value else {})
         return value
@@ -192,26 +185,26 @@ class TrackingScenario(BaseModel):
 
 def check_figure(fig: Any) -> None:
     """A figure's controller has what it needs (raises ValueError naming what is missing)."""
-    model = load_model(fig.model)
+    model = fig.model
     names = model.coordinate_names()
     unknown = sorted(set(fig.q0) - set(names)) + sorted(set(fig.joints or {}) - set(names)) + \
         sorted(set((fig.reference.coordinates or {}) if fig.reference else {}) - set(names))
     if unknown:
-        raise ValueError(f"model '{fig.model}' has no coordinate(s) {unknown}; it has {names}")
+        raise ValueError(f"model '{fig.model.name}' has no coordinate(s) {unknown}; it has {names}")
     if fig.controller == "none":
         return
     if model.nq != model.nv:
-        raise ValueError(f"model '{fig.model}' has ball or free joints; only controller 'none' can take it")
+        raise ValueError(f"model '{fig.model.name}' has ball or free joints; only controller 'none' can take it")
     driven = [a.joint for a in model.actuators]
     unactuated = [n for n in model.velocity_names() if driven.count(n) != 1]
     if unactuated:
         raise ValueError(f"controller '{fig.controller}' needs exactly one actuator on each coordinate; "
-                         f"{unactuated} of model '{fig.model}' have none or several")
+                         f"{unactuated} of model '{fig.model.name}' have none or several")
     if fig.controller == "cartesian":
         if fig.end_effector is None or fig.end_effector.target.size != 3:
             raise ValueError("controller 'cartesian' needs end_effector with a keyframed [x, y, z] target")
         if fig.end_effector.body not in [b.name for b in model.bodies]:
-            raise ValueError(f"model '{fig.model}' has no body '{fig.end_effector.body}'")
+            raise ValueError(f"model '{fig.model.name}' has no body '{fig.end_effector.body}'")
     elif (fig.joints is None) == (fig.reference is None):
         raise ValueError(f"controller '{fig.controller}' tracks a joint reference: give joints or reference")
     for name, path in (fig.joints or {}).items():
@@ -238,8 +231,8 @@ def check_rules(objects: list[Any], rules: list[Any]) -> None:
                 obj = kinds.get(anchor.object)
                 if obj is None:
                     raise ValueError(f"rule {k}: there is no object named '{anchor.object}'")
-                if obj.type == "figure" and anchor.body not in [b.name for b in load_model(obj.model).bodies]:
-                    raise ValueError(f"rule {k}: model '{obj.model}' of '{obj.name}' has no body '{anchor.body}'")
+                if obj.type == "figure" and anchor.body not in [b.name for b in obj.model.bodies]:
+                    raise ValueError(f"rule {k}: model '{obj.model.name}' of '{obj.name}' has no body '{anchor.body}'")
     lost = [o.name for o in objects if o.type == "particle" and o.target is None and o.name not in members]
     if lost:
         raise ValueError(f"particle(s) {lost} have no target and follow no leader: give a target or a formation")

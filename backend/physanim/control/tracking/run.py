@@ -11,7 +11,6 @@ from physanim.control.paths import sample_curve
 from physanim.control.recording import full_trajectory, motion_from_rollout
 from physanim.control.tracking.declaration import TrackingScenario
 from physanim.control.tracking.scene import Scene
-from physanim.models.library import load_model
 from physanim.motion import Handle, Motion, SolverReport
 from physanim.progress import ReportFn, StopFn
 from physanim.simulation import drive
@@ -41,7 +40,7 @@ def _references(scene: Scene, spec: TrackingScenario) -> dict[str, Any]:
 
 
 def _joint_reference(fig: Any) -> Any:
-    coords = load_model(fig.model).coordinate_names()
+    coords = fig.model.coordinate_names()
 
     def sample(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         out = [np.zeros((len(t), len(coords))) for _ in range(3)]

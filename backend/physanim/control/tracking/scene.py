@@ -20,7 +20,6 @@ from physanim.control.library import cartesian_servo, computed_torque, gravity_c
 from physanim.control.objects import particle_model
 from physanim.control.tracking.declaration import TrackingScenario
 from physanim.dynamics import figure as figures
-from physanim.models.library import load_model
 from physanim.models.merge import merge_models
 from physanim.models.schema import Model
 from physanim.simulation import ArticulatedPlant, PointSpring, Separation
@@ -29,7 +28,7 @@ from physanim.simulation import ArticulatedPlant, PointSpring, Separation
 def object_model(obj: Any, gravity: float) -> Model:
     if obj.type == "particle":
         return particle_model(mass=obj.mass, radius=obj.radius, max_force=obj.max_force, gravity=gravity)
-    model = load_model(obj.model)
+    model = obj.model
     bodies = [b.model_copy(update={"joint": b.joint.model_copy(update={"position": tuple(
         np.add(b.joint.position, obj.origin))})}) if b.parent is None and b.joint.type not in ("planar", "free") else b
         for b in model.bodies]
