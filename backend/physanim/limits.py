@@ -1,6 +1,7 @@
 """The server's limits on a task's size (steps, simulated time), enforced when a spec is validated, so a
 request never starts a job it cannot finish. The numbers live in settings."""
 
+import math
 from typing import Annotated
 
 from pydantic import AfterValidator, ValidationInfo
@@ -28,10 +29,12 @@ DurationLimit = Annotated[float, AfterValidator(_check_duration)]
 
 def step_count(duration: float, dt: float) -> int:
     """Steps of dt in duration, within the server's limit (a ValueError names both)."""
-    n = max(1, int(round(duration / dt)))
     limit = get_settings().max_steps
+    ratio = duration / dt  # inf for a dt of 5e-324 s, which int() cannot take
+    n = max(1, int(round(ratio))) if math.isfinite(ratio) else limit + 1
     if n > limit:
-        raise ValueError(f"{duration:g} s in steps of {dt:g} s is {n} steps; at most {limit} are allowed on this "
+        steps = n if math.isfinite(ratio) else "infinitely many"
+        raise ValueError(f"{duration:g} s in steps of {dt:g} s is {steps} steps; at most {limit} are allowed on this "
                          "server (use a longer step or a shorter duration)")
     return n
 

@@ -13,6 +13,7 @@ from physanim.api.deps import EngineDep, StoreDep
 from physanim.api.schemas import ErrorPublic, JobPublic, JobsPublic, ValidationErrorPublic
 from physanim.tasks import TaskSpec
 
+MAX_OFFSET = 10**9  # beyond any job count; an offset past a database's integers answered 500
 router = APIRouter(prefix="/jobs", tags=["jobs"])
 NOT_FOUND = {404: {"model": ErrorPublic, "description": "no such job"}}
 POLL_S = 0.1
@@ -28,7 +29,8 @@ def create_job(store: StoreDep, engine: EngineDep,
 
 
 @router.get("", response_model=JobsPublic, operation_id="jobs-list")
-def list_jobs(store: StoreDep, offset: int = Query(0, ge=0), limit: int = Query(20, ge=1, le=100)) -> JobsPublic:
+def list_jobs(store: StoreDep, offset: int = Query(0, ge=0, le=MAX_OFFSET), limit: int = Query(20, ge=1, le=100)
+              ) -> JobsPublic:
     """Jobs, newest first."""
     jobs, count = store.page(offset=offset, limit=limit)
     return JobsPublic(data=[JobPublic.of(j) for j in jobs], count=count)
@@ -57,9 +59,17 @@ async def job_events(request: Request, store: StoreDep, job_id: str,
     running: a job builds its solver before its first progress), one `progress` per solver iteration, then
     `status` with the final job."""
     await run_in_threadpool(services.get_job, store, job_id)
-    after = int(last_event_id) if last_event_id and last_event_id.isdigit() else 0
+    after = _event_id(last_event_id)
     return StreamingResponse(_event_stream(request, store, job_id, after), media_type="text/event-stream",
                              headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})
+
+
+def _event_id(header: str | None) -> int:
+    """The Last-Event-ID a reconnecting client sends: ASCII digits within the store's integers, else from the
+    start (str.isdigit also takes '²', which int() refuses)."""
+    if header is None or not (header.isascii() and header.isdigit()) or len(header) > 18:
+        return 0
+    return int(header)
 
 
 async def _event_stream(request: Request, store: StoreDep, job_id: str, after: int) -> AsyncIterator[str]:

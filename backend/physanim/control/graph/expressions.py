@@ -184,6 +184,8 @@ def parse(text: str) -> Node:
         return _Build().transform(tree)
     except UnexpectedInput as error:
         raise _describe(error, text) from None
+    except RecursionError:  # the tree is built recursively: ~500 nested unary minuses exhaust Python's stack
+        raise ExpressionError("the expression nests too deeply", 1) from None
     except VisitError as error:
         if isinstance(error.orig_exc, ExpressionError):
             raise error.orig_exc from None

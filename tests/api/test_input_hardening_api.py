@@ -1,0 +1,53 @@
+"""Input that answered 500 (issue 20's findings) is a 4xx naming the field, over a real server; the server
+keeps serving after each."""
+
+import json
+
+import httpx
+from support import wait_for_job
+
+
+def _error(response: httpx.Response, status: int = 422) -> str:
+    assert response.status_code == status, response.text
+    return response.json()["message"]
+
+
+def test_an_offset_past_any_integer_is_a_422_at_offset(live_server) -> None:
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        message = _error(client.get("/api/jobs", params={"limit": 22, "offset": 870949070671660711936}))
+        assert "offset" in message
+        assert client.get("/api/jobs", params={"offset": 10**9}).status_code == 200  # the largest allowed
+
+
+def test_a_step_of_5e_324_s_is_a_422_at_dt_not_an_overflow(live_server) -> None:
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        hybrid = {"kind": "hybrid", "model": "double_pendulum", "times": [0, 1, 2], "motion": {"shoulder": [0, 0.5, 0]},
+                  "dt": 5e-324}
+        assert "dt: 2 s in steps of" in _error(client.post("/api/jobs", json=hybrid))
+        assert "infinitely many steps" in _error(client.post("/api/jobs", json=hybrid))
+        simulate = {"kind": "simulate", "model": "pendulum", "duration": 1.0, "dt": 5e-324}
+        assert "dt:" in _error(client.post("/api/jobs", json=simulate))
+        assert client.get("/api/health").status_code == 200
+
+
+def test_a_condition_nested_past_the_stack_is_a_422_naming_it(live_server) -> None:
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        graph = client.get("/api/graphs/simbicon_walk").json()["graph"]
+        state = graph["states"][0]
+        deep = {**state, "transitions": [{**state["transitions"][0], "condition": "-" * 495 + "1 > 0"}]}
+        spec = {"kind": "control_graph", "model": "biped", "graph": {**graph, "states": [deep, *graph["states"][1:]]},
+                "duration": 1.0}
+        message = _error(client.post("/api/jobs", json=spec))
+        assert "graph.states.0.transitions.0.condition" in message and "nests too deeply" in message
+
+
+def test_a_last_event_id_that_is_no_ascii_number_streams_from_the_start(live_server) -> None:
+    """'²' is a digit to str.isdigit but not to int(): it answered 500."""
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        job = client.post("/api/jobs", json={"kind": "particle", "steps": 40}).json()
+        wait_for_job(client, job["id"], ("succeeded",))
+        for header in ("²".encode(), b"99999999999999999999999999", b"-3"):
+            with client.stream("GET", f"/api/jobs/{job['id']}/events", headers={"Last-Event-ID": header}) as r:
+                assert r.status_code == 200
+                lines = [line for line in r.iter_lines() if line.startswith("data: ")]
+            assert json.loads(lines[-1].removeprefix("data: "))["status"] == "succeeded"
