@@ -51,3 +51,13 @@ def test_a_last_event_id_that_is_no_ascii_number_streams_from_the_start(live_ser
                 assert r.status_code == 200
                 lines = [line for line in r.iter_lines() if line.startswith("data: ")]
             assert json.loads(lines[-1].removeprefix("data: "))["status"] == "succeeded"
+
+
+def test_a_job_id_holding_a_nul_is_a_404_and_a_warm_start_holding_one_a_422(live_server) -> None:
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        for path in ("/api/jobs/ab%00cd", "/api/jobs/ab%00cd/result", "/api/jobs/ab%00cd/events"):
+            assert client.get(path).status_code == 404, path
+        assert client.post("/api/jobs/ab%00cd/cancel").status_code == 404
+        spec = {"kind": "jump", "model": "luxo", "target": {"x": 0.3}, "warm_start": "ab\x00cd"}
+        message = _error(client.post("/api/jobs", json=spec))
+        assert message.startswith("warm_start:") and "is not a job id" in message

@@ -2,6 +2,8 @@
 
 from datetime import timedelta
 
+import pytest
+
 from physanim.jobs.store import JobStore, utcnow
 
 
@@ -17,3 +19,20 @@ def test_jobs_by_status_counted_listed_and_filtered_by_age(store: JobStore) -> N
     later = utcnow() + timedelta(seconds=1)
     assert [j.id for j in store.with_status("queued", created_before=later)] == [jobs[0].id, jobs[2].id]
     assert [j.id for j in store.with_status("queued", limit=1)] == [jobs[0].id]
+
+
+@pytest.mark.parametrize("engine", ["sqlite", "postgresql"])
+def test_an_id_that_cannot_be_a_job_never_reaches_the_database(engine: str, store: JobStore,
+                                                               request: pytest.FixtureRequest) -> None:
+    """PostgreSQL refuses a NUL byte in text: a job id holding one answered 500 on GET, result and cancel."""
+    if engine == "postgresql":
+        store = JobStore(request.getfixturevalue("postgres_url"))
+        store.migrate()
+    try:
+        job = store.create("particle", {"kind": "particle"})
+        for bad in ("ab\x00cd", job.id[:-1] + "\x00", "x" * 10_000, job.id.upper()):
+            assert store.get(bad) is None and store.result_json(bad) is None and store.warm_start_json(bad) is None
+        assert store.get(job.id) is not None
+    finally:
+        if engine == "postgresql":
+            store.close()

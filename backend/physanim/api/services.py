@@ -7,7 +7,7 @@ from pydantic import ValidationError
 
 from physanim import tasks
 from physanim.api.errors import Conflict, InvalidField, NotFound
-from physanim.jobs.store import Job, JobStore
+from physanim.jobs.store import Job, JobStore, is_job_id
 from physanim.models.schema import Model
 from physanim.motion import Motion
 from physanim.motion.export import FORMATS, Format, NotExportable
@@ -28,6 +28,10 @@ def submit_job(store: JobStore, engine: Engine, spec: Any) -> Job:
         job, text = store.get(job_id), store.result_json(job_id)
         return None if job is None or text is None else tasks.Reference(job.kind, json.loads(text))
 
+    warm = getattr(spec, "warm_start", None)
+    if isinstance(warm, str) and not is_job_id(warm):
+        raise InvalidField(("warm_start",), f"{warm[:40]!r} is not a job id (32 hexadecimal digits, as POST "
+                                            "/api/jobs answers)")
     try:
         spec = tasks.resolve(spec, lookup)
     except tasks.SpecReferenceError as error:

@@ -153,6 +153,11 @@ def make_engine(url: str) -> Engine:
     return create_engine(url, pool_pre_ping=True)
 
 
+def is_job_id(text: str) -> bool:
+    """Whether text can be a job's id: what `create` makes (uuid4().hex, 32 lowercase hex digits)."""
+    return len(text) == 32 and all(c in "0123456789abcdef" for c in text)
+
+
 class JobStore:
     """All reads and writes of jobs. Safe to use from several processes at once."""
 
@@ -186,6 +191,8 @@ class JobStore:
         return job
 
     def get(self, job_id: str) -> Job | None:
+        if not is_job_id(job_id):  # a NUL byte or a 10 kB string never reaches the database (PostgreSQL
+            return None  # refuses NUL in text: that was a 500)
         with self._session() as s:
             row = s.get(JobRow, job_id)
             return None if row is None else _snapshot(row)
@@ -271,12 +278,16 @@ class JobStore:
             return [(int(r[0]), str(r[1]), r[2]) for r in rows]
 
     def result_json(self, job_id: str) -> str | None:
+        if not is_job_id(job_id):
+            return None
         with self._session() as s:
             row = s.get(ResultRow, job_id)
             return None if row is None else row.motion
 
     def warm_start_json(self, job_id: str) -> tuple[str, str] | None:
         """(the job's kind, the warm-start state it left as JSON text), if it left one."""
+        if not is_job_id(job_id):
+            return None
         with self._session() as s:
             row = s.execute(select(JobRow.kind, ResultRow.warm_start).join(ResultRow, ResultRow.job_id == JobRow.id)
                             .where(JobRow.id == job_id)).first()
