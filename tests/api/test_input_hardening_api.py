@@ -61,3 +61,14 @@ def test_a_job_id_holding_a_nul_is_a_404_and_a_warm_start_holding_one_a_422(live
         spec = {"kind": "jump", "model": "luxo", "target": {"x": 0.3}, "warm_start": "ab\x00cd"}
         message = _error(client.post("/api/jobs", json=spec))
         assert message.startswith("warm_start:") and "is not a job id" in message
+
+
+def test_a_huge_bad_value_is_not_echoed_back_whole(live_server) -> None:
+    """A 1 MB string in a bad field came back twice (message and detail): now its first 80 characters."""
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        response = client.post("/api/jobs", json={"kind": "particle", "mass": "a" * 1_000_000})
+        message = _error(response)
+        assert message.startswith("mass: must be a valid number") and "(1000000 characters)" in message
+        assert len(response.content) < 2_000
+        short = _error(client.post("/api/jobs", json={"kind": "particle", "mass": -1}))
+        assert short == "mass: must be greater than 0 (got -1)"

@@ -38,6 +38,9 @@ class InvalidField(DomainError):
         self.loc = loc
 
 
+ECHO_CHARS = 80  # of a bad value repeated in an error
+
+
 def _sentence(error: dict[str, Any], kinds: list[str], field: str) -> str:
     kind, msg, value = error.get("type", ""), error.get("msg", ""), error.get("input")
     ctx = error.get("ctx", {}) or {}
@@ -66,8 +69,17 @@ def _sentence(error: dict[str, Any], kinds: list[str], field: str) -> str:
         return f"the request body is not valid JSON{at_text}" + (f": {where}" if where else "")
     text = msg.removeprefix("Value error, ").replace("Input should be", "must be")
     if isinstance(value, int | float | str | bool) and kind not in ("value_error",):
-        text += f" (got {value!r})"
+        text += f" (got {_quoted(value)})"
     return text
+
+
+def _quoted(value: int | float | str | bool) -> str:
+    """The value a field got, as the error repeats it: a long one shortened (a 20 MB string came back twice)."""
+    text = repr(value)
+    if len(text) <= ECHO_CHARS:
+        return text
+    size = f"{len(value)} characters" if isinstance(value, str) else f"{len(text)} digits"
+    return f"{text[:ECHO_CHARS]}... ({size})"
 
 
 def _field_path(loc: tuple[Any, ...], body: Any) -> list[str | int]:
