@@ -14,29 +14,19 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import statistics
 import sys
-import time
 from importlib import metadata
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from spacetime_bench import median_time  # noqa: E402
 from studio_bench import humanoid_walk  # noqa: E402
 
 from physanim.models.importers import import_model  # noqa: E402
 from physanim.models.library import load_model  # noqa: E402
 from physanim.motion import Motion  # noqa: E402
 from physanim.motion.export import FORMATS  # noqa: E402
-
-
-def median_time(fn, runs: int) -> tuple[float, object]:  # noqa: ANN001
-    times, out = [], None
-    for _ in range(runs):
-        started = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - started)
-    return statistics.median(times), out
 
 
 def import_files() -> list[tuple[str, str, Path]]:
