@@ -89,6 +89,8 @@ class LuxoJump(BaseModel):
     time_weight: float = Field(default=1.0, ge=0.0, le=1e4, description="cost per second of motion when free")
     base_mass_scale: float = Field(default=1.0, ge=0.25, le=4.0, description="factor on the base's mass and inertia")
     torque_scale: float = Field(default=1.0, gt=0.0, le=10.0, description="factor on the model's torque limits")
+    friction: float | None = Field(default=None, ge=0.0, le=5.0, description="friction coefficient the plan may use "
+                                   "(default: the ground's, 0.9); below it, a margin for a replay in simulation")
     transcription: TranscriptionName = Field(default="hermite_simpson")
     steps: int = Field(default=40, ge=12, le=600, description="time steps (intervals) in all, shared by duration")
     max_iterations: int = Field(default=500, ge=1, le=5000, description="IPOPT iteration limit")
@@ -162,7 +164,7 @@ def problem_of(spec: LuxoJump) -> Problem:
                             "bodies": ABOVE_FLOOR})
     objectives = [{"type": "torque_squared"}] + (
         [{"type": "duration", "weight": spec.time_weight}] if spec.free_durations else [])
-    return Problem.model_validate({"model": lamp(spec.base_mass_scale), "phases": phases,
+    return Problem.model_validate({"model": lamp(spec.base_mass_scale), "phases": phases, "friction": spec.friction,
                                    "constraints": constraints, "objectives": objectives})
 
 

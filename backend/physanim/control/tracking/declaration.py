@@ -3,8 +3,9 @@ keep them together.
 
 Objects: particles (a point mass with a PD servo towards its keyframed target), figures (a
 built-in model with computed torque or a joint PD servo tracking a joint reference, or a
-Cartesian servo pulling a body point along a keyframed path, or no controller at all: a
-passive object such as a carried bar). Coordination rules: `formation` (members follow the
+Cartesian servo pulling a body point along a keyframed path, or the time-varying LQR that replays
+a motion on any figure, floating base and underactuated ones in contact included (replay.py), or
+no controller at all: a passive object such as a carried bar). Coordination rules: `formation` (members follow the
 leader's path at fixed offsets), `separation` (particles closer than a radius push apart),
 `attach` (a stiff spring-damper between two body points: a grasp of a shared object).
 """
@@ -64,6 +65,9 @@ class MotionReference(BaseModel):
     coordinates: dict[str, list[float]] | None = Field(default=None, description="coordinate name -> value per "
                                                                                  "sample (rad or m)")
     interpolation: Interpolation = "cubic"
+    torques: dict[str, list[float]] | None = Field(default=None, description="actuator name -> torque per sample "
+                                                   "(N m, gear included): the motion's own, fed forward by 'lqr'; "
+                                                   "copied from a job's Motion with its coordinates")
 
     @model_validator(mode="after")
     def _shapes(self) -> MotionReference:
@@ -75,9 +79,9 @@ class MotionReference(BaseModel):
             return self
         if any(b <= a for a, b in zip(self.times, self.times[1:], strict=False)):
             raise ValueError("times must increase strictly")
-        bad = [n for n, v in self.coordinates.items() if len(v) != len(self.times)]
+        bad = [n for n, v in {**self.coordinates, **(self.torques or {})}.items() if len(v) != len(self.times)]
         if bad:
-            raise ValueError(f"coordinates {bad} need one value per time ({len(self.times)})")
+            raise ValueError(f"coordinates and torques {bad} need one value per time ({len(self.times)})")
         return self
 
     @property
@@ -92,6 +96,36 @@ class EndEffector(BaseModel):
     target: KeyframedPath = Field(description="keyframed [x, y, z] (m)")
 
 
+class Push(BaseModel):
+    model_config = _STRICT
+    body: str = Field(min_length=1, max_length=64, description="body of the model, pushed at its origin")
+    force: Vec3 = Field(description="world frame (N)")
+    start: float = Field(ge=0.0, le=1e4, description="s")
+    duration: float = Field(gt=0.0, le=1e4, description="s")
+
+
+class Mismatch(BaseModel):
+    """How the simulated world differs from the one the controller was designed for (its robustness)."""
+
+    model_config = _STRICT
+    masses: dict[str, Annotated[float, Field(ge=0.1, le=10.0)]] = Field(
+        default_factory=dict, description="body -> factor on its mass and inertia in the simulation only")
+    pushes: list[Push] = Field(default_factory=list, max_length=16, description="forces on bodies over time windows")
+
+
+class LqrWeights(BaseModel):
+    """The LQR's cost per second: position and velocity errors against effort (torque over its limit)."""
+
+    model_config = _STRICT
+    position: float = Field(default=100.0, gt=0.0, le=1e6, description="per (m or rad)^2 of a coordinate's error")
+    velocity: float = Field(default=1.0, ge=0.0, le=1e6, description="per (m/s or rad/s)^2")
+    effort: float = Field(default=1.0, gt=0.0, le=1e6, description="per (torque / its limit)^2")
+    final: float = Field(default=10.0, ge=0.0, le=1e6, description="the end state's error, as this many seconds "
+                                                                   "of the running cost")
+    iterations: int = Field(default=100, ge=0, le=500, description="iLQR iterations for the nominal (0: the gains "
+                                                                  "about the reference itself)")
+
+
 class Figure(BaseModel):
     model_config = _STRICT
     type: Literal["figure"]
@@ -100,7 +134,9 @@ class Figure(BaseModel):
     origin: Vec3 = Field(default=(0.0, 0.0, 0.0), description="where its root joints sit in the world (m); models "
                                                               "with a floating base are placed by q0 instead")
     q0: dict[str, float] = Field(default_factory=dict, description="initial coordinates by name (others zero)")
-    controller: Literal["computed_torque", "pd", "cartesian", "none"] = "computed_torque"
+    controller: Literal["computed_torque", "pd", "cartesian", "lqr", "none"] = Field(
+        default="computed_torque", description="lqr: replays `reference` on any figure (floating base, "
+        "underactuated, in contact): the iLQR nominal of the simulation and time-varying LQR gains about it")
     gains: Gains = Field(default_factory=lambda: Gains(kp=400.0, kd=40.0))
     gravity_compensation: bool = Field(default=True, description="pd and cartesian: add g(q) to the servo")
     joints: dict[str, KeyframedPath] | None = Field(default=None, description="reference per coordinate (one value "
@@ -108,6 +144,9 @@ class Figure(BaseModel):
     reference: MotionReference | None = Field(default=None, description="joint trajectories to track: samples, "
                                               "a job's id, or a BVH clip {bvh, mapping, scale, interpolation}")
     end_effector: EndEffector | None = Field(default=None, description="cartesian: the point and its target")
+    lqr: LqrWeights = Field(default_factory=LqrWeights, description="lqr: the cost the gains minimize")
+    mismatch: Mismatch | None = Field(default=None, description="lqr: the simulated world differs from the designed "
+                                                                "one (masses, pushes); the open-loop replay too")
 
     @field_validator("reference", mode="before", json_schema_input_type=MotionReference | MotionCapture | None)
     @classmethod
@@ -182,6 +221,20 @@ class TrackingScenario(BaseModel):
         check_rules(info.data.get("objects") or [], rules)
         return rules
 
+    @model_validator(mode="after")
+    def _replay_alone(self) -> TrackingScenario:
+        if any(getattr(o, "controller", None) == "lqr" for o in self.objects) and \
+                (len(self.objects) > 1 or self.coordination):
+            raise ValueError("a figure with controller 'lqr' is replayed alone: no other objects and no "
+                             "coordination rules beside it")
+        return self
+
+    @property
+    def replayed(self) -> Any:
+        """The figure an 'lqr' controller replays, if this scene is one."""
+        first = self.objects[0]
+        return first if getattr(first, "controller", None) == "lqr" else None
+
 
 def check_figure(fig: Any) -> None:
     """A figure's controller has what it needs (raises ValueError naming what is missing)."""
@@ -193,6 +246,11 @@ def check_figure(fig: Any) -> None:
         raise ValueError(f"model '{fig.model.name}' has no coordinate(s) {unknown}; it has {names}")
     if fig.controller == "none":
         return
+    if fig.controller == "lqr":
+        check_replay(fig)
+        return
+    if fig.mismatch is not None:
+        raise ValueError("mismatch is for controller 'lqr' (the others are not designed on a model to differ from)")
     if model.nq != model.nv:
         raise ValueError(f"model '{fig.model.name}' has ball or free joints; only controller 'none' can take it")
     driven = [a.joint for a in model.actuators]
@@ -210,6 +268,26 @@ def check_figure(fig: Any) -> None:
     for name, path in (fig.joints or {}).items():
         if path.size != 1:
             raise ValueError(f"the reference of '{name}' needs one value per keyframe, not {path.size}")
+
+
+def check_replay(fig: Any) -> None:
+    """An 'lqr' figure: a reference to replay, states the LQR can difference, actuators, known bodies."""
+    model = fig.model
+    if fig.reference is None:
+        raise ValueError("controller 'lqr' replays a motion: give reference (samples, a job's id or a BVH clip)")
+    if model.nq != model.nv:
+        raise ValueError(f"model '{model.name}' has ball or free joints (quaternion coordinates); controller 'lqr' "
+                         "takes planar, hinge and slide joints")
+    if not model.actuators:
+        raise ValueError(f"model '{model.name}' has no actuators: nothing for controller 'lqr' to drive")
+    actuators = [a.name for a in model.actuators]
+    unknown = sorted(set((fig.reference.torques or {}) if fig.reference.resolved else {}) - set(actuators))
+    if unknown:
+        raise ValueError(f"reference.torques: model '{model.name}' has no actuator(s) {unknown}; it has {actuators}")
+    bodies = [b.name for b in model.bodies]
+    for name in sorted(set(fig.mismatch.masses) | {p.body for p in fig.mismatch.pushes}) if fig.mismatch else ():
+        if name not in bodies:
+            raise ValueError(f"mismatch: model '{model.name}' has no body '{name}'; it has {bodies}")
 
 
 def check_rules(objects: list[Any], rules: list[Any]) -> None:
