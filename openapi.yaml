@@ -1542,8 +1542,11 @@ components:
           - computed_torque
           - pd
           - cartesian
+          - lqr
           - none
           title: Controller
+          description: 'lqr: replays `reference` on any figure (floating base, underactuated, in contact):
+            the iLQR nominal of the simulation and time-varying LQR gains about it'
           default: computed_torque
         gains:
           $ref: '#/components/schemas/Gains'
@@ -1572,6 +1575,15 @@ components:
           - $ref: '#/components/schemas/EndEffector'
           - type: 'null'
           description: 'cartesian: the point and its target'
+        lqr:
+          $ref: '#/components/schemas/LqrWeights'
+          description: 'lqr: the cost the gains minimize'
+        mismatch:
+          anyOf:
+          - $ref: '#/components/schemas/Mismatch'
+          - type: 'null'
+          description: 'lqr: the simulated world differs from the designed one (masses, pushes); the open-loop
+            replay too'
       additionalProperties: false
       type: object
       required:
@@ -3144,6 +3156,15 @@ components:
           title: Torque Scale
           description: factor on the model's torque limits
           default: 1.0
+        friction:
+          anyOf:
+          - type: number
+            maximum: 5.0
+            minimum: 0.0
+          - type: 'null'
+          title: Friction
+          description: 'friction coefficient the plan may use (default: the ground''s, 0.9); below it,
+            a margin for a replay in simulation'
         transcription:
           type: string
           enum:
@@ -3377,6 +3398,48 @@ components:
           - 1.5
           turn_when: 0.35
           velocity: 0.15
+    LqrWeights:
+      properties:
+        position:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Position
+          description: per (m or rad)^2 of a coordinate's error
+          default: 100.0
+        velocity:
+          type: number
+          maximum: 1000000.0
+          minimum: 0.0
+          title: Velocity
+          description: per (m/s or rad/s)^2
+          default: 1.0
+        effort:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Effort
+          description: per (torque / its limit)^2
+          default: 1.0
+        final:
+          type: number
+          maximum: 1000000.0
+          minimum: 0.0
+          title: Final
+          description: the end state's error, as this many seconds of the running cost
+          default: 10.0
+        iterations:
+          type: integer
+          maximum: 500.0
+          minimum: 0.0
+          title: Iterations
+          description: 'iLQR iterations for the nominal (0: the gains about the reference itself)'
+          default: 100
+      additionalProperties: false
+      type: object
+      title: LqrWeights
+      description: 'The LQR''s cost per second: position and velocity errors against effort (torque over
+        its limit).'
     MassSpringBody:
       properties:
         name:
@@ -3433,6 +3496,27 @@ components:
       title: MassSpringBody
       description: Point masses, spring-damper units (some of them muscles) and a surface. See the module's
         docstring.
+    Mismatch:
+      properties:
+        masses:
+          additionalProperties:
+            type: number
+            maximum: 10.0
+            minimum: 0.1
+          type: object
+          title: Masses
+          description: body -> factor on its mass and inertia in the simulation only
+        pushes:
+          items:
+            $ref: '#/components/schemas/Push'
+          type: array
+          maxItems: 16
+          title: Pushes
+          description: forces on bodies over time windows
+      additionalProperties: false
+      type: object
+      title: Mismatch
+      description: How the simulated world differs from the one the controller was designed for (its robustness).
     Model:
       properties:
         name:
@@ -3772,6 +3856,17 @@ components:
           - cubic
           title: Interpolation
           default: cubic
+        torques:
+          anyOf:
+          - additionalProperties:
+              items:
+                type: number
+              type: array
+            type: object
+          - type: 'null'
+          title: Torques
+          description: 'actuator name -> torque per sample (N m, gear included): the motion''s own, fed
+            forward by ''lqr''; copied from a job''s Motion with its coordinates'
       additionalProperties: false
       type: object
       title: MotionReference
@@ -4699,6 +4794,44 @@ components:
       required:
       - iteration
       title: ProgressPublic
+    Push:
+      properties:
+        body:
+          type: string
+          maxLength: 64
+          minLength: 1
+          title: Body
+          description: body of the model, pushed at its origin
+        force:
+          prefixItems:
+          - type: number
+          - type: number
+          - type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Force
+          description: world frame (N)
+        start:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: Start
+          description: s
+        duration:
+          type: number
+          maximum: 10000.0
+          exclusiveMinimum: 0.0
+          title: Duration
+          description: s
+      additionalProperties: false
+      type: object
+      required:
+      - body
+      - force
+      - start
+      - duration
+      title: Push
     PushSpec:
       properties:
         body:

@@ -3,9 +3,14 @@ Motion's coordinates into the spec when it is submitted, and the figure follows 
 the same samples typed in; a job that does not exist, or whose Motion has none of the figure's
 coordinates, is a 422 at `objects.0.reference.job`."""
 
+import json
+from pathlib import Path
+
 import httpx
 import numpy as np
 from support import wait_for_job
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 SWING = {"kind": "simulate", "model": "double_pendulum", "q0": {"shoulder": 1.0, "elbow": -0.5},
          "duration": 2.0, "dt": 0.001}
@@ -54,3 +59,26 @@ def test_a_reference_to_an_unusable_job_is_a_422_at_the_field(live_server) -> No
     [detail] = foreign.json()["detail"]
     assert detail["field"] == "objects.0.reference.job"
     assert "has none of the coordinates of model 'double_pendulum'" in detail["msg"]
+
+
+def test_a_spacetime_result_is_replayed_in_closed_loop_by_its_job_id(live_server) -> None:
+    """The acrobot's swing-up (spacetime) replayed by `controller: lqr`: the server copies the Motion's
+    coordinates and its actuator's torques (the feed-forward) into the spec, and the replay ends upright."""
+    swing_spec = json.loads((EXAMPLES / "spacetime_acrobot.json").read_text())
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        swing_job, swing = finished_motion(client, swing_spec)
+        end = swing["times"][-1]
+        spec = {"kind": "tracking", "duration": end + 1.0, "objects": [
+            {"type": "figure", "name": "acrobot", "model": "acrobot", "controller": "lqr",
+             "reference": {"job": swing_job["id"]}}]}
+        job, replay = finished_motion(client, spec)
+        bad = client.post("/api/jobs", json={**spec, "objects": [{**spec["objects"][0], "model": "humanoid"}]})
+    kept = job["spec"]["objects"][0]["reference"]
+    assert kept["torques"] == {"elbow_motor": swing["forces"]["elbow_motor"]}
+    assert kept["coordinates"]["shoulder"] == swing["coordinates"]["shoulder"]
+    assert abs(replay["coordinates"]["shoulder"][-1] - np.pi) < 0.05
+    assert replay["validity"]["acrobot.open_loop.final_body_error_m"] > 0.5
+    assert [g["name"] for g in replay["ghosts"]] == ["reference", "open_loop"]
+    assert bad.status_code == 422  # the humanoid turns in 3D: quaternion coordinates, which lqr does not take
+    [detail] = bad.json()["detail"]
+    assert detail["field"] == "objects.0" and "ball or free joints" in detail["msg"]

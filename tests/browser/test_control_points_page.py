@@ -1,7 +1,7 @@
 """Control-point spacetime in the studio: a bspline solution's control points on the coordinate plot,
 dragged with the mouse into keyframes (pose constraints) that the re-solved curve passes through; a
 spacetime window selected on the timeline and re-solved (the motion outside it unchanged); a
-composed motion's seams and ghosts drawn (a crafted Motion, and a transition job's); and the packed
+composed motion's seams and ghosts drawn (a crafted Motion, a transition job's, a closed-loop replay's); and the packed
 Motion carrying the new fields to the page."""
 
 import json
@@ -337,3 +337,22 @@ def test_the_packed_motion_carries_control_points_seams_and_ghosts(physanim_serv
     read = json.loads(run.stdout)
     for field in ("control_points", "seams", "ghosts"):
         assert read[field] == motion[field], field
+
+
+def test_a_closed_loop_replay_plays_against_its_reference_and_its_open_loop_ghosts(page: Page, physanim_server,
+                                                                                   console_errors, artifacts):
+    """`controller: lqr` (the biped squat, heavier and pushed): the replay is the figure, its reference and the
+    open-loop replay of the reference's torques are ghosts in the scene and dotted series on the plots."""
+    spec = json.loads((Path(__file__).resolve().parents[2] / "examples" / "tracking_biped_squat_replay.json")
+                      .read_text())
+    job, motion = solve_in_page(page, spec, "s.motion.ghosts?.length === 2")
+    assert [g["name"] for g in motion["ghosts"]] == ["reference", "open_loop"]
+    page.evaluate("physanim.pause()")
+    page.evaluate("physanim.seek(2.4)")  # the open-loop replay has fallen by now; the replay stands
+    for ghost in motion["ghosts"]:
+        look = page.evaluate(GHOST_LOOK, ghost["name"])
+        assert look and look["visible"] and look["meshes"], ghost["name"]
+        expect(page.locator("[data-plot=coordinates] .u-legend")).to_contain_text(f"base_y ({ghost['label']})")
+    page.wait_for_timeout(200)
+    page.locator(".app").screenshot(path=str(artifacts / "replay.png"))
+    assert unexpected(console_errors, allowed=RACE) == []
