@@ -70,6 +70,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobPublic'
+        '413':
+          description: the body is over the server's size limit (PHYSANIM_MAX_BODY_BYTES, 32 MiB by default)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '422':
           description: the spec is invalid
           content:

@@ -26,6 +26,8 @@ class Settings(BaseSettings):
         default_factory=lambda: max(1, (os.cpu_count() or 2) - 1), ge=1, description="embedded engine: jobs at once"
     )
     cancel_grace_s: float = Field(default=2.0, ge=0, description="seconds between the stop flag and the kill")
+    max_body_bytes: int = Field(default=32 * 2**20, ge=1024, description="request bodies over this many bytes are "
+                                                                        "refused with 413 before they are read")
     # Task limits, enforced at validation so a request never starts a job it cannot finish.
     max_steps: int = Field(default=200_000, ge=3, description="time samples per task")
     max_duration_s: float = Field(default=600.0, gt=0, description="simulated seconds per task")

@@ -72,3 +72,26 @@ def test_a_huge_bad_value_is_not_echoed_back_whole(live_server) -> None:
         assert len(response.content) < 2_000
         short = _error(client.post("/api/jobs", json={"kind": "particle", "mass": -1}))
         assert short == "mass: must be greater than 0 (got -1)"
+
+
+def test_a_body_over_the_size_limit_is_a_413_before_it_is_read(server_factory, tmp_path) -> None:
+    """Declared (Content-Length) or streamed (chunked), a body past PHYSANIM_MAX_BODY_BYTES is refused with a
+    sentence; a spec under it is taken, and the server keeps serving."""
+    server = server_factory(tmp_path / "small", PHYSANIM_MAX_BODY_BYTES="65536")
+    big = json.dumps({"kind": "particle", "steps": 40, "end": 1.0, "padding": "x" * 100_000}).encode()
+
+    def chunks():  # noqa: ANN202 (a generator body: httpx sends it chunked, without a Content-Length)
+        for k in range(0, len(big), 8192):
+            yield big[k:k + 8192]
+
+    with httpx.Client(base_url=server.url, timeout=30) as client:
+        declared = client.post("/api/jobs", content=big, headers={"content-type": "application/json"})
+        streamed = client.post("/api/jobs", content=chunks(), headers={"content-type": "application/json"})
+        fine = client.post("/api/jobs", json={"kind": "particle", "steps": 40, "end": 1.0})
+        health = client.get("/api/health")
+    for response in (declared, streamed):
+        assert response.status_code == 413, response.text
+        assert "over 65,536 bytes" in response.json()["detail"]
+    assert "transfer-encoding" not in declared.request.headers and "transfer-encoding" in streamed.request.headers
+    assert fine.status_code == 202 and health.status_code == 200
+    assert len(big) > 65536

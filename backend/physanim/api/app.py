@@ -7,6 +7,7 @@ from fastapi import FastAPI
 from fastapi.staticfiles import StaticFiles
 
 from physanim import __version__
+from physanim.api.body_limit import BodyLimit
 from physanim.api.errors import install_error_handlers
 from physanim.api.routes import bodies, graphs, health, jobs, models, packed, tasks
 from physanim.api.stored_models import stored_lookup
@@ -39,6 +40,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                   description="Control of physically-based animation: submit a task as JSON, follow the job, "
                               "fetch the Motion.")
     install_error_handlers(app, sorted(KINDS))
+    app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
     app.include_router(health.router, prefix="/api")
     app.include_router(jobs.router, prefix="/api")
     app.include_router(packed.router, prefix="/api")  # GET /api/jobs/{id}/result, as JSON or packed

@@ -21,7 +21,9 @@ KEEPALIVE_S = 15.0
 
 
 @router.post("", status_code=202, response_model=JobPublic, operation_id="jobs-create",
-             responses={422: {"model": ValidationErrorPublic, "description": "the spec is invalid"}})
+             responses={413: {"model": ErrorPublic, "description": "the body is over the server's size limit "
+                                                                   "(PHYSANIM_MAX_BODY_BYTES, 32 MiB by default)"},
+                        422: {"model": ValidationErrorPublic, "description": "the spec is invalid"}})
 def create_job(store: StoreDep, engine: EngineDep,
                spec: TaskSpec = Body(..., discriminator="kind")) -> JobPublic:  # noqa: B008 (FastAPI's default)
     """Queue a task; its spec's `kind` says which."""
