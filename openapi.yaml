@@ -3171,6 +3171,14 @@ components:
           title: Friction
           description: 'friction coefficient the plan may use (default: the ground''s, 0.9); below it,
             a margin for a replay in simulation'
+        contact_margin:
+          type: number
+          maximum: 50.0
+          minimum: 0.0
+          title: Contact Margin
+          description: 'N each of heel and toe push at least in every stance, inside the friction cone
+            by as much: a margin for a replay'
+          default: 0.0
         transcription:
           type: string
           enum:

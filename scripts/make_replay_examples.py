@@ -1,7 +1,9 @@
 """Write the closed-loop replay examples with their reference inline, made by the project's own tasks:
 
-- examples/tracking_luxo_replay.json: the Luxo jump to 0.4 m (`jump`, Hermite-Simpson, 40 steps) replayed
-  on the simulated floor by the time-varying LQR (`controller: lqr`), held 1 s after it lands;
+- examples/tracking_luxo_replay.json: the Luxo jump to 0.4 m (`jump`, Hermite-Simpson, 40 steps, planned
+  with heel and toe pushing at least 1 N and that far inside the friction cone: the margin a replay on the
+  soft floor needs) replayed by the time-varying LQR (`controller: lqr`, the end state weighed as 100 s of
+  the running cost: where it lands matters most), held 1 s after it lands;
 - examples/tracking_biped_squat_replay.json: the squat of examples/inverse_biped_squat.json (inverse
   dynamics with contact) replayed by the planar biped standing on its own feet, its torso 10 % heavier
   in the simulation than in the design and pushed from behind.
@@ -32,8 +34,8 @@ def solved(spec: dict) -> dict:
 def reference(motion: dict, model: str) -> dict:
     """The Motion's coordinates and its actuators' torques (by actuator name, or by the actuated joint's
     name as inverse dynamics gives them), to the last digit, as `reference.job` would copy them: the
-    jump's replay design is sensitive to them (rounded to a millionth, its iLQR stalls 4-6 cm off instead of
-    landing within 5 mm; see docs/control.md)."""
+    jump's replay design is sensitive to them (rounded to a millionth, it lands 4.9 cm off instead of 1.4 cm;
+    see docs/control.md)."""
     forces = motion["forces"]
     torques = {a.name: forces.get(a.name, forces.get(a.joint)) for a in load_model(model).actuators}
     return {"times": motion["times"], "coordinates": motion["coordinates"],
@@ -47,9 +49,9 @@ def write(name: str, spec: dict) -> None:
 
 
 def luxo() -> None:
-    jump = solved({"kind": "jump", "model": "luxo", "target": {"x": 0.4}})
+    jump = solved({"kind": "jump", "model": "luxo", "target": {"x": 0.4}, "contact_margin": 1.0})
     write("tracking_luxo_replay.json", {"kind": "tracking", "duration": round(jump["times"][-1] + 1.0, 6), "objects": [
-        {"type": "figure", "name": "lamp", "model": "luxo", "controller": "lqr",
+        {"type": "figure", "name": "lamp", "model": "luxo", "controller": "lqr", "lqr": {"final": 100},
          "reference": reference(jump, "luxo")}]})
 
 

@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from physanim.dynamics.figure import Figure
 from physanim.spacetime.problem import Problem, torque_limits
 from physanim.spacetime.transcription import Transcribed
+from physanim.spacetime.transcription.base import edges_per_point
 
 
 def variable_bounds(problem: Problem, tr: Transcribed) -> tuple[np.ndarray, np.ndarray]:
@@ -17,7 +19,10 @@ def variable_bounds(problem: Problem, tr: Transcribed) -> tuple[np.ndarray, np.n
     free = [p.bounds() for p in problem.phases if p.free]
     if free:
         lbx[tr.duration_index], ubx[tr.duration_index] = np.array(free, dtype=float).T
-    lbx[tr.edge_index] = 0.0  # the ground pushes, never pulls, within the friction cone
+    # the ground pushes, never pulls, within the friction cone; with a margin, each edge of a point's cone
+    # carries a share of it, so f_n >= margin and |f_t| <= mu (f_n - margin)
+    lbx[tr.edge_index] = problem.contact_margin / edges_per_point(Figure.of(problem.model)) \
+        if problem.contact_margin else 0.0
     model = problem.model
     coordinates, actuators = model.coordinate_names(), [a.name for a in model.actuators]
     for c in problem.constraints:

@@ -91,6 +91,8 @@ class LuxoJump(BaseModel):
     torque_scale: float = Field(default=1.0, gt=0.0, le=10.0, description="factor on the model's torque limits")
     friction: float | None = Field(default=None, ge=0.0, le=5.0, description="friction coefficient the plan may use "
                                    "(default: the ground's, 0.9); below it, a margin for a replay in simulation")
+    contact_margin: float = Field(default=0.0, ge=0.0, le=50.0, description="N each of heel and toe push at least "
+                                  "in every stance, inside the friction cone by as much: a margin for a replay")
     transcription: TranscriptionName = Field(default="hermite_simpson")
     steps: int = Field(default=40, ge=12, le=600, description="time steps (intervals) in all, shared by duration")
     max_iterations: int = Field(default=500, ge=1, le=5000, description="IPOPT iteration limit")
@@ -165,6 +167,7 @@ def problem_of(spec: LuxoJump) -> Problem:
     objectives = [{"type": "torque_squared"}] + (
         [{"type": "duration", "weight": spec.time_weight}] if spec.free_durations else [])
     return Problem.model_validate({"model": lamp(spec.base_mass_scale), "phases": phases, "friction": spec.friction,
+                                   "contact_margin": spec.contact_margin,
                                    "constraints": constraints, "objectives": objectives})
 
 

@@ -100,6 +100,10 @@ class Problem(BaseModel):
     objectives: list[Objective] = Field(default_factory=lambda: [Objective(type="torque_squared")], max_length=16)
     friction: float | None = Field(default=None, ge=0.0, le=10.0,
                                    description="Coulomb coefficient of stance contacts; default: the model's ground")
+    contact_margin: float = Field(
+        default=0.0, ge=0.0, le=1e4, description="N: every held contact point pushes at least this hard, and its "
+        "tangential force stays that far inside the friction cone (a margin for a replay on a soft floor: the "
+        "optimum otherwise unloads a heel to nothing and pushes on the cone's edge)")
     elastic_weight: float = Field(default=1e3, gt=0.0, le=1e8,
                                   description="cost per unit of violation of an elastic constraint")
     contact_height: Literal["zero", "as_posed"] = Field(

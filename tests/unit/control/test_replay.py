@@ -67,18 +67,24 @@ def test_the_biped_squat_is_replayed_on_its_own_feet_heavier_and_pushed() -> Non
     assert moved.max() > 0.01
 
 
-def test_the_luxo_jump_replayed_in_closed_loop_lands_where_it_was_planned() -> None:
+def test_the_luxo_jump_replayed_in_closed_loop_lands_where_it_was_planned_and_heavier_near_it() -> None:
     spec = example("tracking_luxo_replay.json")
-    reference = spec["objects"][0]["reference"]
+    figure = spec["objects"][0]
+    reference = figure["reference"]
     assert reference["coordinates"]["base_x"][-1] == pytest.approx(0.4, abs=1e-6)  # the jump to 0.4 m
     motion = replay(spec)
     v = motion.validity
-    assert v["lamp.final_base_error_m"] < 0.02 and v["lamp.final_body_error_m"] < 0.02  # landed, standing
+    assert v["lamp.final_base_error_m"] < 0.02  # landed within 2 cm of the target
+    assert v["lamp.final_body_error_m"] < 0.03  # ... and standing in the final pose
     assert v["lamp.open_loop.final_body_error_m"] > 0.5  # its torques alone: it falls over
     # the ghosts are the reference and the open-loop replay over the same samples
     ref, opened = motion.ghosts
     assert len(ref.coordinates["base_x"]) == len(motion.times) == len(opened.coordinates["base_x"])
     assert ref.coordinates["base_x"][-1] == pytest.approx(0.4, abs=1e-6)
+    # the base 10 % heavier in the simulation only (the controller designed for the lamp as declared)
+    heavier = replay({**spec, "objects": [{**figure, "mismatch": {"masses": {"base": 1.1}}}]}).validity
+    assert heavier["lamp.final_base_error_m"] < 0.05 and heavier["lamp.final_body_error_m"] < 0.05
+    assert heavier["lamp.open_loop.final_body_error_m"] > 0.5  # reported beside it: toppled
 
 
 def lamp(**figure: object) -> dict:

@@ -115,3 +115,21 @@ def test_a_heavier_base_changes_the_motion_visibly(jump) -> None:
     gap = max(np.max(np.abs(np.interp(times, light.t, light.q[:, j]) - np.interp(times, heavy.t, heavy.q[:, j])))
               for j in range(6)[joints])
     assert gap > 0.2  # radians: plainly visible
+
+
+def test_a_contact_margin_keeps_every_held_point_pushing_and_inside_the_cone() -> None:
+    """`contact_margin` 1 N: heel and toe each push at least 1 N at every stance sample (the optimum otherwise
+    unloads the heel to nothing before take-off), and the tangential force stays mu x 1 N per point inside the
+    friction cone; it still lands on the target."""
+    solution, _ = solve_jump(LuxoJump(target={"x": TARGET}, contact_margin=1.0))
+    assert solution.result.status == "succeeded", solution.result.return_status
+    mu = solution.problem.mu
+    for name in ("takeoff", "landing"):
+        f = solution.force[phase_samples(solution, name)]  # (S, point, xyz)
+        assert np.all(f[:, :, 1] >= 1.0 - 1e-6), name
+        assert np.all(np.abs(f[:, :, 0].sum(axis=1)) <= mu * (f[:, :, 1].sum(axis=1) - 2 * 1.0) + 1e-8), name
+    unloaded = LuxoJump(target={"x": TARGET})
+    plain, _ = solve_jump(unloaded)
+    assert plain.force[phase_samples(plain, "takeoff")][:, :, 1].min() < 0.5  # without it the heel lets go
+    landing = phase_samples(solution, "landing")[0]
+    assert solution.q[landing, 0] == pytest.approx(TARGET, abs=1e-6)

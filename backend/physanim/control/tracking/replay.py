@@ -197,10 +197,11 @@ def _design(fig: Any, replay: ReplayPlant, x0: np.ndarray, X_ref: np.ndarray, U_
     Q, R, Qf = weights(fig, figure, replay.dt)
     A, B = replay.jacobians(X_ref[:-1], U_ref)
     about_reference = riccati(A, B, Q, R, Qf)[0]
-    # iLQR starts from whichever tracks better: the LQR about the reference itself (linearized where the
+    # iLQR starts from whichever tracks best: the reference's torques open loop (a plan with margins is nearly
+    # a motion of the simulation already), the LQR about the reference itself (linearized where the
     # reference's feet touch the floor without pressing it, so it knows no contact), or a stiff joint servo
     # (which keeps a standing figure on its feet long enough to linearize it where it presses the floor)
-    starts = [about_reference, _servo_gains(figure, len(U_ref))]
+    starts = [np.zeros_like(about_reference), about_reference, _servo_gains(figure, len(U_ref))]
     costs = [_cost(*replay.run(x0, X_ref, U_ref, K), X_ref, U_ref, Q, R, Qf) for K in starts]
     K0 = starts[int(np.nanargmin(np.where(np.isfinite(costs), costs, np.inf)))] if np.isfinite(costs).any() \
         else about_reference
