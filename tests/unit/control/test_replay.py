@@ -116,3 +116,17 @@ def test_a_replayed_figure_stands_alone_and_a_mismatch_needs_lqr() -> None:
         tracking.TrackingSpec.model_validate({"kind": "tracking", "objects": [
             {**arm, "controller": "computed_torque", "joints": {"shoulder": {"keyframes": [{"time": 0, "value": [0]}]}},
              "mismatch": {"masses": {"upper": 1.1}}}]})
+
+
+def test_a_design_cut_short_by_a_stop_is_not_kept_for_the_next_run() -> None:
+    """The design is kept per process for a re-run; one stopped mid-way (a cancelled job) is not."""
+    t = np.linspace(0.0, 1.0, 21)
+    spec = tracking.TrackingSpec.model_validate({"kind": "tracking", "duration": 1.0, "objects": [
+        {"type": "figure", "name": "acrobot", "model": "acrobot", "controller": "lqr",
+         "reference": {"times": t.tolist(), "coordinates": {"shoulder": (0.4 * np.sin(np.pi * t)).tolist()}}}]})
+    stopped = tracking.solve(spec, should_stop=lambda: True).motion
+    assert stopped.solver.status == "cancelled" and stopped.validity["acrobot.design_iterations"] == 0
+    full = tracking.solve(spec).motion
+    assert full.solver.status == "succeeded" and full.validity["acrobot.design_iterations"] >= 1
+    again = tracking.solve(spec).motion  # kept: the same design
+    assert again.coordinates == full.coordinates

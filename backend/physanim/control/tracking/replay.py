@@ -184,11 +184,14 @@ def _servo_gains(figure: Figure, n: int) -> np.ndarray:
 def design(fig: Any, replay: ReplayPlant, x0: np.ndarray, X_ref: np.ndarray, U_ref: np.ndarray, *,
            report: ReportFn, should_stop: StopFn) -> Design:
     """The nominal and its gains, kept per process for this figure, reference and weights (a re-run with
-    another mismatch designs nothing)."""
+    another mismatch designs nothing); a design cut short by a stop is not kept."""
     key = hashlib.sha256(json.dumps([replay.plant.key, replay.dt, fig.lqr.model_dump()], default=str).encode()
                          + x0.tobytes() + X_ref.tobytes() + U_ref.tobytes()).hexdigest()
-    return cache.memo("control.replay_designs", key,
-                      lambda: _design(fig, replay, x0, X_ref, U_ref, report=report, should_stop=should_stop), size=8)
+    designs = cache.store("control.replay_designs", size=8)
+    if key in designs:
+        return designs.get(key, lambda: None)  # type: ignore[arg-type, return-value]
+    plan = _design(fig, replay, x0, X_ref, U_ref, report=report, should_stop=should_stop)
+    return plan if should_stop() else designs.get(key, lambda: plan)
 
 
 def _design(fig: Any, replay: ReplayPlant, x0: np.ndarray, X_ref: np.ndarray, U_ref: np.ndarray, *,
