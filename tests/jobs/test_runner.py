@@ -76,3 +76,25 @@ def test_a_jump_leaves_its_warm_start_beside_its_result_and_the_next_one_reads_i
     other_kind = claimed(store, {"kind": "jump", "steps": 24, "warm_start": particle})
     assert runner.run_job(store, other_kind, lambda: False) == "succeeded"
     assert not json.loads(store.result_json(other_kind))["solver_state"]["warm_started"]
+
+
+def test_a_crash_tells_the_client_why_without_traceback_or_paths_and_the_log_has_both(store: JobStore, monkeypatch,
+                                                                                         caplog) -> None:  # noqa: ANN001
+    """Issue 20: job errors showed server tracebacks and file paths to every client."""
+    source = "/work/main/.venv/lib/python3.11/site-packages/casadi/core/function.cpp"
+
+    def crash(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        raise RuntimeError(f"Error in Function::call for 'step' [MXFunction] at {source}:1401: NaN detected")
+
+    monkeypatch.setattr(tasks, "solve", crash)
+    job_id = claimed(store, ITERATING)
+    with caplog.at_level("ERROR", logger="physanim.jobs.runner"):
+        assert runner.run_job(store, job_id, lambda: False) == "failed"
+    error = store.get(job_id).error
+    assert error["code"] == "exception"
+    message = error["message"]
+    assert message.startswith("RuntimeError: Error in Function::call for 'step'") and "NaN detected" in message
+    assert "function.cpp:1401" in message and "/work" not in message and "site-packages" not in message
+    assert "Traceback" not in message and "File " not in message and job_id in message
+    [record] = [r for r in caplog.records if job_id in r.getMessage()]
+    assert record.exc_info is not None and source in str(record.exc_info[1])  # the operator sees it all

@@ -3,9 +3,10 @@
 Every engine calls `run_job` with a `should_stop`; it talks only to the store.
 """
 
+import logging
 import os
+import re
 import time
-import traceback
 from typing import Any
 
 from pydantic import BaseModel
@@ -14,6 +15,9 @@ from physanim import tasks
 from physanim.jobs.outcome import job_outcome
 from physanim.jobs.store import JobStore
 from physanim.progress import Progress, StopFn
+
+log = logging.getLogger(__name__)
+PATH = re.compile(r"(?:[A-Za-z]:)?(?:[/\\][^/\\\s:'\"()]+)+[/\\]([^/\\\s:'\"()]+)")
 
 
 def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: float | None = None) -> str:
@@ -42,7 +46,8 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
         if timed_out():  # e.g. RQ's own time limit, raised in the middle of a solver build
             store.fail_running(job_id, "timeout", f"the job ran past its time limit of {timeout_s:g} s ({err})")
         else:
-            store.fail_running(job_id, "exception", f"{type(err).__name__}: {err}\n{traceback.format_exc(limit=8)}")
+            log.exception("job %s failed", job_id)  # the traceback, for operators
+            store.fail_running(job_id, "exception", public_reason(err, job_id))
         return "failed"
     motion = solved.motion
     status, error = job_outcome(motion)
@@ -56,6 +61,13 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
     warm = None if solved.warm_start is None else solved.warm_start.model_dump_json()
     store.finish(job_id, status, error=error, motion_json=motion.model_dump_json(), warm_start_json=warm)
     return status
+
+
+def public_reason(err: BaseException, job_id: str) -> str:
+    """What a client is told of a crash: the exception's kind and words, with file paths cut to their file
+    names (a CasADi error names its C++ source by absolute path); the traceback goes to the server's log."""
+    words = PATH.sub(r"\1", str(err)).strip()
+    return f"{type(err).__name__}: {words} (the traceback is in the server's log under job {job_id})"
 
 
 def warm_start_state(store: JobStore, spec: Any) -> BaseModel | None:
