@@ -12,10 +12,15 @@ if TYPE_CHECKING:
     from physanim.models.schema import Model
 
 
+SHUTDOWN_GRACE_S = 2  # s a stop of `physanim serve` waits for open responses
+
+
 def _serve(args: argparse.Namespace) -> int:
     import uvicorn
 
-    uvicorn.run("physanim.api.app:create_app", factory=True, host=args.host, port=args.port, log_level="info")
+    # an event stream of a running job would otherwise hold the server up until the job ends
+    uvicorn.run("physanim.api.app:create_app", factory=True, host=args.host, port=args.port, log_level="info",
+                timeout_graceful_shutdown=SHUTDOWN_GRACE_S)
     return 0
 
 
