@@ -1,9 +1,7 @@
 """Write the closed-loop replay examples with their reference inline, made by the project's own tasks:
 
-- examples/tracking_luxo_replay.json: the Luxo jump to 0.4 m (`jump`, Hermite-Simpson, 40 steps, planned
-  with heel and toe pushing at least 1 N and that far inside the friction cone: the margin a replay on the
-  soft floor needs) replayed by the time-varying LQR (`controller: lqr`, the end state weighed as 100 s of
-  the running cost: where it lands matters most), held 1 s after it lands;
+- examples/tracking_luxo_replay.json: the Luxo jump to 0.4 m (`jump`, Hermite-Simpson, 40 steps) replayed
+  on the simulated floor by the time-varying LQR (`controller: lqr`), held 1 s after it lands;
 - examples/tracking_biped_squat_replay.json: the squat of examples/inverse_biped_squat.json (inverse
   dynamics with contact) replayed by the planar biped standing on its own feet, its torso 10 % heavier
   in the simulation than in the design and pushed from behind.
@@ -16,25 +14,23 @@ Run: .venv/bin/python scripts/make_replay_examples.py
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
-from physanim import tasks
-from physanim.models.library import load_model
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from make_transition_examples import solved  # noqa: E402
+
+from physanim import tasks  # noqa: E402
+from physanim.models.library import load_model  # noqa: E402
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-
-
-def solved(spec: dict) -> dict:
-    motion = tasks.solve(tasks.parse_spec(spec)).motion
-    if motion.solver.status != "succeeded":
-        raise RuntimeError(f"{spec['kind']}: {motion.solver.status}")
-    return motion.model_dump(mode="json")
 
 
 def reference(motion: dict, model: str) -> dict:
     """The Motion's coordinates and its actuators' torques (by actuator name, or by the actuated joint's
     name as inverse dynamics gives them), to the last digit, as `reference.job` would copy them: the
-    jump's replay design is sensitive to them (rounded to a millionth, it lands 4.9 cm off instead of 1.4 cm;
+    jump's replay design is sensitive to them (rounded to a millionth, it lands 6 cm off instead of 4 mm;
     see docs/control.md)."""
     forces = motion["forces"]
     torques = {a.name: forces.get(a.name, forces.get(a.joint)) for a in load_model(model).actuators}
@@ -49,9 +45,9 @@ def write(name: str, spec: dict) -> None:
 
 
 def luxo() -> None:
-    jump = solved({"kind": "jump", "model": "luxo", "target": {"x": 0.4}, "contact_margin": 1.0})
+    jump = solved({"kind": "jump", "model": "luxo", "target": {"x": 0.4}})
     write("tracking_luxo_replay.json", {"kind": "tracking", "duration": round(jump["times"][-1] + 1.0, 6), "objects": [
-        {"type": "figure", "name": "lamp", "model": "luxo", "controller": "lqr", "lqr": {"final": 100},
+        {"type": "figure", "name": "lamp", "model": "luxo", "controller": "lqr",
          "reference": reference(jump, "luxo")}]})
 
 

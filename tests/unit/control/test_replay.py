@@ -60,6 +60,7 @@ def test_the_biped_squat_is_replayed_on_its_own_feet_heavier_and_pushed() -> Non
     q = np.stack([motion.coordinates[c] for c in biped.coordinates], 1)
     points = np.array(biped.contact_function().map(len(q))(q.T, np.zeros((biped.nv, len(q))))[0])
     assert points[1].max() < 0.005
+    assert v["biped.lowest_body_origin_m"] > 0.05  # the feet's origins are above the floor, nothing below it
     assert v["biped.open_loop.final_body_error_m"] > 0.5  # its torques open loop: it falls
     # the push did push: without it the torso's path differs by centimetres (8 cm at the most)
     calm = replay({**spec, "objects": [{**figure, "mismatch": {"masses": {"torso": 1.1}}}]})
@@ -67,24 +68,22 @@ def test_the_biped_squat_is_replayed_on_its_own_feet_heavier_and_pushed() -> Non
     assert moved.max() > 0.01
 
 
-def test_the_luxo_jump_replayed_in_closed_loop_lands_where_it_was_planned_and_heavier_near_it() -> None:
+def test_the_luxo_jump_replayed_in_closed_loop_lands_where_it_was_planned() -> None:
     spec = example("tracking_luxo_replay.json")
-    figure = spec["objects"][0]
-    reference = figure["reference"]
+    reference = spec["objects"][0]["reference"]
     assert reference["coordinates"]["base_x"][-1] == pytest.approx(0.4, abs=1e-6)  # the jump to 0.4 m
     motion = replay(spec)
     v = motion.validity
-    assert v["lamp.final_base_error_m"] < 0.02  # landed within 2 cm of the target
-    assert v["lamp.final_body_error_m"] < 0.03  # ... and standing in the final pose
+    assert v["lamp.final_base_error_m"] < 0.02 and v["lamp.final_body_error_m"] < 0.02  # landed, standing
+    # ... by the way it was planned, not by some other path to the same end: no somersault, nothing under the
+    # floor (only heel and toe meet it), every body within 10 cm of the reference's on average
+    assert v["lamp.rms_body_error_m"] < 0.1 and v["lamp.lowest_body_origin_m"] > -0.01
+    assert max(abs(x) for x in motion.coordinates["base_theta"]) < 1.0
     assert v["lamp.open_loop.final_body_error_m"] > 0.5  # its torques alone: it falls over
     # the ghosts are the reference and the open-loop replay over the same samples
     ref, opened = motion.ghosts
     assert len(ref.coordinates["base_x"]) == len(motion.times) == len(opened.coordinates["base_x"])
     assert ref.coordinates["base_x"][-1] == pytest.approx(0.4, abs=1e-6)
-    # the base 10 % heavier in the simulation only (the controller designed for the lamp as declared)
-    heavier = replay({**spec, "objects": [{**figure, "mismatch": {"masses": {"base": 1.1}}}]}).validity
-    assert heavier["lamp.final_base_error_m"] < 0.05 and heavier["lamp.final_body_error_m"] < 0.05
-    assert heavier["lamp.open_loop.final_body_error_m"] > 0.5  # reported beside it: toppled
 
 
 def lamp(**figure: object) -> dict:

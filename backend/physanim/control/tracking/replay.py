@@ -324,6 +324,8 @@ def _motion(fig: Any, figure: Figure, spec: TrackingScenario, t: np.ndarray, X_r
         f"{name}.nominal_final_base_error_m": float(_body_errors(figure, plan.X[-1:, :nq], X_ref[-1:, :nq])[1][0]),
         f"{name}.design_iterations": float(plan.iterations),
     }
+    if figure.contacts:  # only contact points meet the floor: a body origin below it went through
+        validity[f"{name}.lowest_body_origin_m"] = float(min(p[:, 1].min() for p, _ in body_poses(figure, q).values()))
     if opened.status != "succeeded":
         validity[f"{name}.open_loop.failed_at_s"] = float(n_open * spec.dt)
     idx = frames(steps + 1, spec.dt)
