@@ -37,6 +37,7 @@ class RolloutProblem:
     columns: np.ndarray  # columns of W that a candidate's entries overwrite (every row)
     terms: list[ObjectiveTerm]
     layout: Layout
+    sources: np.ndarray | None = None  # the candidate's entry each column takes (one number, several columns)
 
     def evaluator(self) -> Evaluator:
         """What a worker process evaluates candidates with (any problem a pool takes has one)."""
@@ -52,7 +53,8 @@ class Evaluator:
     def rollout(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         p = self.problem
         W = p.W.copy()
-        W[:, p.columns] = np.asarray(x, dtype=float)
+        x = np.asarray(x, dtype=float)
+        W[:, p.columns] = x if p.sources is None else x[p.sources]
         return p.rollout(p.z0, W)
 
     def objective(self, x: np.ndarray) -> float:

@@ -5,7 +5,8 @@ for `duration` seconds per candidate; CMA-ES (control/tuning.py) minimizes the w
 objective terms over the parameters named in `tune`, generation after generation, with the
 rollouts spread over a pool of processes. With `skill`, it learns a skill table instead
 (move_forward at each grid velocity, and turn if a turn rate is given), for `locomotion`. With
-`graph`, it tunes a control graph's numbers (control/graph/tuning.py).
+`task`, it tunes the named numbers of another task's controller, a control graph's or a tracking
+scene's (control/tunable.py), for an objective in the same vocabulary (control/objectives.py).
 
 The result: the best controller's motion, and in solver_state the tuned controller as a
 reusable spec (`controller`), the skill table (`skills`) and the search (`search`). A later tune
@@ -20,12 +21,11 @@ from typing import Literal
 from pydantic import BaseModel, Field, ValidationInfo, field_validator, model_validator
 
 from physanim.control.creatures import CREATURES, Fluid, OscillatorSpec, TunedParameter, cached_gait_loop
-from physanim.control.graph import scenario as graphs
-from physanim.control.graph.tuning import GraphTuning, tune_graph
-from physanim.control.objectives import ObjectiveTerm
+from physanim.control.objectives import ObjectiveTerm, check_symbolic, check_terms
 from physanim.control.pool import available_cores
 from physanim.control.recording import gait_motion
 from physanim.control.skills import SkillGrid, forward_terms, learn_skills, tune_gait
+from physanim.control.tunable import TaskTuning, tune_task
 from physanim.control.tuning import CMASettings
 from physanim.limits import DurationLimit, dt_within_step_limit
 from physanim.motion import SolverReport
@@ -46,8 +46,11 @@ class TuneSpec(SpecBase):
         min_length=1, max_length=16, description="weighted terms, summed and minimized")
     skill: SkillGrid | None = Field(default=None, description="learn a skill table instead of one objective "
                                                                "(by CMA-ES)")
-    graph: GraphTuning | None = Field(default=None, description="tune a control graph's numbers instead of the "
-                                      "creature's gait (CMA-ES; `cma` and `processes` apply, the gait fields not)")
+    task: TaskTuning | None = Field(default=None, description="tune the numbers of another task's controller "
+                                    "instead of the creature's gait: a control_graph or a tracking spec (CMA-ES; "
+                                    "`cma` and `processes` apply, the gait fields not)")
+    graph: TaskTuning | None = Field(default=None, description="a control graph to tune: the same as `task` with a "
+                                     "control_graph spec (kept for specs written before `task`)")
     fluid: Fluid = Field(default_factory=Fluid)
     duration: DurationLimit = Field(default=5.0, gt=0.0, le=120.0, description="simulated time per rollout (s)")
     dt: float = Field(default=1e-3, ge=1e-4, le=1e-2, description="simulation step (s)")
@@ -80,21 +83,28 @@ class TuneSpec(SpecBase):
     @field_validator("objective")
     @classmethod
     def _terms(cls, terms: list[ObjectiveTerm], info: ValidationInfo) -> list[ObjectiveTerm]:
-        coordinates = CREATURES[info.data.get("creature", "swimmer")].load().coordinate_names()
-        for k, t in enumerate(terms):
-            if t.type == "upright" and t.coordinate not in coordinates:
-                raise ValueError(f"term {k} (upright) needs a coordinate, one of {coordinates}")
-            if t.type == "reach" and t.target is None:
-                raise ValueError(f"term {k} (reach) needs a target [x, y, z] (m)")
+        creature = info.data.get("creature", "swimmer")
+        check_terms(terms, CREATURES[creature].load().coordinate_names(), ["torque", "com", "heading"],
+                    f"the {creature}")
         return terms
 
     _steps_within_limit = field_validator("dt")(dt_within_step_limit)
 
     @model_validator(mode="after")
     def _one_target(self) -> TuneSpec:
-        if self.graph is not None and (self.skill is not None or self.method != "cma"):
-            raise ValueError("a control graph is tuned by CMA-ES alone: give `graph` without `skill` or `method`")
+        if self.graph is not None and self.task is not None:
+            raise ValueError("give `task` (or `graph`, its older name for a control graph), not both")
+        if self.graph is not None and self.graph.kind != "control_graph":
+            raise ValueError(f"graph.spec.kind: `graph` tunes a control graph; put a {self.graph.kind} spec in `task`")
+        if self.tuned_task is not None and (self.skill is not None or self.method != "cma"):
+            raise ValueError("a task's numbers are tuned by CMA-ES alone: give `task` without `skill` or `method`")
+        if self.method == "shooting":
+            check_symbolic(self.objective)
         return self
+
+    @property
+    def tuned_task(self) -> TaskTuning | None:
+        return self.task or self.graph
 
 
 class TuneWarmStart(BaseModel):
@@ -110,16 +120,16 @@ def structure_key(spec: TuneSpec) -> str:
 
 def prepare(spec: TuneSpec) -> None:
     """Build and compile the creature's closed loop (or the graph's step) in this process."""
-    if spec.graph is not None:
-        graphs.rollout_of(spec.graph.scenario())
+    if spec.tuned_task is not None:
+        spec.tuned_task.tunable().numbers()  # declared and built (a scene or a graph's step)
     else:
         cached_gait_loop(spec.creature, spec.dt, spec.integrator)
 
 
 def solve(spec: TuneSpec, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
           warm_start: TuneWarmStart | None = None) -> Solved:
-    if spec.graph is not None:
-        return _solve_graph(spec, spec.graph, report=report, should_stop=should_stop)
+    if spec.tuned_task is not None:
+        return _solve_task(spec, spec.tuned_task, report=report, should_stop=should_stop)
     started = time.perf_counter()
     gait = cached_gait_loop(spec.creature, spec.dt, spec.integrator)
     processes = spec.processes or available_cores()
@@ -162,24 +172,21 @@ def solve(spec: TuneSpec, *, report: ReportFn = no_report, should_stop: StopFn =
     return Solved(motion, TuneWarmStart(key=structure_key(spec), controller=best))
 
 
-def _solve_graph(spec: TuneSpec, tuning: GraphTuning, *, report: ReportFn, should_stop: StopFn) -> Solved:
-    """The best graph's motion (run once more with the tuned numbers); in solver_state the tuned numbers and
-    the tuned graph as a control_graph spec to run again."""
+def _solve_task(spec: TuneSpec, tuning: TaskTuning, *, report: ReportFn, should_stop: StopFn) -> Solved:
+    """The best candidate's motion (run once more with the tuned numbers); in solver_state the tuned numbers and
+    the task's spec with them in place (under its kind's name), to run again."""
     started = time.perf_counter()
-    search = tune_graph(tuning, generations=spec.cma.generations, population=spec.cma.population,
-                        sigma=spec.cma.sigma, seed=spec.cma.seed, processes=spec.processes or available_cores(),
-                        report=report, should_stop=should_stop)
+    search = tune_task(tuning, generations=spec.cma.generations, population=spec.cma.population,
+                       sigma=spec.cma.sigma, seed=spec.cma.seed, processes=spec.processes or available_cores(),
+                       report=report, should_stop=should_stop)
     result = search.result
     solver = SolverReport(name="cma-es", status=result.status, return_status=result.return_status,
                           iterations=result.generations, objective=result.objective,
                           wall_time_s=time.perf_counter() - started)
-    motion = graphs.graph_motion(search.spec, graphs.run(search.spec), kind="tune",
-                                 every=tuning.spec.get("output_every"), solver=solver)
+    motion = tuning.tunable().motion(search.tuned, solver)
     motion.validity = {**motion.validity, "objective": result.objective, "initial_objective": result.initial_objective,
                        "evaluations": float(result.evaluations)}
-    tuned_spec = {**tuning.spec, "kind": "control_graph",
-                  "parameters": {**tuning.spec.get("parameters", {}), **search.tuned}}
-    motion.solver_state = {**(motion.solver_state or {}), "tuned": search.tuned, "control_graph": tuned_spec,
+    motion.solver_state = {**(motion.solver_state or {}), "tuned": search.tuned, tuning.kind: search.spec,
                            "search": {"method": "cma", "history": result.history, "evaluations": result.evaluations,
                                       "sigma": result.sigma}}
     return Solved(motion)

@@ -16,7 +16,7 @@ from physanim.progress import ReportFn, StopFn
 from physanim.simulation import drive
 
 
-def _references(scene: Scene, spec: TrackingScenario) -> dict[str, Any]:
+def references(scene: Scene, spec: TrackingScenario) -> dict[str, Any]:
     """Per tracked object, a function of time -> (value, rate, acceleration) of its target."""
     objects = {o.name: o for o in spec.objects}
     leaders = {m: (r.leader, np.asarray(off)) for r in spec.coordination if r.type == "formation"
@@ -58,7 +58,7 @@ def _joint_reference(fig: Any) -> Any:
     return sample
 
 
-def _parameters(scene: Scene, spec: TrackingScenario) -> dict[str, Any]:
+def loop_parameters(scene: Scene, spec: TrackingScenario) -> dict[str, Any]:
     values: dict[str, Any] = {}
     for o in spec.objects:
         if o.name not in scene.tracked:
@@ -75,7 +75,7 @@ def _parameters(scene: Scene, spec: TrackingScenario) -> dict[str, Any]:
     return values
 
 
-def _initial_state(scene: Scene, spec: TrackingScenario) -> np.ndarray:
+def initial_state(scene: Scene, spec: TrackingScenario) -> np.ndarray:
     names = scene.model.coordinate_names()
     q0, v0 = np.zeros(scene.model.nq), np.zeros(scene.model.nv)
     for o in spec.objects:
@@ -104,9 +104,9 @@ def run_scene(scene: Scene, spec: TrackingScenario, *, report: ReportFn, should_
               started: float) -> Motion:
     loop = scene.loop
     n = int(round(spec.duration / loop.dt))
-    refs, params = _references(scene, spec), loop.parameter_vector(_parameters(scene, spec))
+    refs, params = references(scene, spec), loop.parameter_vector(loop_parameters(scene, spec))
     W = loop.inputs(n, refs, params)
-    z0 = _initial_state(scene, spec)
+    z0 = initial_state(scene, spec)
     # report and look at the stop flag every simulated second
     run = drive(loop.compiled, z0, W, dt=loop.dt, report=report, should_stop=should_stop,
                 segment=max(1, int(round(1.0 / loop.dt))))

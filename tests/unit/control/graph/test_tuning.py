@@ -1,4 +1,5 @@
-"""Tuning a control graph's numbers with the `tune` task: the terms are what they say on known arrays;
+"""Tuning a control graph's numbers with the `tune` task: the shared objective terms are what they say on
+known arrays;
 CMA-ES finds a foot-placement gain that makes the hopper hold a commanded speed it could not hold,
 and the tuned graph, run again as a control_graph job, moves at that speed (measured from its own
 coordinates); one process or two give the same answer; a bad request names what is wrong."""
@@ -10,25 +11,41 @@ import pydantic
 import pytest
 
 from physanim import tasks
-from physanim.control.graph.tuning import GraphTerm, objective_of, term_value
+from physanim.control.objectives import Layout, ObjectiveTerm, evaluate_terms, term_values
 
 DT = 0.01
-COLUMNS = {"x": 0, "y": 1}
 
 
 def test_each_term_on_a_known_rollout() -> None:
-    t = np.arange(101) * DT  # 1 s: x moves at 2 m/s, y dips below 0.5 in the second half
-    q = np.column_stack([2.0 * t, np.where(t < 0.5, 0.6, 0.4)])
-    u = np.full((100, 2), 3.0)
-    assert term_value(GraphTerm(type="speed", coordinate="x", value=1.5), q, u, DT, COLUMNS) == pytest.approx(0.25)
-    assert term_value(GraphTerm(type="distance", coordinate="x", after=0.5), q, u, DT, COLUMNS) == pytest.approx(-1.0)
-    assert term_value(GraphTerm(type="effort"), q, u, DT, COLUMNS) == pytest.approx(18.0)
-    assert term_value(GraphTerm(type="upright", coordinate="y", value=0.5), q, u, DT, COLUMNS) == pytest.approx(0.01)
-    below = np.mean(np.where(t < 0.5, 0.0, 0.1 ** 2))  # 0.1 m short of 0.5 in the second half only
-    assert term_value(GraphTerm(type="height", coordinate="y", value=0.5), q, u, DT, COLUMNS) == pytest.approx(below)
-    terms = [GraphTerm(type="effort", weight=0.5), GraphTerm(type="distance", coordinate="x", weight=2.0)]
-    assert objective_of(terms, q, u, DT, COLUMNS, finished=True) == pytest.approx(0.5 * 18.0 - 2.0 * 2.0)
-    assert objective_of(terms, q, u, DT, COLUMNS, finished=False) == 1e30  # a diverged rollout
+    """1 s of a figure whose coordinate x moves at 2 m/s while y dips below 0.5 in the second half; its centre
+    of mass rises from 1 m at 1 m/s along the heading pi/2 (so along +y); one tracked error of 0.1."""
+    t = np.arange(1, 101) * DT  # states after each step
+    Z = np.column_stack([2.0 * t, np.where(t <= 0.5, 0.6, 0.4)])
+    ts = np.arange(100) * DT  # outputs at each step's start
+    Y = np.column_stack([np.full((100, 2), 3.0), np.zeros(100), ts + 1.0, np.full(100, 0.3),
+                         np.full(100, np.pi / 2), np.full(100, 0.1)])
+    layout = Layout(dt=DT, y={"torque": (0, 2), "com": (2, 5), "heading": (5, 6), "error:arm": (6, 7)},
+                    coordinates={"x": 0, "y": 1})
+
+    def value(**term: object) -> float:
+        return term_values([ObjectiveTerm(**term)], layout, Y, Z)[f"0:{term['type']}"]
+    assert value(type="speed", coordinate="x", value=1.5) == pytest.approx(0.25)
+    assert value(type="distance", coordinate="x", after=0.5) == pytest.approx(-2.0 * 0.49)
+    assert value(type="speed", value=0.5) == pytest.approx(0.25)  # the centre of mass, along its heading
+    assert value(type="distance") == pytest.approx(-0.99)
+    assert value(type="effort") == pytest.approx(18.0)
+    assert value(type="upright", coordinate="y", value=0.5) == pytest.approx(0.01)
+    below = np.mean(np.where(t <= 0.5, 0.0, 0.1 ** 2))  # 0.1 m short of 0.5 in the second half only
+    assert value(type="height", coordinate="y", value=0.5) == pytest.approx(below)
+    short = np.mean((ts + 1.0 - 1.5).clip(max=0.0) ** 2)  # the centre of mass is below 1.5 m for 0.5 s
+    assert value(type="height", value=1.5) == pytest.approx(short)
+    assert value(type="heading", value=1.0) == pytest.approx((np.pi / 2 - 1.0) ** 2)
+    assert value(type="turn_rate", value=0.1) == pytest.approx(0.01)
+    assert value(type="tracking") == pytest.approx(0.01) == value(type="tracking", object="arm")
+    assert value(type="reach", target=(0.0, 2.0, 0.3)) == pytest.approx(0.01 ** 2)
+    terms = [ObjectiveTerm(type="effort", weight=0.5), ObjectiveTerm(type="speed", coordinate="x", weight=2.0)]
+    assert evaluate_terms(terms, layout, Y, Z) == pytest.approx(0.5 * 18.0 + 2.0 * 4.0)
+    assert evaluate_terms(terms, layout, Y * np.nan, Z) == 1e30  # a diverged rollout
 
 
 def test_a_search_over_one_number_converges() -> None:
@@ -86,11 +103,13 @@ def refused(change: dict) -> str:
 
 
 def test_bad_requests_name_what_is_wrong() -> None:
-    assert "'placement_gian' not a number of this graph" in refused(
+    assert "graph.parameters: Value error, item 0: 'placement_gian' is not a number of this control graph" in refused(
         {"parameters": [{"name": "placement_gian", "lower": 0.0, "upper": 0.3}]})
     assert "'base_z' is not a coordinate" in refused(
         {"objective": [{"type": "speed", "coordinate": "base_z", "value": 1.0}]})
-    assert "spec.graph" in refused({"spec": {"graph": "no_such_preset"}})
+    assert "graph.spec: Value error, graph: there is no graph preset named 'no_such_preset'" in refused(
+        {"spec": {"graph": "no_such_preset"}})
     assert "lower (0.3) must be below upper (0.1)" in refused(
         {"parameters": [{"name": "thrust", "lower": 0.3, "upper": 0.1}]})
-    assert "a speed term needs a coordinate" in refused({"objective": [{"type": "speed", "value": 1.0}]})
+    assert "this control graph tracks nothing" in refused({"objective": [{"type": "tracking"}]})
+    assert "an upright term needs a coordinate" in refused({"objective": [{"type": "upright"}]})
