@@ -2225,34 +2225,6 @@ components:
       - condition
       title: GraphEdge
       description: 'A transition of a control graph: from a state to another when its condition holds.'
-    GraphParameter:
-      properties:
-        name:
-          type: string
-          maxLength: 200
-          minLength: 1
-          title: Name
-        lower:
-          type: number
-          maximum: 1000000.0
-          minimum: -1000000.0
-          title: Lower
-        upper:
-          type: number
-          maximum: 1000000.0
-          minimum: -1000000.0
-          title: Upper
-      additionalProperties: false
-      type: object
-      required:
-      - name
-      - lower
-      - upper
-      title: GraphParameter
-      description: 'A number of the graph to tune, by its name in the parameter vector (a graph parameter
-        such as
-
-        ''thrust'', or a law''s number such as ''flight.hip.kp''), searched within [lower, upper].'
     GraphPreset:
       properties:
         name:
@@ -2330,58 +2302,6 @@ components:
       - target
       title: GraphSwitch
       description: A transition taken during the motion.
-    GraphTerm:
-      properties:
-        type:
-          type: string
-          enum:
-          - speed
-          - distance
-          - effort
-          - upright
-          - height
-          title: Type
-        coordinate:
-          anyOf:
-          - type: string
-          - type: 'null'
-          title: Coordinate
-          description: 'speed, distance, upright, height: a coordinate of the model, e.g. ''base_x'''
-        value:
-          type: number
-          maximum: 1000.0
-          minimum: -1000.0
-          title: Value
-          description: 'speed: m/s; upright, height: the coordinate''s'
-          default: 0.0
-        weight:
-          type: number
-          maximum: 1000000.0
-          minimum: -1000000.0
-          title: Weight
-          default: 1.0
-        after:
-          type: number
-          maximum: 1000.0
-          minimum: 0.0
-          title: After
-          description: measure from this time on (s)
-          default: 0.0
-      additionalProperties: false
-      type: object
-      required:
-      - type
-      title: GraphTerm
-      description: 'One objective term over a graph''s rollout, measured from `after` s to the end. speed:
-        (mean rate of
-
-        `coordinate` - value)^2 ((m/s)^2); distance: minus the coordinate''s travel (m); effort: mean
-        squared
-
-        actuator control (N^2 m^2); upright: mean squared deviation of the coordinate from value; height:
-        mean
-
-        squared shortfall of the coordinate below value (m^2), 0 while it stays above (a fall costs).'
     GraphTrace:
       properties:
         states:
@@ -2414,40 +2334,6 @@ components:
       - switches
       title: GraphTrace
       description: A control graph and the path the motion took through it (for drawing and highlighting).
-    GraphTuning:
-      properties:
-        spec:
-          additionalProperties: true
-          type: object
-          title: Spec
-          description: 'a control_graph spec (its `kind` may be left out): graph, model, q0, v0, pushes,
-            duration, dt, integrator'
-        parameters:
-          items:
-            $ref: '#/components/schemas/GraphParameter'
-          type: array
-          maxItems: 32
-          minItems: 1
-          title: Parameters
-        objective:
-          items:
-            $ref: '#/components/schemas/GraphTerm'
-          type: array
-          maxItems: 16
-          minItems: 1
-          title: Objective
-          description: weighted terms, summed, minimized
-      additionalProperties: false
-      type: object
-      required:
-      - spec
-      - parameters
-      - objective
-      title: GraphTuning
-      description: 'A control graph to tune: its spec (as a control_graph job takes it), the numbers to
-        search and the
-
-        objective over one rollout of `spec.duration`.'
     GroundClearance:
       properties:
         name:
@@ -2616,6 +2502,41 @@ components:
       - engine
       - running_jobs
       title: HealthPublic
+    HopSeek:
+      properties:
+        target:
+          type: number
+          maximum: 100.0
+          minimum: -100.0
+          title: Target
+          description: x of the point on the floor to hop to (m)
+        velocity:
+          type: number
+          maximum: 5.0
+          exclusiveMinimum: 0.0
+          title: Velocity
+          description: cruising speed (m/s)
+          default: 0.75
+        arrive_radius:
+          type: number
+          maximum: 10.0
+          exclusiveMinimum: 0.0
+          title: Arrive Radius
+          description: arrived within this distance (m)
+          default: 0.2
+        hold:
+          type: number
+          maximum: 60.0
+          minimum: 0.0
+          title: Hold
+          description: hop in place at the target this long (s)
+          default: 3.0
+      additionalProperties: false
+      type: object
+      required:
+      - target
+      title: HopSeek
+      description: Hop to a point on the floor and stop there, hopping in place.
     HybridSpec:
       properties:
         kind:
@@ -3329,8 +3250,11 @@ components:
           title: Kind
         creature:
           type: string
-          const: swimmer
+          enum:
+          - swimmer
+          - hopper
           title: Creature
+          description: the swimmer (in water) or Raibert's planar hopper (under its control graph)
           default: swimmer
         skills:
           anyOf:
@@ -3365,7 +3289,11 @@ components:
         seek:
           anyOf:
           - $ref: '#/components/schemas/physanim__control__supervisor__Seek'
+          - $ref: '#/components/schemas/HopSeek'
           - type: 'null'
+          title: Seek
+          description: 'the swimmer: a point in the plane to swim to; the hopper: a point on the floor
+            (x) to hop to and stop at'
         duration:
           type: number
           exclusiveMinimum: 0.0
@@ -4221,9 +4149,12 @@ components:
           - distance
           - speed
           - turn_rate
+          - heading
           - effort
-          - reach
+          - tracking
           - upright
+          - reach
+          - height
           title: Type
         weight:
           type: number
@@ -4237,7 +4168,8 @@ components:
           maximum: 1000.0
           minimum: -1000.0
           title: Value
-          description: 'speed: m/s; turn_rate: rad/s; upright: the coordinate''s upright value'
+          description: 'speed: m/s; turn_rate: rad/s; heading: rad; upright, height: the coordinate''s
+            (m or rad)'
           default: 0.0
         target:
           anyOf:
@@ -4254,9 +4186,18 @@ components:
         coordinate:
           anyOf:
           - type: string
+            maxLength: 200
           - type: 'null'
           title: Coordinate
-          description: 'upright: the coordinate that should stay at value'
+          description: 'distance, speed, upright, height: a coordinate of the model, e.g. ''base_x'' (upright
+            needs one)'
+        object:
+          anyOf:
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Object
+          description: 'tracking: the tracked object''s name; default every tracked object'
         after:
           type: number
           maximum: 1000.0
@@ -4269,14 +4210,25 @@ components:
       required:
       - type
       title: ObjectiveTerm
-      description: 'One term. distance: minus the displacement of the centre of mass along the initial
-        heading (m);
+      description: 'One term. distance: minus the travel (m) of `coordinate`, or of the centre of mass
+        along the initial
 
-        speed: (forward speed - value)^2 ((m/s)^2); turn_rate: (heading rate - value)^2 ((rad/s)^2);
+        heading; speed: (mean rate of `coordinate`, or forward speed of the centre of mass, - value)^2
 
-        effort: mean squared applied torque (N^2 m^2); reach: squared distance of the centre of mass
+        ((m/s)^2); turn_rate: (heading rate - value)^2 ((rad/s)^2); heading: (final heading - value)^2
 
-        from `target` at the end (m^2); upright: mean squared deviation of `coordinate` from value.'
+        (rad^2); effort: mean squared applied torque (N^2 m^2); tracking: mean squared tracking error
+        of
+
+        `object` (or the sum over every tracked object; m^2 or rad^2); upright: mean squared deviation
+        of
+
+        `coordinate` from value; reach: squared distance of the centre of mass from `target` at the end
+
+        (m^2); height: mean squared shortfall of `coordinate` (or the centre of mass''s height) below
+        value
+
+        (m^2), 0 while it stays above, so a fall costs.'
     ObstacleSpec:
       properties:
         height:
@@ -5866,6 +5818,39 @@ components:
       - description
       - spec_schema
       title: TaskKind
+    TaskTuning:
+      properties:
+        spec:
+          additionalProperties: true
+          type: object
+          title: Spec
+          description: a control_graph or tracking spec; its `kind` says which (default control_graph)
+        parameters:
+          items:
+            $ref: '#/components/schemas/TunedNumber'
+          type: array
+          maxItems: 32
+          minItems: 1
+          title: Parameters
+        objective:
+          items:
+            $ref: '#/components/schemas/ObjectiveTerm'
+          type: array
+          maxItems: 16
+          minItems: 1
+          title: Objective
+          description: weighted terms, summed, minimized
+      additionalProperties: false
+      type: object
+      required:
+      - spec
+      - parameters
+      - objective
+      title: TaskTuning
+      description: 'A task to tune: its spec (as a job of that kind takes it; `kind` control_graph or
+        tracking, default
+
+        control_graph), the numbers to search and the objective over one run of the spec.'
     Thrust:
       properties:
         type:
@@ -6206,12 +6191,18 @@ components:
           - $ref: '#/components/schemas/SkillGrid'
           - type: 'null'
           description: learn a skill table instead of one objective (by CMA-ES)
+        task:
+          anyOf:
+          - $ref: '#/components/schemas/TaskTuning'
+          - type: 'null'
+          description: 'tune the numbers of another task''s controller instead of the creature''s gait:
+            a control_graph or a tracking spec (CMA-ES; `cma` and `processes` apply, the gait fields not)'
         graph:
           anyOf:
-          - $ref: '#/components/schemas/GraphTuning'
+          - $ref: '#/components/schemas/TaskTuning'
           - type: 'null'
-          description: tune a control graph's numbers instead of the creature's gait (CMA-ES; `cma` and
-            `processes` apply, the gait fields not)
+          description: 'a control graph to tune: the same as `task` with a control_graph spec (kept for
+            specs written before `task`)'
         fluid:
           $ref: '#/components/schemas/Fluid'
         duration:
@@ -6274,6 +6265,34 @@ components:
       - kind
       title: TuneSpec
       description: Tune a creature's gait by CMA-ES over rollouts.
+    TunedNumber:
+      properties:
+        name:
+          type: string
+          maxLength: 200
+          minLength: 1
+          title: Name
+        lower:
+          type: number
+          maximum: 1000000.0
+          minimum: -1000000.0
+          title: Lower
+        upper:
+          type: number
+          maximum: 1000000.0
+          minimum: -1000000.0
+          title: Upper
+      additionalProperties: false
+      type: object
+      required:
+      - name
+      - lower
+      - upper
+      title: TunedNumber
+      description: 'A number of the task to tune, by its name (a graph''s ''thrust'' or ''flight.hip.kp'';
+        a tracking object''s
+
+        ''arm.kp''), searched within [lower, upper].'
     TunedParameter:
       properties:
         name:

@@ -1,6 +1,7 @@
 """Tracking, tuning and locomotion through the API of a real server: jobs, progress, results, and bad specs."""
 
 import json
+from pathlib import Path
 
 import httpx
 from support import read_events
@@ -54,6 +55,28 @@ def test_a_tune_job_reports_each_generation_and_its_skills_drive_a_locomotion_jo
         assert "has no skill table" in no_table.json()["message"]
 
 
+def test_the_tune_examples_run_as_they_are(live_server) -> None:
+    """examples/tune_biped_gains.json and tune_tracking_gains.json through the API: the tuned numbers and the
+    tuned task's spec come back; the tuned tracking spec runs again as a tracking job."""
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+        for name, kind in (("tune_biped_gains", "control_graph"), ("tune_tracking_gains", "tracking")):
+            spec = json.loads((examples / f"{name}.json").read_text())
+            job = client.post("/api/jobs", json=spec).json()
+            assert wait_for(client, job["id"], ("succeeded", "failed"), timeout=300)["status"] == "succeeded", name
+            motion = client.get(f"/api/jobs/{job['id']}/result").json()
+            tuned = motion["solver_state"]["tuned"]
+            assert set(tuned) == {p["name"] for p in spec["task"]["parameters"]}
+            assert motion["solver"]["objective"] < 0.1 * motion["validity"]["initial_objective"], name
+            assert motion["solver_state"][kind]["kind"] == kind
+        again = client.post("/api/jobs", json=motion_spec(client, job["id"], "tracking")).json()
+        assert wait_for(client, again["id"], ("succeeded", "failed"), timeout=120)["status"] == "succeeded"
+
+
+def motion_spec(client: httpx.Client, job: str, kind: str) -> dict:
+    return client.get(f"/api/jobs/{job}/result").json()["solver_state"][kind]
+
+
 BAD = [
     ({**TRACK, "objects": [{**TRACK["objects"][0], "mass": -1}]}, "objects.0.mass", "greater than 0"),
     ({**TRACK, "objects": [{**TRACK["objects"][0], "target": {"keyframes": [{"time": 0, "value": [1, 2]}]}}]},
@@ -67,7 +90,11 @@ BAD = [
     ({**TRACK, "dt": 1e-5, "duration": 100.0}, "dt", "steps"),
     ({"kind": "tune", "tune": [{"name": "speed"}]}, "tune.0.name", "amplitude"),
     ({"kind": "tune", "controller": {"amplitude": [0.1, 0.2]}}, "controller", "one value per joint"),
-    ({"kind": "tune", "objective": [{"type": "reach"}]}, "objective", "needs a target"),
+    ({"kind": "tune", "objective": [{"type": "reach"}]}, "objective.0", "needs a target"),
+    ({"kind": "tune", "task": {"spec": {"kind": "tracking", **{k: v for k, v in TRACK.items() if k != "kind"}},
+                               "parameters": [{"name": "p.stiffness", "lower": 1, "upper": 2}],
+                               "objective": [{"type": "tracking"}]}},
+     "task.parameters", "'p.stiffness' is not a number of this tracking scene; known: p.kp, p.kd"),
     ({"kind": "tune", "cma": {"generations": 0}}, "cma.generations", "greater than or equal to 1"),
     ({"kind": "locomotion", "script": [{"command": "move_forward", "velocity": 0.5, "duration": 2}]}, "script",
      "outside the range"),
