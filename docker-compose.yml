@@ -1,9 +1,14 @@
 # physanim deployment: the API, RQ workers (scale them: `docker compose up --scale worker=4`),
-# Redis for the queue, PostgreSQL for jobs and results.
+# Redis for the queue, PostgreSQL for jobs and results. Secrets come from the environment (or an
+# .env file beside this one), never from this file: POSTGRES_PASSWORD, REDIS_PASSWORD and
+# PHYSANIM_ADMIN_KEY (the first API key, owner 'admin'; create the others with
+# `docker compose exec api physanim keys create --owner NAME`). API keys are required.
 x-physanim-env: &physanim-env
   PHYSANIM_ENGINE: rq
-  PHYSANIM_REDIS_URL: redis://redis:6379/0
-  PHYSANIM_DATABASE_URL: postgresql+psycopg://physanim:physanim@postgres:5432/physanim
+  PHYSANIM_REDIS_URL: redis://:${REDIS_PASSWORD:?set REDIS_PASSWORD}@redis:6379/0
+  PHYSANIM_DATABASE_URL: postgresql+psycopg://physanim:${POSTGRES_PASSWORD:?set POSTGRES_PASSWORD}@postgres:5432/physanim
+  PHYSANIM_REQUIRE_KEYS: "1"
+  PHYSANIM_ADMIN_KEY: ${PHYSANIM_ADMIN_KEY:?set PHYSANIM_ADMIN_KEY (16 characters or more)}
 
 services:
   api:
@@ -35,7 +40,7 @@ services:
       redis:
         condition: service_healthy
     healthcheck:
-      test: ["CMD", "python", "-c", "import redis; redis.Redis.from_url('redis://redis:6379/0').ping()"]
+      test: ["CMD", "python", "-c", "import os, redis; redis.Redis.from_url(os.environ['PHYSANIM_REDIS_URL']).ping()"]
       interval: 10s
       timeout: 3s
       retries: 5
@@ -43,9 +48,11 @@ services:
 
   redis:
     image: redis:7.0
-    command: ["redis-server", "--appendonly", "yes"]
+    command: ["redis-server", "--appendonly", "yes", "--requirepass", "${REDIS_PASSWORD:?set REDIS_PASSWORD}"]
     volumes:
       - redis-data:/data
+    environment:
+      REDISCLI_AUTH: ${REDIS_PASSWORD:?set REDIS_PASSWORD}
     healthcheck:
       test: ["CMD", "redis-cli", "ping"]
       interval: 5s
@@ -56,7 +63,7 @@ services:
     image: postgres:15
     environment:
       POSTGRES_USER: physanim
-      POSTGRES_PASSWORD: physanim
+      POSTGRES_PASSWORD: ${POSTGRES_PASSWORD:?set POSTGRES_PASSWORD}
       POSTGRES_DB: physanim
     volumes:
       - postgres-data:/var/lib/postgresql/data

@@ -98,12 +98,12 @@ def read_events(url: str, timeout: float = 120) -> list[tuple[str, dict]]:
 
 
 def wait_for_job(client: httpx.Client, job_id: str, until: tuple[str, ...] | Callable[[dict], bool] = FINAL,
-                 timeout: float = 120) -> dict:
+                 timeout: float = 120, headers: dict[str, str] | None = None) -> dict:
     """Poll a job until its status is one of `until` (or `until(job)` holds); fail after `timeout` s."""
     done = until if callable(until) else (lambda job: job["status"] in until)
     deadline = time.monotonic() + timeout
     while True:
-        job = client.get(f"/api/jobs/{job_id}").json()
+        job = client.get(f"/api/jobs/{job_id}", headers=headers).json()
         if done(job):
             return job
         assert time.monotonic() < deadline, f"job {job_id} did not get there in {timeout} s: {job}"

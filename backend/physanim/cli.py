@@ -1,4 +1,5 @@
-"""physanim serve | solve SPEC.json [-o MOTION.json|.csv|.bvh|...] | worker | migrate | openapi [-o openapi.yaml]"""
+"""physanim serve | solve SPEC.json [-o MOTION.json|.csv|.bvh|...] | worker | migrate | keys create|list|revoke |
+import-model FILE | openapi [-o openapi.yaml]"""
 
 import argparse
 import json
@@ -15,8 +16,19 @@ if TYPE_CHECKING:
 SHUTDOWN_GRACE_S = 2  # s a stop of `physanim serve` waits for open responses
 
 
+LOOPBACK = ("127.0.0.1", "localhost", "::1")
+
+
 def _serve(args: argparse.Namespace) -> int:
     import uvicorn
+
+    from physanim.settings import get_settings
+
+    if args.host not in LOOPBACK and not get_settings().require_keys and not args.open:
+        print(f"physanim: refusing to serve {args.host} open (any client would see and cancel every job): set "
+              "PHYSANIM_REQUIRE_KEYS=1 and create keys (physanim keys create --owner NAME), or pass --open",
+              file=sys.stderr)
+        return 2
 
     # an event stream of a running job would otherwise hold the server up until the job ends
     uvicorn.run("physanim.api.app:create_app", factory=True, host=args.host, port=args.port, log_level="info",
@@ -166,6 +178,32 @@ def _import_model(args: argparse.Namespace) -> int:
     return 0
 
 
+def _keys(args: argparse.Namespace) -> int:
+    """API keys in the job store of this machine's settings (PHYSANIM_DATABASE_URL)."""
+    from physanim.jobs.store import JobStore
+    from physanim.settings import get_settings
+
+    store = JobStore(get_settings().database_url or "")
+    store.migrate()
+    try:
+        if args.action == "create":
+            key, secret = store.add_key(args.owner, admin=args.admin)
+            print(f"physanim: key {key.id} for owner '{key.owner}'{' (admin)' if key.admin else ''}; its secret, "
+                  "shown this once:", file=sys.stderr)
+            print(secret)
+        elif args.action == "list":
+            for key in store.keys():
+                state = "revoked" if key.revoked else "live"
+                print(f"{key.id}  {key.owner}  {'admin' if key.admin else 'user'}  {state}  "
+                      f"{key.created_at.isoformat(timespec='seconds')}")
+        elif not store.revoke_key(args.id):
+            print(f"physanim: no live key {args.id}", file=sys.stderr)
+            return 2
+    finally:
+        store.close()
+    return 0
+
+
 def _openapi(args: argparse.Namespace) -> int:
     from physanim.api.openapi import openapi_yaml
 
@@ -183,6 +221,7 @@ def main(argv: list[str] | None = None) -> int:
     serve = sub.add_parser("serve", help="run the API and the studio page")
     serve.add_argument("--host", default="127.0.0.1")
     serve.add_argument("--port", type=int, default=8000)
+    serve.add_argument("--open", action="store_true", help="serve a non-loopback host without requiring API keys")
     serve.set_defaults(run=_serve)
     solve = sub.add_parser("solve", help="solve a task spec without the server")
     solve.add_argument("spec", help="task spec (JSON file)")
@@ -200,6 +239,15 @@ def main(argv: list[str] | None = None) -> int:
     imports.add_argument("--name", help="store it under this name (default: the file's model name)")
     imports.add_argument("--format", choices=["mjcf", "urdf"], help="default: urdf for .urdf, else mjcf")
     imports.set_defaults(run=_import_model)
+    keys = sub.add_parser("keys", help="API keys: create (prints the secret once), list, revoke")
+    actions = keys.add_subparsers(dest="action", required=True)
+    create = actions.add_parser("create", help="a new key for an owner")
+    create.add_argument("--owner", required=True, help="who the key's jobs belong to (up to 64 characters)")
+    create.add_argument("--admin", action="store_true", help="the key sees and cancels every owner's jobs")
+    actions.add_parser("list", help="every key: id, owner, role, live or revoked, created")
+    revoke = actions.add_parser("revoke", help="revoke a key by its id")
+    revoke.add_argument("id")
+    keys.set_defaults(run=_keys)
     openapi = sub.add_parser("openapi", help="print the OpenAPI contract as YAML")
     openapi.add_argument("-o", "--output")
     openapi.set_defaults(run=_openapi)

@@ -28,6 +28,16 @@ class Settings(BaseSettings):
     cancel_grace_s: float = Field(default=2.0, ge=0, description="seconds between the stop flag and the kill")
     max_body_bytes: int = Field(default=32 * 2**20, ge=1024, description="request bodies over this many bytes are "
                                                                         "refused with 413 before they are read")
+    # Accounts and limits (README, "Keys and limits")
+    require_keys: bool = Field(default=False, description="every /api/jobs request needs an API key "
+                               "(Authorization: Bearer <key>); off, a request without one is the open server's "
+                               "single user, who sees every job")
+    admin_key: str | None = Field(default=None, min_length=16, description="a key to create at start-up for "
+                                  "owner 'admin' (sees every job), if it is not there yet: how a deployment gets "
+                                  "its first key from a secret")
+    submit_rate_per_minute: int = Field(default=120, ge=1, description="POST /api/jobs per owner per minute "
+                                        "(a burst of as many, refilled evenly); over it: 429 with Retry-After")
+    max_unfinished_jobs: int = Field(default=50, ge=1, description="queued and running jobs per owner; over it: 429")
     # Task limits, enforced at validation so a request never starts a job it cannot finish.
     max_steps: int = Field(default=200_000, ge=3, description="time samples per task")
     max_duration_s: float = Field(default=600.0, gt=0, description="simulated seconds per task")

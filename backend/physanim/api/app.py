@@ -7,6 +7,7 @@ from fastapi import FastAPI
 from fastapi.staticfiles import StaticFiles
 
 from physanim import __version__
+from physanim.api.auth import SubmitLimits, announce_access
 from physanim.api.body_limit import BodyLimit
 from physanim.api.errors import install_error_handlers
 from physanim.api.routes import bodies, graphs, health, jobs, models, packed, tasks
@@ -25,6 +26,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         store = JobStore(settings.database_url or "")
         store.migrate()
+        announce_access(store, settings)
         engine = make_job_engine(store, settings)
         engine.start()
         app.state.store, app.state.engine = store, engine
@@ -39,6 +41,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app = FastAPI(title="physanim", version=__version__, lifespan=lifespan,
                   description="Control of physically-based animation: submit a task as JSON, follow the job, "
                               "fetch the Motion.")
+    app.state.settings = settings
+    app.state.limits = SubmitLimits(settings.submit_rate_per_minute, settings.max_unfinished_jobs)
     install_error_handlers(app, sorted(KINDS))
     app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
     app.include_router(health.router, prefix="/api")

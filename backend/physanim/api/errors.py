@@ -27,6 +27,18 @@ class TooLarge(DomainError):
     status_code = 413
 
 
+class Unauthorized(DomainError):
+    status_code = 401
+
+
+class TooManyRequests(DomainError):
+    status_code = 429
+
+    def __init__(self, message: str, retry_after_s: int):
+        super().__init__(message)
+        self.retry_after_s = max(1, int(retry_after_s))
+
+
 class InvalidField(DomainError):
     """A spec that passed validation but names something the server cannot use (e.g. an unknown job):
     a 422 shaped like a validation error, at the field."""
@@ -120,7 +132,9 @@ def install_error_handlers(app: FastAPI, kinds: list[str]) -> None:
             field = ".".join(str(p) for p in err.loc)
             detail = [{"loc": list(err.loc), "field": field, "msg": err.message, "type": "value_error"}]
             return JSONResponse({"message": f"{field}: {err.message}", "detail": detail}, status_code=422)
-        return JSONResponse({"detail": err.message}, status_code=err.status_code)
+        headers = {"Retry-After": str(err.retry_after_s)} if isinstance(err, TooManyRequests) else \
+            {"WWW-Authenticate": "Bearer"} if isinstance(err, Unauthorized) else None
+        return JSONResponse({"detail": err.message}, status_code=err.status_code, headers=headers)
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(_: Request, err: RequestValidationError) -> JSONResponse:

@@ -6,6 +6,7 @@ from typing import Any, Protocol
 from pydantic import ValidationError
 
 from physanim import tasks
+from physanim.api.auth import OPEN, Principal
 from physanim.api.errors import Conflict, InvalidField, NotFound
 from physanim.jobs.store import Job, JobStore, is_job_id
 from physanim.models.schema import Model
@@ -21,12 +22,15 @@ class Engine(Protocol):
     def running_count(self) -> int: ...
 
 
-def submit_job(store: JobStore, engine: Engine, spec: Any) -> Job:
-    """Store and queue a job; what its spec names by job id is copied in first (the job keeps it)."""
+def submit_job(store: JobStore, engine: Engine, spec: Any, who: Principal = OPEN) -> Job:
+    """Store and queue a job of `who`; what its spec names by job id (only `who`'s own jobs) is copied in
+    first (the job keeps it)."""
 
     def lookup(job_id: str) -> tasks.Reference | None:
         job, text = store.get(job_id), store.result_json(job_id)
-        return None if job is None or text is None else tasks.Reference(job.kind, json.loads(text))
+        if job is None or text is None or not who.may_see(job):
+            return None
+        return tasks.Reference(job.kind, json.loads(text))
 
     warm = getattr(spec, "warm_start", None)
     if isinstance(warm, str) and not is_job_id(warm):
@@ -39,29 +43,30 @@ def submit_job(store: JobStore, engine: Engine, spec: Any) -> Job:
     except ValidationError as error:  # the copied data fails the spec's own checks
         first = error.errors()[0]
         raise InvalidField(tuple(first["loc"]), first["msg"]) from None
-    job = store.create(spec.kind, spec.model_dump(mode="json"))
+    job = store.create(spec.kind, spec.model_dump(mode="json"), owner=who.owner)
     engine.submit(job.id)
     return job
 
 
-def get_job(store: JobStore, job_id: str) -> Job:
+def get_job(store: JobStore, job_id: str, who: Principal = OPEN) -> Job:
+    """The job, if `who` may see it: another owner's job is, to them, no job at all."""
     job = store.get(job_id)
-    if job is None:
+    if job is None or not who.may_see(job):
         raise NotFound(f"no job with id {job_id!r}")
     return job
 
 
-def cancel_job(store: JobStore, engine: Engine, job_id: str) -> Job:
-    job = get_job(store, job_id)
+def cancel_job(store: JobStore, engine: Engine, job_id: str, who: Principal = OPEN) -> Job:
+    job = get_job(store, job_id, who)
     if job.finished:
         raise Conflict(f"job {job_id} has already finished ({job.status}); there is nothing to cancel")
     engine.cancel(job_id)
-    return get_job(store, job_id)
+    return get_job(store, job_id, who)
 
 
-def job_result(store: JobStore, job_id: str) -> str:
+def job_result(store: JobStore, job_id: str, who: Principal = OPEN) -> str:
     """The Motion of a finished job, as stored JSON text."""
-    job = get_job(store, job_id)
+    job = get_job(store, job_id, who)
     if not job.finished:
         raise Conflict(f"job {job_id} is {job.status}; its result exists once it has finished")
     motion = store.result_json(job_id)
@@ -71,20 +76,20 @@ def job_result(store: JobStore, job_id: str) -> str:
     return motion
 
 
-def job_model(store: JobStore, job_id: str) -> Model | None:
+def job_model(store: JobStore, job_id: str, who: Principal = OPEN) -> Model | None:
     """The articulated model of a job's stored spec (tasks.model_of); None without one, or for a spec that no
     longer parses."""
     try:
-        return tasks.model_of(tasks.parse_spec(get_job(store, job_id).spec))
+        return tasks.model_of(tasks.parse_spec(get_job(store, job_id, who).spec))
     except ValidationError:
         return None
 
 
-def export_result(store: JobStore, job_id: str, name: str) -> tuple[bytes, Format]:
+def export_result(store: JobStore, job_id: str, name: str, who: Principal = OPEN) -> tuple[bytes, Format]:
     """A finished job's Motion written in the export format `name` (motion/export)."""
     form = FORMATS[name]
-    motion = Motion.model_validate_json(job_result(store, job_id))
+    motion = Motion.model_validate_json(job_result(store, job_id, who))
     try:
-        return form.write(motion, job_model(store, job_id)), form
+        return form.write(motion, job_model(store, job_id, who)), form
     except NotExportable as error:
         raise InvalidField(("format",), f"format={name}: {error}") from None

@@ -5,7 +5,9 @@ process); the same code runs on PostgreSQL. Every state change is one UPDATE gua
 expected current status, so two writers never both win a transition.
 """
 
+import hashlib
 import json
+import secrets
 import uuid
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -60,6 +62,29 @@ class JobRow(Base):
     finished_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
     worker: Mapped[str | None] = mapped_column(String(128), nullable=True)
     pid: Mapped[int | None] = mapped_column(Integer, nullable=True)
+    owner: Mapped[str | None] = mapped_column(String(64), nullable=True)  # None: submitted to an open server
+
+
+class KeyRow(Base):
+    """An API key: its owner, and the SHA-256 of its secret (the secret itself is shown once, never stored)."""
+
+    __tablename__ = "api_keys"
+
+    id: Mapped[str] = mapped_column(String(32), primary_key=True)
+    owner: Mapped[str] = mapped_column(String(64), index=True)
+    digest: Mapped[str] = mapped_column(String(64), unique=True)
+    admin: Mapped[bool] = mapped_column(Boolean, default=False)
+    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
+    revoked_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
+
+
+@dataclass(frozen=True)
+class ApiKey:
+    id: str
+    owner: str
+    admin: bool
+    created_at: datetime
+    revoked: bool
 
 
 class EventRow(Base):
@@ -117,6 +142,7 @@ class Job:
     finished_at: datetime | None
     worker: str | None
     pid: int | None
+    owner: str | None = None
 
     @property
     def finished(self) -> bool:
@@ -130,7 +156,7 @@ def _snapshot(row: JobRow) -> Job:
     return Job(id=row.id, kind=row.kind, status=row.status, spec=row.spec, progress=row.progress, error=row.error,
                cancel_requested=row.cancel_requested, created_at=aware(row.created_at),
                started_at=aware(row.started_at), finished_at=aware(row.finished_at), worker=row.worker,
-               pid=row.pid)
+               pid=row.pid, owner=row.owner)
 
 
 def make_engine(url: str) -> Engine:
@@ -180,14 +206,14 @@ class JobStore:
         self.engine.dispose()
 
     # -- creating and reading
-    def create(self, kind: str, spec: dict[str, Any]) -> Job:
+    def create(self, kind: str, spec: dict[str, Any], owner: str | None = None) -> Job:
         job = Job(id=uuid.uuid4().hex, kind=kind, status="queued", spec=spec, progress=None, error=None,
                   cancel_requested=False, created_at=utcnow(), started_at=None, finished_at=None, worker=None,
-                  pid=None)
+                  pid=None, owner=owner)
         # one Core INSERT: the ORM's unit of work costs more than the insert itself on every POST /api/jobs
         with self.engine.begin() as connection:
             connection.execute(insert(JobRow).values(id=job.id, kind=kind, status=job.status, spec=spec,
-                                                     created_at=job.created_at, cancel_requested=False))
+                                                     created_at=job.created_at, cancel_requested=False, owner=owner))
         return job
 
     def get(self, job_id: str) -> Job | None:
@@ -197,12 +223,21 @@ class JobStore:
             row = s.get(JobRow, job_id)
             return None if row is None else _snapshot(row)
 
-    def page(self, *, offset: int = 0, limit: int = 20) -> tuple[list[Job], int]:
+    def page(self, *, offset: int = 0, limit: int = 20, owner: str | None = None) -> tuple[list[Job], int]:
+        """Jobs newest first: every job, or only `owner`'s."""
+        where = [] if owner is None else [JobRow.owner == owner]
         with self._session() as s:
-            rows = s.scalars(select(JobRow).order_by(JobRow.created_at.desc(), JobRow.id.desc())
+            rows = s.scalars(select(JobRow).where(*where).order_by(JobRow.created_at.desc(), JobRow.id.desc())
                              .offset(offset).limit(limit)).all()
-            count = s.scalar(select(func.count()).select_from(JobRow)) or 0
+            count = s.scalar(select(func.count()).select_from(JobRow).where(*where)) or 0
             return [_snapshot(r) for r in rows], int(count)
+
+    def unfinished_count(self, owner: str | None) -> int:
+        """Queued and running jobs of an owner (None: of the open server's clients)."""
+        mine = JobRow.owner.is_(None) if owner is None else JobRow.owner == owner
+        with self._session() as s:
+            return int(s.scalar(select(func.count()).select_from(JobRow)
+                                .where(mine, JobRow.status.in_(("queued", "running")))) or 0)
 
     def with_status(self, status: str, *, limit: int = 100, created_before: datetime | None = None) -> list[Job]:
         """Jobs in this status, oldest first, in one query (optionally only those created before a time)."""
@@ -293,6 +328,34 @@ class JobStore:
                             .where(JobRow.id == job_id)).first()
             return None if row is None or row[1] is None else (str(row[0]), str(row[1]))
 
+    # -- API keys
+    def add_key(self, owner: str, *, admin: bool = False, secret: str | None = None) -> tuple[ApiKey, str]:
+        """A new key for `owner` (a random secret unless one is given): the key and its secret, which is
+        shown once; the store keeps its SHA-256 only."""
+        secret = secret or "pa_" + secrets.token_urlsafe(32)
+        key = ApiKey(id=uuid.uuid4().hex, owner=owner, admin=admin, created_at=utcnow(), revoked=False)
+        with self.engine.begin() as connection:
+            connection.execute(insert(KeyRow).values(id=key.id, owner=owner, digest=key_digest(secret), admin=admin,
+                                                     created_at=key.created_at))
+        return key, secret
+
+    def key_of(self, secret: str) -> ApiKey | None:
+        """The live key whose secret this is."""
+        with self._session() as s:
+            row = s.scalars(select(KeyRow).where(KeyRow.digest == key_digest(secret),
+                                                 KeyRow.revoked_at.is_(None))).first()
+            return None if row is None else _key(row)
+
+    def keys(self) -> list[ApiKey]:
+        with self._session() as s:
+            return [_key(r) for r in s.scalars(select(KeyRow).order_by(KeyRow.created_at))]
+
+    def revoke_key(self, key_id: str) -> bool:
+        with self._session.begin() as s:
+            done = s.execute(update(KeyRow).where(KeyRow.id == key_id, KeyRow.revoked_at.is_(None))
+                             .values(revoked_at=utcnow()))
+            return done.rowcount == 1
+
     # -- imported models
     def add_model(self, name: str, format: str, model: Model, warnings: list[str]) -> bool:
         """Store an imported model under its name; False (nothing stored) when the name is taken."""
@@ -313,6 +376,15 @@ class JobStore:
         """Every stored model, by name."""
         with self._session() as s:
             return [_stored(r) for r in s.scalars(select(ModelRow).order_by(ModelRow.name))]
+
+
+def key_digest(secret: str) -> str:
+    return hashlib.sha256(secret.encode("utf-8", "surrogatepass")).hexdigest()
+
+
+def _key(row: KeyRow) -> ApiKey:
+    created = row.created_at if row.created_at.tzinfo else row.created_at.replace(tzinfo=UTC)
+    return ApiKey(row.id, row.owner, bool(row.admin), created, row.revoked_at is not None)
 
 
 def _stored(row: ModelRow) -> StoredModel:

@@ -9,58 +9,66 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import StreamingResponse
 
 from physanim.api import services
+from physanim.api.auth import PrincipalDep
 from physanim.api.deps import EngineDep, StoreDep
 from physanim.api.schemas import ErrorPublic, JobPublic, JobsPublic, ValidationErrorPublic
 from physanim.tasks import TaskSpec
 
 MAX_OFFSET = 10**9  # beyond any job count; an offset past a database's integers answered 500
 router = APIRouter(prefix="/jobs", tags=["jobs"])
-NOT_FOUND = {404: {"model": ErrorPublic, "description": "no such job"}}
+NOT_FOUND = {404: {"model": ErrorPublic, "description": "no such job (or another owner's)"}}
+UNAUTHORIZED = {401: {"model": ErrorPublic, "description": "no API key where the server needs one, or a key it "
+                                                          "does not know"}}
 POLL_S = 0.1
 KEEPALIVE_S = 15.0
 
 
 @router.post("", status_code=202, response_model=JobPublic, operation_id="jobs-create",
-             responses={413: {"model": ErrorPublic, "description": "the body is over the server's size limit "
+             responses={**UNAUTHORIZED,
+                        413: {"model": ErrorPublic, "description": "the body is over the server's size limit "
                                                                    "(PHYSANIM_MAX_BODY_BYTES, 32 MiB by default)"},
-                        422: {"model": ValidationErrorPublic, "description": "the spec is invalid"}})
-def create_job(store: StoreDep, engine: EngineDep,
+                        422: {"model": ValidationErrorPublic, "description": "the spec is invalid"},
+                        429: {"model": ErrorPublic, "description": "over the owner's submission rate or its number "
+                                                                   "of unfinished jobs; Retry-After says when to "
+                                                                   "try again (s)"}})
+def create_job(request: Request, store: StoreDep, engine: EngineDep, who: PrincipalDep,
                spec: TaskSpec = Body(..., discriminator="kind")) -> JobPublic:  # noqa: B008 (FastAPI's default)
-    """Queue a task; its spec's `kind` says which."""
-    return JobPublic.of(services.submit_job(store, engine, spec))
+    """Queue a task; its spec's `kind` says which. The job belongs to the key's owner."""
+    request.app.state.limits.admit(store, who.owner)
+    return JobPublic.of(services.submit_job(store, engine, spec, who))
 
 
-@router.get("", response_model=JobsPublic, operation_id="jobs-list")
-def list_jobs(store: StoreDep, offset: int = Query(0, ge=0, le=MAX_OFFSET), limit: int = Query(20, ge=1, le=100)
-              ) -> JobsPublic:
-    """Jobs, newest first."""
-    jobs, count = store.page(offset=offset, limit=limit)
+@router.get("", response_model=JobsPublic, operation_id="jobs-list", responses=UNAUTHORIZED)
+def list_jobs(store: StoreDep, who: PrincipalDep, offset: int = Query(0, ge=0, le=MAX_OFFSET),
+              limit: int = Query(20, ge=1, le=100)) -> JobsPublic:
+    """Jobs, newest first: the key owner's own (an admin's or the open server's list: every job)."""
+    jobs, count = store.page(offset=offset, limit=limit, owner=who.lists)
     return JobsPublic(data=[JobPublic.of(j) for j in jobs], count=count)
 
 
-@router.get("/{job_id}", response_model=JobPublic, operation_id="jobs-get", responses=NOT_FOUND)
-def get_job(store: StoreDep, job_id: str) -> JobPublic:
-    return JobPublic.of(services.get_job(store, job_id))
+@router.get("/{job_id}", response_model=JobPublic, operation_id="jobs-get", responses=NOT_FOUND | UNAUTHORIZED)
+def get_job(store: StoreDep, who: PrincipalDep, job_id: str) -> JobPublic:
+    return JobPublic.of(services.get_job(store, job_id, who))
 
 
 @router.post("/{job_id}/cancel", response_model=JobPublic, operation_id="jobs-cancel",
-             responses={**NOT_FOUND, 409: {"model": ErrorPublic, "description": "already finished"}})
-def cancel_job(store: StoreDep, engine: EngineDep, job_id: str) -> JobPublic:
+             responses={**NOT_FOUND, **UNAUTHORIZED, 409: {"model": ErrorPublic, "description": "already finished"}})
+def cancel_job(store: StoreDep, engine: EngineDep, who: PrincipalDep, job_id: str) -> JobPublic:
     """Cancel a queued job at once, or stop a running one (stop flag, then kill after a grace period)."""
-    return JobPublic.of(services.cancel_job(store, engine, job_id))
+    return JobPublic.of(services.cancel_job(store, engine, job_id, who))
 
 
 @router.get("/{job_id}/events", operation_id="jobs-events", responses={
     200: {"content": {"text/event-stream": {}}, "description": "a `job` event whenever an unfinished job's status "
                                                                 "changes (queued, running), `progress` events, then "
                                                                 "one `status` event"},
-    **NOT_FOUND})
-async def job_events(request: Request, store: StoreDep, job_id: str,
+    **NOT_FOUND, **UNAUTHORIZED})
+async def job_events(request: Request, store: StoreDep, who: PrincipalDep, job_id: str,
                      last_event_id: str | None = Header(None)) -> StreamingResponse:
     """Server-sent events: `job` with the job when its status changes while it is unfinished (queued, then
     running: a job builds its solver before its first progress), one `progress` per solver iteration, then
     `status` with the final job."""
-    await run_in_threadpool(services.get_job, store, job_id)
+    await run_in_threadpool(services.get_job, store, job_id, who)  # the stream is the owner's, checked once
     after = _event_id(last_event_id)
     return StreamingResponse(_event_stream(request, store, job_id, after), media_type="text/event-stream",
                              headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})

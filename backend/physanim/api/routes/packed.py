@@ -15,6 +15,7 @@ from fastapi.responses import Response
 
 from physanim import cache
 from physanim.api import services
+from physanim.api.auth import PrincipalDep
 from physanim.api.deps import StoreDep
 from physanim.api.schemas import ErrorPublic
 from physanim.motion import Motion
@@ -38,19 +39,20 @@ def _packed(job_id: str, text: str) -> bytes:
     200: {"model": Motion, "description": "the Motion (JSON), packed with format=packed, or a download in an "
           f"export format ({EXPORTS})",
           "content": {PACKED_MEDIA_TYPE: {}} | {f.media_type: {} for f in FORMATS.values()}},
-    404: {"model": ErrorPublic, "description": "no such job, or it finished without a result"},
+    401: {"model": ErrorPublic, "description": "no API key where the server needs one, or an unknown key"},
+    404: {"model": ErrorPublic, "description": "no such job (or another owner's), or it finished without a result"},
     409: {"model": ErrorPublic, "description": "not finished yet"},
     422: {"description": "an unknown format, or a motion this format cannot hold (format=bvh of a task "
           "without an articulated model: it has no skeleton)"}})
-def job_result(store: StoreDep, job_id: str, format: Annotated[FormatName, Query(  # noqa: A002
+def job_result(store: StoreDep, who: PrincipalDep, job_id: str, format: Annotated[FormatName, Query(  # noqa: A002
         description="json: the Motion as stored; packed: its number series as binary arrays; "
         f"or an export format as a file: {EXPORTS}")] = "json") -> Response:
     """The Motion of a finished job (also of an infeasible one: its last iterate)."""
     if format in FORMATS:
-        data, form = services.export_result(store, job_id, format)
+        data, form = services.export_result(store, job_id, format, who)
         disposition = {"Content-Disposition": f'attachment; filename="{job_id}{form.suffix}"'}
         return Response(data, media_type=form.media_type, headers=IMMUTABLE | disposition)
-    text = services.job_result(store, job_id)
+    text = services.job_result(store, job_id, who)
     if format == "json":
         return Response(text, media_type="application/json", headers=IMMUTABLE)
     return Response(_packed(job_id, text), media_type=PACKED_MEDIA_TYPE, headers=IMMUTABLE)
