@@ -23,8 +23,11 @@ paths:
       tags:
       - jobs
       summary: Create Job
-      description: Queue a task; its spec's `kind` says which.
+      description: Queue a task; its spec's `kind` says which. The job belongs to the key's owner.
       operationId: jobs-create
+      security:
+      - HTTPBearer: []
+      - APIKeyHeader: []
       requestBody:
         required: true
         content:
@@ -70,6 +73,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobPublic'
+        '401':
+          description: no API key where the server needs one, or a key it does not know
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '413':
           description: the body is over the server's size limit (PHYSANIM_MAX_BODY_BYTES, 32 MiB by default)
           content:
@@ -82,12 +91,23 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ValidationErrorPublic'
+        '429':
+          description: over the owner's submission rate or its number of unfinished jobs; Retry-After
+            says when to try again (s)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
     get:
       tags:
       - jobs
       summary: List Jobs
-      description: Jobs, newest first.
+      description: 'Jobs, newest first: the key owner''s own (an admin''s or the open server''s list:
+        every job).'
       operationId: jobs-list
+      security:
+      - HTTPBearer: []
+      - APIKeyHeader: []
       parameters:
       - name: offset
         in: query
@@ -114,6 +134,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobsPublic'
+        '401':
+          description: no API key where the server needs one, or a key it does not know
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '422':
           description: Validation Error
           content:
@@ -126,6 +152,9 @@ paths:
       - jobs
       summary: Get Job
       operationId: jobs-get
+      security:
+      - HTTPBearer: []
+      - APIKeyHeader: []
       parameters:
       - name: job_id
         in: path
@@ -141,7 +170,13 @@ paths:
               schema:
                 $ref: '#/components/schemas/JobPublic'
         '404':
-          description: no such job
+          description: no such job (or another owner's)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '401':
+          description: no API key where the server needs one, or a key it does not know
           content:
             application/json:
               schema:
@@ -160,6 +195,9 @@ paths:
       description: Cancel a queued job at once, or stop a running one (stop flag, then kill after a grace
         period).
       operationId: jobs-cancel
+      security:
+      - HTTPBearer: []
+      - APIKeyHeader: []
       parameters:
       - name: job_id
         in: path
@@ -175,7 +213,13 @@ paths:
               schema:
                 $ref: '#/components/schemas/JobPublic'
         '404':
-          description: no such job
+          description: no such job (or another owner's)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '401':
+          description: no API key where the server needs one, or a key it does not know
           content:
             application/json:
               schema:
@@ -205,6 +249,9 @@ paths:
 
         `status` with the final job.'
       operationId: jobs-events
+      security:
+      - HTTPBearer: []
+      - APIKeyHeader: []
       parameters:
       - name: job_id
         in: path
@@ -229,7 +276,13 @@ paths:
               schema: {}
             text/event-stream: {}
         '404':
-          description: no such job
+          description: no such job (or another owner's)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '401':
+          description: no API key where the server needs one, or a key it does not know
           content:
             application/json:
               schema:
@@ -247,6 +300,9 @@ paths:
       summary: Job Result
       description: 'The Motion of a finished job (also of an infeasible one: its last iterate).'
       operationId: jobs-result
+      security:
+      - HTTPBearer: []
+      - APIKeyHeader: []
       parameters:
       - name: job_id
         in: path
@@ -288,8 +344,14 @@ paths:
             application/x-bvh: {}
             model/gltf+json: {}
             model/gltf-binary: {}
+        '401':
+          description: no API key where the server needs one, or an unknown key
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '404':
-          description: no such job, or it finished without a result
+          description: no such job (or another owner's), or it finished without a result
           content:
             application/json:
               schema:
@@ -2522,8 +2584,9 @@ components:
           maximum: 10.0
           exclusiveMinimum: 0.0
           title: Arrive Radius
-          description: arrived within this distance (m)
-          default: 0.2
+          description: arrived within this distance (m); hopping in place it rocks by about 0.1 m, so
+            less than 0.15 is hard to hold
+          default: 0.3
         hold:
           type: number
           maximum: 60.0
@@ -6723,3 +6786,13 @@ components:
         Smooth: each point stays above height * s(x), with s a product of two logistic steps of
 
         width `smoothing`, about 1 over the box and 0 away from it.'
+  securitySchemes:
+    HTTPBearer:
+      type: http
+      description: an API key (physanim keys create --owner NAME)
+      scheme: bearer
+    APIKeyHeader:
+      type: apiKey
+      description: the same key, in a header of its own
+      in: header
+      name: X-API-Key

@@ -9,6 +9,7 @@ candidate, an edited gain) is a new rollout, never a new build.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, Literal
 
 import numpy as np
@@ -23,7 +24,7 @@ from physanim.models import GroundContact, Model, list_models, load_model
 from physanim.models.checks import FieldErrors
 from physanim.models.fields import ModelRef, checked_initial_state, configuration, velocity
 from physanim.models.library import stored_model
-from physanim.motion import GraphEdge, GraphSwitch, GraphTrace, Motion, SolverReport
+from physanim.motion import GraphEdge, GraphSwitch, GraphTrace, Handle, Motion, SolverReport
 from physanim.motion.build import articulated_motion, contact_series, recorded
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation import ArticulatedPlant, Rollout, Run, cached_rollout, drive
@@ -197,22 +198,27 @@ def state_record(scenario: GraphScenario, Z: np.ndarray, keep: np.ndarray) -> Gr
     return GraphTrace(states=names, edges=edges, state_index=mode[keep].tolist(), switches=switches)
 
 
-def graph_motion(scenario: GraphScenario, run: Run, *, kind: str, every: int | None, solver: SolverReport) -> Motion:
+def graph_motion(scenario: GraphScenario, run: Run, *, kind: str, every: int | None, solver: SolverReport,
+                 series: Mapping[str, np.ndarray] | None = None, validity: Mapping[str, float] | None = None,
+                 handles: list[Handle] | None = None) -> Motion:
     """The Motion of a run: coordinates, actuator forces, contact forces, body poses; the graph, its active
-    state per sample and every transition taken; in solver_state the parameter vector by name."""
+    state per sample and every transition taken; in solver_state the parameter vector by name. `series`:
+    more plots, one value per state of the run (steps + 1, e.g. a supervisor's commands); `validity`: more
+    figures beside the graph's own."""
     figure, step = Figure.of(scenario.model), rollout_of(scenario).step
     keep = recorded(run.steps, every)
     rows = np.minimum(keep, max(run.steps - 1, 0))  # the last sample shows the last step's forces
     Y = run.y[rows] if run.steps else np.zeros((len(keep), step.ny))
     contacts = plant_of(scenario).contacts
     F = Y[:, step.y["contact_force"]].reshape(len(keep), len(contacts), 3)
-    series = {name: u * d.gear for name, u, d in zip(figure.actuators, Y[:, step.y["controls"]].T, figure.drives,
+    forces = {name: u * d.gear for name, u, d in zip(figure.actuators, Y[:, step.y["controls"]].T, figure.drives,
                                                      strict=True)}
-    series |= contact_series(contacts, F, figure.planar)
+    forces |= contact_series(contacts, F, figure.planar)
     record = state_record(scenario, run.x, keep)
-    validity = {"max_contact_normal_N": float(F[:, :, 1].max()) if F.size else 0.0,
-                "transitions": float(len(record.switches))}
+    forces |= {name: np.asarray(values)[keep] for name, values in (series or {}).items()}
+    figures = {"max_contact_normal_N": float(F[:, :, 1].max()) if F.size else 0.0,
+               "transitions": float(len(record.switches)), **(validity or {})}
     names, values = parameter_vector(scenario)
-    return articulated_motion(kind, figure, keep * scenario.dt, run.x[keep, :figure.nq], series, solver, validity,
-                              graph=record, solver_state={"parameters": dict(zip(names, values.tolist(),
-                                                                                 strict=True))})
+    return articulated_motion(kind, figure, keep * scenario.dt, run.x[keep, :figure.nq], forces, solver, figures,
+                              handles=handles, graph=record,
+                              solver_state={"parameters": dict(zip(names, values.tolist(), strict=True))})

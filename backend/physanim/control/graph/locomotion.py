@@ -1,0 +1,197 @@
+"""The hopper's skills sequenced: a supervisor over the `raibert_hopper` graph, from a script or a seek.
+
+Every `decision_interval` the supervisor picks a goal speed (a script's move_forward or rest, or the seek
+law below), moves its reference speed towards the goal at the table's acceleration (a jump in command
+tips the hopper over), and hands the graph the table's numbers for the reference speed. The compiled
+step takes the numbers as an input and keeps the graph's own state (active state, memories, clock), so
+each interval is one more segment of the same rollout (segments.py): nothing is rebuilt or reset.
+
+seek: the target is a point on the floor (x, m). The goal speed is v = sign(e) min(velocity, SEEK_GAIN |e|)
+for the distance e = target - x: full speed far away, slowing in proportion as it nears, so the hopper's
+lag (a hop or two) does not carry it past. Within `arrive_radius` it has arrived: the command becomes rest
+(hopping in place) with the same law holding it at the target (a drift of a few cm is stepped back), and
+the motion ends `hold` s later. Backwards (a target behind) is the mirror image of the table.
+
+A hopper whose body pitches beyond 1 rad or sinks below 0.3 m has fallen: the run ends there, failed,
+saying when and how (skills.fell), never a succeeded motion.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Annotated, Literal, Protocol
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from physanim.control.graph.scenario import graph_motion
+from physanim.control.graph.segments import SegmentedRun
+from physanim.control.graph.skills import HopperSkillTable, fell, hopper_scenario, ramp
+from physanim.motion import Handle, Motion, SolverReport
+from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
+
+_STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
+SEEK_GAIN = 0.5  # 1/s: goal speed per metre to go near the target (an e-folding of 2 s as it arrives)
+MEASURED_S = 4.0  # a move_forward at least this long has its speed checked (over its second half)
+
+
+class HopSeek(BaseModel):
+    """Hop to a point on the floor and stop there, hopping in place."""
+
+    model_config = _STRICT
+    target: float = Field(ge=-100.0, le=100.0, description="x of the point on the floor to hop to (m)")
+    velocity: float = Field(default=0.75, gt=0.0, le=5.0, description="cruising speed (m/s)")
+    arrive_radius: float = Field(default=0.3, gt=0.0, le=10.0, description="arrived within this distance (m); "
+                                 "hopping in place it rocks by about 0.1 m, so less than 0.15 is hard to hold")
+    hold: float = Field(default=3.0, ge=0.0, le=60.0, description="hop in place at the target this long (s)")
+
+
+class Hopping(Protocol):
+    """What the hopper's supervisor runs: a script of commands (move_forward, rest) or a seek, and a step."""
+
+    script: list | None
+    seek: HopSeek | None
+    duration: float
+    dt: float
+    integrator: Literal["rk4", "euler"]
+    decision_interval: float
+
+
+def check_hopper(table: HopperSkillTable, script: list | None, seek: HopSeek | None) -> None:
+    """A clear error for what the hopper cannot do: turn, or a speed outside its table."""
+    low, high = table.velocity_range()
+    for k, c in enumerate(script or []):
+        if c.command not in ("move_forward", "rest"):
+            raise ValueError(f"command {k} ({c.command}): the hopper hops in a plane and cannot turn; its commands "
+                             "are move_forward and rest")
+        if c.command == "move_forward" and not low - 1e-9 <= c.velocity <= high + 1e-9:
+            raise ValueError(f"command {k}: move_forward velocity {c.velocity} m/s is outside the hopper's table, "
+                             f"[{low}, {high}] m/s")
+    if seek is not None and seek.velocity > high + 1e-9:
+        raise ValueError(f"velocity {seek.velocity} m/s is outside the hopper's table, [{low}, {high}] m/s")
+
+
+COMMAND_CODE = {"rest": 0.0, "move_forward": 1.0}
+Choice = Annotated[tuple[float, str, float], "goal speed (m/s, signed), command, commanded velocity"]
+
+
+class HopSupervisor:
+    """The goal speed for the next interval, from the script or the distance to the target."""
+
+    def __init__(self, spec: Hopping):
+        self.spec = spec
+        self.index, self.started = 0, 0.0
+        self.arrived_at: float | None = None
+
+    def decide(self, t: float, x: float) -> Choice | None:
+        if self.spec.seek is not None:
+            return self._seek(t, x)
+        script = self.spec.script or []
+        while self.index < len(script):
+            c = script[self.index]
+            if t - self.started < c.duration - 1e-9:
+                if c.command == "rest":
+                    return 0.0, "rest", 0.0
+                return c.velocity, "move_forward", c.velocity
+            self.index, self.started = self.index + 1, t
+        return None
+
+    def _seek(self, t: float, x: float) -> Choice | None:
+        seek = self.spec.seek
+        assert seek is not None
+        e = seek.target - x
+        if self.arrived_at is None and abs(e) < seek.arrive_radius:
+            self.arrived_at = t
+        goal = float(np.sign(e) * min(seek.velocity, SEEK_GAIN * abs(e)))
+        if self.arrived_at is not None:
+            return None if t >= self.arrived_at + seek.hold - 1e-9 else (goal, "rest", goal)
+        return goal, "move_forward", goal
+
+
+def run_hopper(spec: Hopping, table: HopperSkillTable, *, report: ReportFn = no_report,
+               should_stop: StopFn = never_stop) -> Motion:
+    """The hopper's graph run segment by segment with the numbers the supervisor chose for each."""
+    started = time.perf_counter()
+    scenario = hopper_scenario(spec.dt, spec.integrator)
+    run = SegmentedRun(scenario)
+    setup = time.perf_counter() - started
+    supervisor = HopSupervisor(spec)
+    steps = max(1, int(round(spec.decision_interval / spec.dt)))
+    limit = int(round(spec.duration / spec.dt))
+    ix = scenario.model.coordinate_names().index("base_x")
+    ref, codes, commanded, refs = 0.0, [], [], []
+    status, said, n = "succeeded", "", 0
+    while n < limit:
+        if should_stop():
+            status, said = "cancelled", f"stopped at t = {n * spec.dt:.2f} s"
+            break
+        choice = supervisor.decide(n * spec.dt, float(run.state[ix]))
+        if choice is None:
+            break
+        goal, command, velocity = choice
+        ref = ramp(ref, goal, table.acceleration, spec.decision_interval)
+        k = min(steps, limit - n)
+        part = run.advance(table.parameters(ref), k)
+        codes += [COMMAND_CODE[command]] * k
+        commanded += [velocity] * k
+        refs += [ref] * k
+        n += k
+        down = fell(scenario, part.x)
+        if part.status != "succeeded" or down:
+            status, said = "failed", part.message if part.status != "succeeded" else down
+            cut = k - part.steps  # steps a blown-up segment did not reach
+            if cut:
+                del codes[-cut:], commanded[-cut:], refs[-cut:]
+            break
+        if n % int(round(1.0 / spec.dt)) < k:
+            report(Progress(iteration=int(n * spec.dt), message=f"t = {n * spec.dt:.1f} s: {command} "
+                                                                 f"{velocity:+.2f} m/s"))
+    whole = run.run()
+    if not whole.steps:
+        raise ValueError("the script ends before the first step")
+    series = {"command": np.append(codes, codes[-1]), "commanded_velocity": np.append(commanded, commanded[-1]),
+              "reference_velocity": np.append(refs, refs[-1])}
+    validity = _validity(spec, scenario, supervisor, whole.x, series, status == "failed" and bool(said))
+    handles = [Handle(name="target", label="target", position=[spec.seek.target, 0.0, 0.0],
+                      bind={"x": "seek.target"})] if spec.seek else []
+    solver = SolverReport(name=f"hopper-supervisor-{spec.integrator}", status=status,
+                          return_status=said or f"done after {whole.steps} steps", iterations=len(run.outputs),
+                          wall_time_s=time.perf_counter() - started, setup_s=setup)
+    return graph_motion(scenario, whole, kind="locomotion", every=None, solver=solver, series=series,
+                        validity=validity, handles=handles)
+
+
+def _validity(spec: Hopping, scenario, supervisor: HopSupervisor, Z: np.ndarray,  # noqa: ANN001
+              series: dict[str, np.ndarray], failed: bool) -> dict[str, float]:
+    names, dt = scenario.model.coordinate_names(), spec.dt
+    x, pitch, height = (Z[:, names.index(c)] for c in ("base_x", "base_theta", "base_y"))
+    out = {"distance_m": float(np.abs(np.diff(x)).sum()), "travel_m": float(x[-1] - x[0]),
+           "max_pitch_rad": float(np.abs(pitch).max()), "min_height_m": float(height.min()),
+           "fell": float(failed and fell(scenario, Z) is not None)}
+    if spec.seek is not None:
+        out["final_distance_to_target_m"] = float(abs(x[-1] - spec.seek.target))
+        out["arrived"] = float(supervisor.arrived_at is not None)
+        if supervisor.arrived_at is not None:
+            out["arrival_time_s"] = supervisor.arrived_at
+            after = int(round(supervisor.arrived_at / dt))
+            out["max_distance_after_arrival_m"] = float(np.abs(x[after:] - spec.seek.target).max())
+    # each run of one command (and velocity): a move_forward's speed over its second half against the command,
+    # and a rest's speed
+    codes, commanded = series["command"][:-1], series["commanded_velocity"][:-1]
+    changed = (np.diff(np.r_[np.nan, codes, np.nan]) != 0) | (np.diff(np.r_[np.nan, commanded, np.nan]) != 0)
+    edges = np.flatnonzero(changed)
+    errors, rests = [], []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        if (b - a) * dt < MEASURED_S or spec.seek is not None:
+            continue
+        half = (a + b) // 2
+        speed = (x[b] - x[half]) / ((b - half) * dt)
+        if codes[a] == 1.0:
+            errors.append(abs(speed - commanded[a]) / commanded[a])
+        else:
+            rests.append(abs(speed))
+    if errors:
+        out["move_forward_speed_error_max"] = float(max(errors))
+    if rests:
+        out["rest_speed_max_mps"] = float(max(rests))
+    return out
