@@ -18,6 +18,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HealthPublic'
+        '503':
+          description: 'degraded: the job store, Redis or every worker is down (`problems` names it)'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HealthPublic'
   /api/jobs:
     post:
       tags:
@@ -73,6 +79,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobPublic'
+        '503':
+          description: the job store or the queue is unavailable; Retry-After says when to try again (s)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '401':
           description: no API key where the server needs one, or a key it does not know
           content:
@@ -134,6 +146,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobsPublic'
+        '503':
+          description: the job store or the queue is unavailable; Retry-After says when to try again (s)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '401':
           description: no API key where the server needs one, or a key it does not know
           content:
@@ -171,6 +189,12 @@ paths:
                 $ref: '#/components/schemas/JobPublic'
         '404':
           description: no such job (or another owner's)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '503':
+          description: the job store or the queue is unavailable; Retry-After says when to try again (s)
           content:
             application/json:
               schema:
@@ -214,6 +238,12 @@ paths:
                 $ref: '#/components/schemas/JobPublic'
         '404':
           description: no such job (or another owner's)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '503':
+          description: the job store or the queue is unavailable; Retry-After says when to try again (s)
           content:
             application/json:
               schema:
@@ -277,6 +307,12 @@ paths:
             text/event-stream: {}
         '404':
           description: no such job (or another owner's)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '503':
+          description: the job store or the queue is unavailable; Retry-After says when to try again (s)
           content:
             application/json:
               schema:
@@ -346,6 +382,12 @@ paths:
             model/gltf-binary: {}
         '401':
           description: no API key where the server needs one, or an unknown key
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '503':
+          description: the job store is unavailable; Retry-After says when to try again
           content:
             application/json:
               schema:
@@ -2546,8 +2588,12 @@ components:
       properties:
         status:
           type: string
-          const: ok
+          enum:
+          - ok
+          - degraded
           title: Status
+          description: 'degraded: something the jobs need is down (`problems` says what); the answer is
+            then a 503'
         version:
           type: string
           title: Version
@@ -2555,8 +2601,35 @@ components:
           type: string
           title: Engine
         running_jobs:
-          type: integer
+          anyOf:
+          - type: integer
+          - type: 'null'
           title: Running Jobs
+          description: jobs running now (None when the store does not answer)
+        queued_jobs:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Queued Jobs
+          description: jobs waiting for a worker
+        oldest_queued_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Oldest Queued S
+          description: how long the oldest queued job has waited (s)
+        workers:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Workers
+          description: 'rq: live workers on the queue; embedded: job slots'
+        problems:
+          items:
+            type: string
+          type: array
+          title: Problems
+          description: what is down, in words
       type: object
       required:
       - status

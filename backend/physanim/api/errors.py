@@ -1,10 +1,15 @@
 """Domain errors and request-validation errors become HTTP responses here, and only here."""
 
+import logging
 from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
+from redis.exceptions import RedisError
+from sqlalchemy.exc import SQLAlchemyError
+
+log = logging.getLogger("physanim.api")
 
 
 class DomainError(Exception):
@@ -135,6 +140,19 @@ def install_error_handlers(app: FastAPI, kinds: list[str]) -> None:
         headers = {"Retry-After": str(err.retry_after_s)} if isinstance(err, TooManyRequests) else \
             {"WWW-Authenticate": "Bearer"} if isinstance(err, Unauthorized) else None
         return JSONResponse({"detail": err.message}, status_code=err.status_code, headers=headers)
+
+    @app.exception_handler(SQLAlchemyError)
+    async def _store_away(_: Request, err: SQLAlchemyError) -> JSONResponse:
+        # the database went away (or refused): say so, keep the connection, let the client retry
+        log.warning("job store error: %s", err)
+        return JSONResponse({"detail": "the job store is unavailable; try again shortly"}, status_code=503,
+                            headers={"Retry-After": "5"})
+
+    @app.exception_handler(RedisError)
+    async def _queue_away(_: Request, err: RedisError) -> JSONResponse:
+        log.warning("job queue error: %s", err)
+        return JSONResponse({"detail": "the job queue (Redis) is unavailable; try again shortly"}, status_code=503,
+                            headers={"Retry-After": "5"})
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(_: Request, err: RequestValidationError) -> JSONResponse:

@@ -49,10 +49,15 @@ class JobsPublic(BaseModel):
 
 
 class HealthPublic(BaseModel):
-    status: Literal["ok"]
+    status: Literal["ok", "degraded"] = Field(description="degraded: something the jobs need is down "
+                                                          "(`problems` says what); the answer is then a 503")
     version: str
     engine: str
-    running_jobs: int
+    running_jobs: int | None = Field(description="jobs running now (None when the store does not answer)")
+    queued_jobs: int | None = Field(default=None, description="jobs waiting for a worker")
+    oldest_queued_s: float | None = Field(default=None, description="how long the oldest queued job has waited (s)")
+    workers: int | None = Field(default=None, description="rq: live workers on the queue; embedded: job slots")
+    problems: list[str] = Field(default_factory=list, description="what is down, in words")
 
 
 class FieldError(BaseModel):

@@ -4,11 +4,13 @@ import json
 from typing import Any, Protocol
 
 from pydantic import ValidationError
+from sqlalchemy.exc import SQLAlchemyError
 
-from physanim import tasks
+from physanim import __version__, tasks
 from physanim.api.auth import OPEN, Principal
 from physanim.api.errors import Conflict, InvalidField, NotFound
-from physanim.jobs.store import Job, JobStore, is_job_id
+from physanim.api.schemas import HealthPublic
+from physanim.jobs.store import Job, JobStore, is_job_id, utcnow
 from physanim.models.schema import Model
 from physanim.motion import Motion
 from physanim.motion.export import FORMATS, Format, NotExportable
@@ -20,6 +22,31 @@ class Engine(Protocol):
     def submit(self, job_id: str) -> None: ...
     def cancel(self, job_id: str) -> bool: ...
     def running_count(self) -> int: ...
+    def workers(self) -> tuple[int | None, str | None]: ...
+
+
+STALLED_S = 30.0  # a queued job waiting this long with no worker alive is a problem to report
+
+
+def health(store: JobStore, engine: Engine) -> HealthPublic:
+    """What the jobs need, checked now: the store answers, the engine has workers; what waits and for how long."""
+    problems: list[str] = []
+    queued = oldest_s = running = None
+    try:
+        queued, oldest = store.queue_summary()
+        running = store.count_with_status("running")
+        oldest_s = None if oldest is None else max(0.0, (utcnow() - oldest).total_seconds())
+    except SQLAlchemyError as error:
+        problems.append(f"the job store is unavailable ({type(error).__name__}): nothing can be submitted or read")
+    workers, trouble = engine.workers()
+    if trouble:
+        problems.append(trouble)
+    elif workers == 0 and queued:
+        problems.append(f"no worker is running: {queued} queued jobs wait" + (
+            f" (the oldest for {oldest_s:.0f} s)" if oldest_s is not None else ""))
+    return HealthPublic(status="degraded" if problems else "ok", version=__version__, engine=engine.name,
+                        running_jobs=running, queued_jobs=queued, oldest_queued_s=oldest_s, workers=workers,
+                        problems=problems)
 
 
 def submit_job(store: JobStore, engine: Engine, spec: Any, who: Principal = OPEN) -> Job:

@@ -110,6 +110,11 @@ class EmbeddedEngine:
         with self._lock:
             return len(self._running)
 
+    def workers(self) -> tuple[int | None, str | None]:
+        """The job slots of this server (its own processes run the jobs), or why there are none."""
+        alive = self._thread is not None and self._thread.is_alive()
+        return (self.settings.max_parallel_jobs, None) if alive else (0, "the job dispatcher is not running")
+
     # -- the dispatcher
     def _loop(self) -> None:
         while not self._stopping.is_set():

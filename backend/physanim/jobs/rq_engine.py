@@ -21,6 +21,7 @@ from rq.exceptions import InvalidJobOperation, NoSuchJobError
 from rq.job import Job as RQJob
 from rq.job import JobStatus
 from rq.registry import StartedJobRegistry
+from rq.worker import Worker
 
 from physanim.jobs.store import Job, JobStore, utcnow
 from physanim.settings import Settings
@@ -76,7 +77,8 @@ class RQEngine:
 
     def cancel(self, job_id: str) -> bool:
         if self.store.cancel_queued(job_id):
-            with contextlib.suppress(NoSuchJobError, InvalidJobOperation):
+            # Redis away: the store says cancelled, and a worker that takes the job later cannot claim it
+            with contextlib.suppress(NoSuchJobError, InvalidJobOperation, RedisError):
                 RQJob.fetch(job_id, connection=self.redis).cancel()
             return True
         if not self.store.request_cancel(job_id):
@@ -88,6 +90,13 @@ class RQEngine:
 
     def running_count(self) -> int:
         return self.store.count_with_status("running")
+
+    def workers(self) -> tuple[int | None, str | None]:
+        """Live RQ workers on this queue, or (None, why) when Redis does not answer."""
+        try:
+            return Worker.count(connection=self.redis, queue=self.queue), None
+        except RedisError as error:
+            return None, f"Redis (the job queue) is unavailable: {type(error).__name__}"
 
     # -- the monitor
     def _loop(self) -> None:

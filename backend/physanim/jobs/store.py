@@ -251,6 +251,15 @@ class JobStore:
         with self._session() as s:
             return int(s.scalar(select(func.count()).select_from(JobRow).where(JobRow.status == status)) or 0)
 
+    def queue_summary(self) -> tuple[int, datetime | None]:
+        """How many jobs are queued, and when the oldest of them was submitted."""
+        with self._session() as s:
+            count, oldest = s.execute(select(func.count(), func.min(JobRow.created_at))
+                                      .where(JobRow.status == "queued")).one()
+        if oldest is not None and oldest.tzinfo is None:
+            oldest = oldest.replace(tzinfo=UTC)
+        return int(count or 0), oldest
+
     def ids_with_status(self, status: str, *, limit: int = 100) -> list[str]:
         with self._session() as s:
             return list(s.scalars(select(JobRow.id).where(JobRow.status == status)

@@ -1,12 +1,20 @@
-from fastapi import APIRouter
+"""GET /api/health: whether the jobs can run, and what waits: the store, the queue, the workers."""
 
-from physanim import __version__
-from physanim.api.deps import EngineDep
+from fastapi import APIRouter
+from fastapi.responses import JSONResponse
+
+from physanim.api import services
+from physanim.api.deps import EngineDep, StoreDep
 from physanim.api.schemas import HealthPublic
 
 router = APIRouter(tags=["health"])
 
 
-@router.get("/health", response_model=HealthPublic, operation_id="health-get")
-def health(engine: EngineDep) -> HealthPublic:
-    return HealthPublic(status="ok", version=__version__, engine=engine.name, running_jobs=engine.running_count())
+@router.get("/health", response_model=HealthPublic, operation_id="health-get", responses={
+    503: {"model": HealthPublic, "description": "degraded: the job store, Redis or every worker is down "
+                                                "(`problems` names it)"}})
+def health(store: StoreDep, engine: EngineDep) -> HealthPublic | JSONResponse:
+    report = services.health(store, engine)
+    if report.status == "ok":
+        return report
+    return JSONResponse(report.model_dump(mode="json"), status_code=503)

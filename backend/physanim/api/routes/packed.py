@@ -40,6 +40,7 @@ def _packed(job_id: str, text: str) -> bytes:
           f"export format ({EXPORTS})",
           "content": {PACKED_MEDIA_TYPE: {}} | {f.media_type: {} for f in FORMATS.values()}},
     401: {"model": ErrorPublic, "description": "no API key where the server needs one, or an unknown key"},
+    503: {"model": ErrorPublic, "description": "the job store is unavailable; Retry-After says when to try again"},
     404: {"model": ErrorPublic, "description": "no such job (or another owner's), or it finished without a result"},
     409: {"model": ErrorPublic, "description": "not finished yet"},
     422: {"description": "an unknown format, or a motion this format cannot hold (format=bvh of a task "

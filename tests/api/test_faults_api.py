@@ -1,0 +1,105 @@
+"""Faults said in words (rq engine, a real server): health is a 503 `degraded` naming what is down (Redis,
+the job store, every worker), reports the queue (depth, the oldest job's wait) and the live workers, and
+is `ok` again on its own once the service is back; while Redis is away, cancelling a queued job still
+cancels it; while the database is away, the job routes answer 503 with a sentence, never 500."""
+
+import shutil
+import subprocess
+import time
+import uuid
+from pathlib import Path
+
+import httpx
+import psycopg
+import pytest
+from sqlalchemy.engine import make_url
+from support import free_port, start_worker, stop_process
+from support import wait_for_job as wait_for
+
+QUICK = {"kind": "particle", "steps": 60, "end": 1.0}
+
+
+def start_redis(port: int, directory: Path) -> subprocess.Popen:
+    exe = shutil.which("redis-server") or "/usr/bin/redis-server"
+    process = subprocess.Popen([exe, "--port", str(port), "--bind", "127.0.0.1", "--save", "", "--appendonly", "no",
+                                "--dir", str(directory)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 10
+    import redis
+    while time.monotonic() < deadline:
+        try:
+            redis.Redis(port=port).ping()
+            return process
+        except redis.ConnectionError:
+            time.sleep(0.05)
+    raise RuntimeError("redis-server did not start")
+
+
+def until(check, timeout: float = 30.0):  # noqa: ANN001, ANN201
+    deadline = time.monotonic() + timeout
+    while True:
+        value = check()
+        if value or time.monotonic() > deadline:
+            return value
+        time.sleep(0.2)
+
+
+@pytest.fixture
+def rq_env(postgres_url: str) -> dict[str, str]:
+    return {"PHYSANIM_ENGINE": "rq", "PHYSANIM_DATABASE_URL": postgres_url, "PHYSANIM_HEARTBEAT_S": "1.0",
+            "PHYSANIM_QUEUE_NAME": f"faults-{uuid.uuid4().hex[:8]}"}
+
+
+def test_health_names_a_missing_worker_and_redis_away_and_recovers(server_factory, rq_env, tmp_path) -> None:  # noqa: ANN001
+    port = free_port()
+    redis_process = start_redis(port, tmp_path)
+    env = {**rq_env, "PHYSANIM_REDIS_URL": f"redis://127.0.0.1:{port}/0"}
+    server = server_factory(**env)
+    worker = None
+    try:
+        with httpx.Client(base_url=server.url, timeout=30) as client:
+            job = client.post("/api/jobs", json=QUICK).json()
+            health = client.get("/api/health")
+            assert health.status_code == 503, health.json()
+            report = health.json()
+            assert report["status"] == "degraded" and report["workers"] == 0 and report["queued_jobs"] == 1
+            assert "no worker is running: 1 queued jobs wait" in report["problems"][0]
+            assert report["oldest_queued_s"] >= 0
+
+            worker = start_worker(env, tmp_path / "worker.log")
+            assert wait_for(client, job["id"], ("succeeded",), timeout=60)["status"] == "succeeded"
+            ok = until(lambda: client.get("/api/health").json()["status"] == "ok")
+            assert ok and client.get("/api/health").json()["workers"] == 1
+
+            redis_process.terminate()
+            redis_process.wait(timeout=10)
+            down = client.get("/api/health")
+            assert down.status_code == 503 and "Redis (the job queue) is unavailable" in down.json()["problems"][0]
+            queued = client.post("/api/jobs", json=QUICK)  # stored; queued again once Redis is back
+            assert queued.status_code == 202
+            assert client.post(f"/api/jobs/{queued.json()['id']}/cancel").json()["status"] == "cancelled"
+
+            redis_process = start_redis(port, tmp_path)
+            assert until(lambda: client.get("/api/health").status_code == 200, timeout=60), \
+                client.get("/api/health").json()
+    finally:
+        if worker is not None:
+            stop_process(worker)
+        redis_process.terminate()
+        redis_process.wait(timeout=10)
+
+
+def test_the_database_away_is_a_503_in_words(server_factory, rq_env, redis_url, tmp_path) -> None:  # noqa: ANN001
+    server = server_factory(**rq_env, PHYSANIM_REDIS_URL=redis_url)
+    with httpx.Client(base_url=server.url, timeout=30) as client:
+        assert client.get("/api/jobs").status_code == 200
+        url = make_url(rq_env["PHYSANIM_DATABASE_URL"])
+        admin = url.set(drivername="postgresql", database="postgres").render_as_string(hide_password=False)
+        with psycopg.connect(admin, autocommit=True) as connection:
+            connection.execute(f'DROP DATABASE "{url.database}" WITH (FORCE)')
+        listing = client.get("/api/jobs")
+        assert listing.status_code == 503 and "job store is unavailable" in listing.json()["detail"]
+        assert listing.headers["Retry-After"] == "5"
+        health = client.get("/api/health")
+        assert health.status_code == 503 and "the job store is unavailable" in health.json()["problems"][0]
+        with psycopg.connect(admin, autocommit=True) as connection:  # the fixture drops it again
+            connection.execute(f'CREATE DATABASE "{url.database}"')
