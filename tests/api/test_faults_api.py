@@ -103,3 +103,43 @@ def test_the_database_away_is_a_503_in_words(server_factory, rq_env, redis_url, 
         assert health.status_code == 503 and "the job store is unavailable" in health.json()["problems"][0]
         with psycopg.connect(admin, autocommit=True) as connection:  # the fixture drops it again
             connection.execute(f'CREATE DATABASE "{url.database}"')
+
+
+SLOW = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}
+
+
+def test_a_worker_waits_for_the_schema_and_survives_a_redis_restart(server_factory, rq_env, tmp_path) -> None:  # noqa: ANN001
+    """The worker starts before the schema exists (a fresh database, nobody migrated it yet): it waits, saying
+    so, and takes jobs once the API has migrated. Redis restarted under it: the job it was running ends as
+    worker_lost (its heartbeat went with Redis), the worker stays alive and takes the next job."""
+    port = free_port()
+    redis_process = start_redis(port, tmp_path)
+    env = {**rq_env, "PHYSANIM_REDIS_URL": f"redis://127.0.0.1:{port}/0"}
+    log = tmp_path / "worker.log"
+    worker = start_worker(env, log)
+    try:
+        assert until(lambda: "waiting for the job store and its schema" in log.read_text(), timeout=60), \
+            log.read_text()[-2000:]
+        assert worker.poll() is None
+        server = server_factory(**env)  # migrates the store at start-up
+        with httpx.Client(base_url=server.url, timeout=30) as client:
+            job = client.post("/api/jobs", json=QUICK).json()
+            assert wait_for(client, job["id"], ("succeeded", "failed"), timeout=120)["status"] == "succeeded"
+
+            running = client.post("/api/jobs", json=SLOW).json()
+            wait_for(client, running["id"], lambda j: j["progress"] is not None, timeout=60)
+            redis_process.terminate()
+            redis_process.wait(timeout=10)
+            time.sleep(1.0)
+            redis_process = start_redis(port, tmp_path)
+            lost = wait_for(client, running["id"], lambda j: j["status"] not in ("queued", "running"), timeout=60)
+            assert lost["status"] == "failed" and lost["error"]["code"] == "worker_lost", lost
+            assert "Traceback" not in lost["error"]["message"]
+            assert worker.poll() is None, log.read_text()[-2000:]  # it did not exit
+            after = client.post("/api/jobs", json=QUICK).json()
+            assert wait_for(client, after["id"], ("succeeded", "failed"), timeout=120)["status"] == "succeeded"
+            assert "lost Redis" in log.read_text() or "could not connect to Redis" in log.read_text()
+    finally:
+        stop_process(worker)
+        redis_process.terminate()
+        redis_process.wait(timeout=10)

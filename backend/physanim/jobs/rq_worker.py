@@ -5,13 +5,19 @@ The work-horse claims the job in the store (so no job runs twice), reads its sto
 Redis, and records its outcome itself; the worker records a work-horse that died.
 """
 
+import contextlib
+import itertools
+import logging
 import os
 import socket
 import time
+from collections.abc import Callable
 from typing import Any
 
 from redis import Redis
+from redis.exceptions import RedisError
 from rq import Queue, Worker, get_current_job
+from sqlalchemy.exc import SQLAlchemyError
 
 from physanim import tasks
 from physanim.jobs.rq_engine import alive_key, stop_key
@@ -20,6 +26,7 @@ from physanim.jobs.store import JobStore, utcnow
 from physanim.jobs.zygote import JOB_NICENESS
 from physanim.settings import get_settings
 
+log = logging.getLogger("physanim.worker")
 STOP_POLL_S = 0.05
 PREPARE_GRACE_S = 60  # s a worker may spend preparing a solver without sending heartbeats
 _store: JobStore | None = None  # made in the worker before it forks, so a work-horse starts connected
@@ -123,6 +130,26 @@ class PhysanimWorker(Worker):
             store.close()
 
 
+def _wait_for(what: str, ready: Callable[[], object], errors: tuple[type[BaseException], ...]) -> None:
+    """Call ready() until it stops raising one of `errors`, saying so once and then every minute or so, with a
+    growing pause (0.5 s to 10 s): a worker started before its store, its schema or Redis waits, it does not
+    exit with a traceback."""
+    pause, said = 0.5, -1e9
+    while True:
+        try:
+            ready()
+            if said > -1e9:
+                log.warning("physanim worker: ready: %s", what)
+            return
+        except errors as error:
+            if time.monotonic() - said > 60:
+                said = time.monotonic()
+                log.warning("physanim worker: waiting for %s (%s: %s)", what, type(error).__name__,
+                            str(error).strip().splitlines()[0][:200] if str(error).strip() else "")
+            time.sleep(pause)
+            pause = min(10.0, pause * 2)
+
+
 def run_worker(*, burst: bool = False, name: str | None = None) -> None:
     import casadi  # noqa: F401  (preloaded: every forked work-horse has it)
 
@@ -131,10 +158,25 @@ def run_worker(*, burst: bool = False, name: str | None = None) -> None:
     global _store
     settings = get_settings()
     _store = JobStore(settings.database_url or "")
-    _store.page(limit=1)  # connect once: SQLAlchemy initializes the dialect on the first connection
+    # connect once: SQLAlchemy initializes the dialect on the first connection; a store without its schema
+    # yet (the API migrates it at start-up) is waited for like a store that does not answer
+    _wait_for("the job store and its schema", lambda: _store.page(limit=1), (SQLAlchemyError,))
     _store.engine.dispose()
-    redis = Redis.from_url(settings.redis_url)
-    worker = PhysanimWorker([Queue(settings.queue_name, connection=redis)], connection=redis,
-                            name=name or f"physanim-{socket.gethostname()}-{os.getpid()}",
-                            job_monitoring_interval=max(1, round(settings.heartbeat_s)))
-    worker.work(burst=burst, with_scheduler=False, logging_level="WARNING")
+    base = name or f"physanim-{socket.gethostname()}-{os.getpid()}"
+    for generation in itertools.count():
+        redis = Redis.from_url(settings.redis_url)
+        _wait_for("Redis (the job queue)", redis.ping, (RedisError,))
+        # after a reconnect, a new name: a Redis that kept the old registration would refuse the same one
+        worker = PhysanimWorker([Queue(settings.queue_name, connection=redis)], connection=redis,
+                                name=base if generation == 0 else f"{base}-{generation}",
+                                job_monitoring_interval=max(1, round(settings.heartbeat_s)))
+        try:
+            worker.work(burst=burst, with_scheduler=False, logging_level="WARNING")
+            return
+        except RedisError as error:
+            # Redis went away (restarted, or the network): the job running now, if any, loses its heartbeat and
+            # the API ends it as worker_lost; this worker comes back for the next ones
+            log.warning("physanim worker: lost Redis (%s); reconnecting", type(error).__name__)
+            with contextlib.suppress(Exception):
+                redis.close()
+            time.sleep(1.0)

@@ -19,8 +19,8 @@ router = APIRouter(prefix="/jobs", tags=["jobs"])
 NOT_FOUND = {404: {"model": ErrorPublic, "description": "no such job (or another owner's)"}}
 UNAVAILABLE = {503: {"model": ErrorPublic, "description": "the job store or the queue is unavailable; Retry-After "
                                                          "says when to try again (s)"}}
-UNAUTHORIZED = {**UNAVAILABLE, 401: {"model": ErrorPublic, "description": "no API key where the server needs one, or a key it "
-                                                          "does not know"}}
+UNAUTHORIZED = {**UNAVAILABLE, 401: {"model": ErrorPublic, "description": "no API key where the server needs one, "
+                                                                         "or a key it does not know"}}
 POLL_S = 0.1
 KEEPALIVE_S = 15.0
 
