@@ -158,8 +158,10 @@ CandidateMap = Callable[[list[np.ndarray]], list[float]]
 
 @contextmanager
 def candidate_map(problem: Any, processes: int) -> Iterator[CandidateMap]:
-    """The objective of a batch of candidates: over a RolloutPool of `processes` workers, or in this
-    process when there is one."""
+    """The objective of a batch of candidates: over a RolloutPool of `processes` workers (never more than this
+    machine's cores: a spec asking for 64 on 2 cores got 64 processes and 6.8 GB), or in this process when
+    there is one."""
+    processes = min(processes, available_cores())
     if processes <= 1:
         yield problem.evaluator().map
         return

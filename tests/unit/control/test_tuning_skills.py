@@ -1,5 +1,6 @@
 """Tuning and reusable skills: a tuned gait beats the untuned one, reproducibly; move_forward(v) reaches v."""
 
+import contextlib
 import os
 from pathlib import Path
 
@@ -67,6 +68,18 @@ def test_a_pool_matches_rollouts_in_this_process_and_stops_cleanly() -> None:
     assert pool.map(xs) == local
     pool.close()
     assert all(w.returncode == 0 for w in workers)
+
+
+def test_a_spec_asking_for_more_processes_than_cores_gets_the_cores(monkeypatch) -> None:  # noqa: ANN001
+    """One tune spec with `processes: 64` started 64 rollout processes (6.8 GB) on a 2-core machine."""
+    from physanim.control import pool as pools
+
+    started: list[int] = []
+    monkeypatch.setattr(pools, "RolloutPool", lambda problem, n: started.append(n) or contextlib.nullcontext(
+        type("P", (), {"map": None})()))
+    with pools.candidate_map(object(), 64):
+        pass
+    assert started == [pools.available_cores()] or (pools.available_cores() == 1 and started == [])
 
 
 def measured_speed(gait_spec: OscillatorSpec, duration: float = 8.0) -> float:
