@@ -35,7 +35,6 @@ paths:
       - HTTPBearer: []
       - APIKeyHeader: []
       requestBody:
-        required: true
         content:
           application/json:
             schema:
@@ -54,6 +53,7 @@ paths:
               - $ref: '#/components/schemas/SpacetimeSpec'
               - $ref: '#/components/schemas/JumpSpec'
               - $ref: '#/components/schemas/TransitionSpec'
+              title: Spec
               discriminator:
                 propertyName: kind
                 mapping:
@@ -71,7 +71,7 @@ paths:
                   spacetime: '#/components/schemas/SpacetimeSpec'
                   jump: '#/components/schemas/JumpSpec'
                   transition: '#/components/schemas/TransitionSpec'
-              title: Spec
+        required: true
       responses:
         '202':
           description: Successful Response

@@ -4,6 +4,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
+from fastapi.openapi.utils import get_openapi
 from fastapi.staticfiles import StaticFiles
 
 from physanim import __version__
@@ -52,6 +53,25 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(models.router, prefix="/api")
     app.include_router(bodies.router, prefix="/api")
     app.include_router(graphs.router, prefix="/api")
+    _declare_job_body(app)
     if settings.frontend_dir.is_dir():
         app.mount("/", StaticFiles(directory=settings.frontend_dir, html=True), name="studio")
     return app
+
+
+def _declare_job_body(app: FastAPI) -> None:
+    """POST /api/jobs reads its body itself (off the event loop); its schema in the contract is the one FastAPI
+    writes for a TaskSpec body parameter, taken from a route that only the contract sees."""
+
+    def openapi() -> dict:
+        if app.openapi_schema is None:
+            schema = get_openapi(title=app.title, version=app.version, description=app.description,
+                                 routes=[*app.routes, *jobs.body_schema().routes])
+            body = schema["paths"].pop(jobs.CONTRACT_PATH)["post"]["requestBody"]
+            post = schema["paths"]["/api/jobs"]["post"]
+            responses = post.pop("responses")
+            post |= {"requestBody": body, "responses": responses}  # in FastAPI's order
+            app.openapi_schema = schema
+        return app.openapi_schema
+
+    app.openapi = openapi  # type: ignore[method-assign]

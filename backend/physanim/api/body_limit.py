@@ -5,7 +5,8 @@ a body without one (chunked) is read here as it arrives, refused at the first ch
 and handed to the route whole (which would read it whole anyway). The limit is the settings'
 `max_body_bytes` (PHYSANIM_MAX_BODY_BYTES): large enough for a spec carrying a long inline reference (a
 20 s humanoid motion at 1 kHz is 13 MB of JSON), small enough that one request cannot hold the server's
-memory. What it does not do: a body under the limit is still parsed on the event loop (issue 20).
+memory. A body under the limit is parsed and validated off the event loop (routes/jobs.py), and uvicorn
+reads HTTP with httptools (C), not h11.
 """
 
 from __future__ import annotations

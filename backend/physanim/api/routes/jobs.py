@@ -6,13 +6,16 @@ from collections.abc import AsyncIterator
 
 from fastapi import APIRouter, Body, Header, Query, Request
 from fastapi.concurrency import run_in_threadpool
+from fastapi.exceptions import RequestValidationError
 from fastapi.responses import StreamingResponse
+from pydantic import ValidationError
+from pydantic_core import from_json
 
 from physanim.api import services
 from physanim.api.auth import PrincipalDep
 from physanim.api.deps import EngineDep, StoreDep
 from physanim.api.schemas import ErrorPublic, JobPublic, JobsPublic, ValidationErrorPublic
-from physanim.tasks import TaskSpec
+from physanim.tasks import TaskSpec, parse_spec
 
 MAX_OFFSET = 10**9  # beyond any job count; an offset past a database's integers answered 500
 router = APIRouter(prefix="/jobs", tags=["jobs"])
@@ -33,11 +36,47 @@ KEEPALIVE_S = 15.0
                         429: {"model": ErrorPublic, "description": "over the owner's submission rate or its number "
                                                                    "of unfinished jobs; Retry-After says when to "
                                                                    "try again (s)"}})
-def create_job(request: Request, store: StoreDep, engine: EngineDep, who: PrincipalDep,
-               spec: TaskSpec = Body(..., discriminator="kind")) -> JobPublic:  # noqa: B008 (FastAPI's default)
+async def create_job(request: Request, store: StoreDep, engine: EngineDep, who: PrincipalDep) -> JobPublic:
     """Queue a task; its spec's `kind` says which. The job belongs to the key's owner."""
-    request.app.state.limits.admit(store, who.owner)
-    return JobPublic.of(services.submit_job(store, engine, spec, who))
+    # Read here, parsed and validated in a worker thread: a 20 MB body parsed on the event loop held every
+    # other request (health included) for seconds. The key was checked first, so a stranger's body is never
+    # parsed at all.
+    raw = await request.body()
+    spec = await run_in_threadpool(_spec_of, raw)
+    await run_in_threadpool(request.app.state.limits.admit, store, who.owner)
+    return JobPublic.of(await run_in_threadpool(services.submit_job, store, engine, spec, who))
+
+
+def _spec_of(raw: bytes) -> object:
+    """The body as a task spec, or the 422 FastAPI would give for a body parameter (the same messages)."""
+    if not raw.strip():
+        raise RequestValidationError([{"type": "missing", "loc": ("body",), "msg": "Field required", "input": None}])
+    try:
+        data = from_json(raw, allow_inf_nan=True)  # NaN is refused by the specs, with the field named
+    except ValueError as error:
+        at = next((int(w) for w in str(error).replace(",", " ").split() if w.isdigit()), 0)
+        raise RequestValidationError([{"type": "json_invalid", "loc": ("body", at), "msg": "JSON decode error",
+                                       "input": {}, "ctx": {"error": str(error)}}], body=raw) from None
+    try:
+        return parse_spec(data)
+    except ValidationError as error:
+        errors = [{**e, "loc": ("body", *e["loc"])} for e in error.errors()]
+        raise RequestValidationError(errors, body=data) from None
+
+
+def body_schema() -> APIRouter:
+    """A route that is never served, whose only use is the contract: FastAPI writes TaskSpec's schema (and its
+    components) for it, which app.py moves onto POST /api/jobs, whose body the route reads itself."""
+    contract = APIRouter()
+
+    @contract.post(CONTRACT_PATH, operation_id="jobs-create-body")
+    def _body(spec: TaskSpec = Body(..., discriminator="kind")) -> None:  # noqa: B008
+        """never called"""
+
+    return contract
+
+
+CONTRACT_PATH = "/_contract/jobs"
 
 
 @router.get("", response_model=JobsPublic, operation_id="jobs-list", responses=UNAUTHORIZED)
