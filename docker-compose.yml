@@ -18,6 +18,8 @@ services:
     ports:
       - "127.0.0.1:8000:8000"
     environment: *physanim-env
+    volumes:
+      - compiled-functions:/home/physanim/.cache/physanim  # gcc's output, kept across restarts
     depends_on:
       redis:
         condition: service_healthy
@@ -34,13 +36,15 @@ services:
     image: physanim:0.1.0
     command: ["physanim", "worker"]
     environment: *physanim-env
+    volumes:
+      - compiled-functions:/home/physanim/.cache/physanim
     depends_on:
       api:
         condition: service_healthy  # the API applies the store's migrations at start-up
       redis:
         condition: service_healthy
     healthcheck:
-      test: ["CMD", "python", "-c", "import os, redis; redis.Redis.from_url(os.environ['PHYSANIM_REDIS_URL']).ping()"]
+      test: ["CMD", "physanim", "worker", "--check"]  # this container's worker heartbeats on the queue
       interval: 10s
       timeout: 3s
       retries: 5
@@ -76,3 +80,4 @@ services:
 volumes:
   redis-data:
   postgres-data:
+  compiled-functions:

@@ -137,8 +137,12 @@ def _written(motion: Any, spec: Any, form: str | None) -> bytes:
 
 
 def _worker(args: argparse.Namespace) -> int:
-    from physanim.jobs.rq_worker import run_worker
+    from physanim.jobs.rq_worker import run_worker, worker_alive
 
+    if args.check:
+        alive = worker_alive()
+        print(f"physanim: {'a' if alive else 'no'} worker of this host is heartbeating on the queue", file=sys.stderr)
+        return 0 if alive else 1
     run_worker(burst=args.burst, name=args.name)
     return 0
 
@@ -231,6 +235,8 @@ def main(argv: list[str] | None = None) -> int:
     worker = sub.add_parser("worker", help="run an RQ worker (engine rq; PHYSANIM_REDIS_URL, PHYSANIM_DATABASE_URL)")
     worker.add_argument("--burst", action="store_true", help="stop when the queue is empty")
     worker.add_argument("--name", help="worker name (default: physanim-HOST-PID)")
+    worker.add_argument("--check", action="store_true", help="exit 0 if a worker of this host is heartbeating on "
+                        "the queue, else 1 (a health check); starts no worker")
     worker.set_defaults(run=_worker)
     migrate = sub.add_parser("migrate", help="apply the job store's migrations")
     migrate.set_defaults(run=_migrate)

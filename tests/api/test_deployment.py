@@ -50,6 +50,12 @@ def test_the_compose_file_is_valid_and_scales_workers() -> None:
         assert SECRETS["REDIS_PASSWORD"] in env["PHYSANIM_REDIS_URL"]
     assert services["postgres"]["environment"]["POSTGRES_PASSWORD"] == SECRETS["POSTGRES_PASSWORD"]
     assert SECRETS["REDIS_PASSWORD"] in services["redis"]["command"]
+    assert services["worker"]["healthcheck"]["test"] == ["CMD", "physanim", "worker", "--check"]
+    assert "compiled-functions" in config["volumes"]
+    dockerfile = (REPO / "Dockerfile").read_text()
+    assert "\nUSER physanim\n" in dockerfile  # not root
+    ignored = (REPO / ".dockerignore").read_text().split()
+    assert "**/node_modules" in ignored and ".venv" in ignored and ".env" in ignored
     text = (REPO / "docker-compose.yml").read_text()
     assert "physanim:physanim@" not in text and "POSTGRES_PASSWORD: physanim" not in text  # no default secrets
 

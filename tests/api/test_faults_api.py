@@ -16,6 +16,8 @@ from sqlalchemy.engine import make_url
 from support import free_port, start_worker, stop_process
 from support import wait_for_job as wait_for
 
+from physanim.jobs.store import JobStore
+
 QUICK = {"kind": "particle", "steps": 60, "end": 1.0}
 
 
@@ -32,6 +34,24 @@ def start_redis(port: int, directory: Path) -> subprocess.Popen:
         except redis.ConnectionError:
             time.sleep(0.05)
     raise RuntimeError("redis-server did not start")
+
+
+def check_worker(env: dict[str, str]) -> int:
+    """`physanim worker --check`, the worker container's health check."""
+    import os
+    import sys
+    return subprocess.run([sys.executable, "-m", "physanim.cli", "worker", "--check"], env={**os.environ, **env},
+                          capture_output=True, timeout=60).returncode
+
+
+def alive(pid: int) -> bool:
+    import os
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as stat:  # a zombie is dead: only its exit status is left
+        return stat.read().split()[2] != "Z"
 
 
 def until(check, timeout: float = 30.0):  # noqa: ANN001, ANN201
@@ -116,6 +136,7 @@ def test_a_worker_waits_for_the_schema_and_survives_a_redis_restart(server_facto
     redis_process = start_redis(port, tmp_path)
     env = {**rq_env, "PHYSANIM_REDIS_URL": f"redis://127.0.0.1:{port}/0"}
     log = tmp_path / "worker.log"
+    assert check_worker(env) == 1  # nothing runs yet: the container's health check says unhealthy
     worker = start_worker(env, log)
     try:
         assert until(lambda: "waiting for the job store and its schema" in log.read_text(), timeout=60), \
@@ -125,6 +146,7 @@ def test_a_worker_waits_for_the_schema_and_survives_a_redis_restart(server_facto
         with httpx.Client(base_url=server.url, timeout=30) as client:
             job = client.post("/api/jobs", json=QUICK).json()
             assert wait_for(client, job["id"], ("succeeded", "failed"), timeout=120)["status"] == "succeeded"
+            assert check_worker(env) == 0  # the health check sees this host's worker heartbeating
 
             running = client.post("/api/jobs", json=SLOW).json()
             wait_for(client, running["id"], lambda j: j["progress"] is not None, timeout=60)
@@ -135,6 +157,10 @@ def test_a_worker_waits_for_the_schema_and_survives_a_redis_restart(server_facto
             lost = wait_for(client, running["id"], lambda j: j["status"] not in ("queued", "running"), timeout=60)
             assert lost["status"] == "failed" and lost["error"]["code"] == "worker_lost", lost
             assert "Traceback" not in lost["error"]["message"]
+            store = JobStore(env["PHYSANIM_DATABASE_URL"])
+            horse = store.get(running["id"]).pid
+            store.close()
+            assert horse and until(lambda: not alive(horse), timeout=30), "the job's work-horse outlived its job"
             assert worker.poll() is None, log.read_text()[-2000:]  # it did not exit
             after = client.post("/api/jobs", json=QUICK).json()
             assert wait_for(client, after["id"], ("succeeded", "failed"), timeout=120)["status"] == "succeeded"

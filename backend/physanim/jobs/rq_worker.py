@@ -9,6 +9,7 @@ import contextlib
 import itertools
 import logging
 import os
+import signal
 import socket
 import time
 from collections.abc import Callable
@@ -62,7 +63,11 @@ def perform(job_id: str) -> str:
             nonlocal checked, stop
             now = time.monotonic()
             if not stop and now - checked >= STOP_POLL_S:
-                checked, stop = now, bool(redis.exists(stop_key(job_id)))
+                checked = now
+                try:
+                    stop = bool(redis.exists(stop_key(job_id)))
+                except RedisError:  # Redis away: nobody can have asked; raising here read as a stop request
+                    pass
             return stop
 
         return run_job(store, job_id, should_stop, timeout_s=settings.job_timeout_s)
@@ -150,6 +155,17 @@ def _wait_for(what: str, ready: Callable[[], object], errors: tuple[type[BaseExc
             pause = min(10.0, pause * 2)
 
 
+def _end_horse(worker: Worker) -> None:
+    """The work-horse of a worker that lost Redis: ended with it (its job is worker_lost by then, or soon), so no
+    process of a job outlives the worker that ran it."""
+    pid = getattr(worker, "horse_pid", 0) or 0
+    if pid <= 0:
+        return
+    with contextlib.suppress(ProcessLookupError, ChildProcessError):
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+
+
 def run_worker(*, burst: bool = False, name: str | None = None) -> None:
     import casadi  # noqa: F401  (preloaded: every forked work-horse has it)
 
@@ -177,6 +193,24 @@ def run_worker(*, burst: bool = False, name: str | None = None) -> None:
             # Redis went away (restarted, or the network): the job running now, if any, loses its heartbeat and
             # the API ends it as worker_lost; this worker comes back for the next ones
             log.warning("physanim worker: lost Redis (%s); reconnecting", type(error).__name__)
+            _end_horse(worker)
             with contextlib.suppress(Exception):
                 redis.close()
             time.sleep(1.0)
+
+
+def worker_alive() -> bool:
+    """Whether a physanim worker on this host is registered on the queue and heartbeating (a container's
+    health check: a worker that exited, or hangs without heartbeats, is unhealthy even when Redis answers)."""
+    settings = get_settings()
+    redis = Redis.from_url(settings.redis_url)
+    try:
+        workers = Worker.all(connection=redis, queue=Queue(settings.queue_name, connection=redis))
+    except RedisError:
+        return False
+    finally:
+        redis.close()
+    fresh = 3 * max(1.0, settings.heartbeat_s) + 5.0  # RQ beats every job_monitoring_interval, idle or not
+    here = socket.gethostname()
+    return any(w.hostname == here and w.last_heartbeat is not None  # RQ's times are aware, in UTC
+               and (utcnow() - w.last_heartbeat).total_seconds() < fresh for w in workers)
