@@ -2,11 +2,14 @@
 request never starts a job it cannot finish. The numbers live in settings."""
 
 import math
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 from pydantic import AfterValidator, ValidationInfo
 
 from physanim.settings import get_settings
+
+if TYPE_CHECKING:
+    from physanim.models.schema import Model
 
 
 def _check_steps(value: int) -> int:
@@ -46,3 +49,23 @@ def dt_within_step_limit(dt: float, info: ValidationInfo) -> float:
     if (duration := info.data.get("duration")) is not None:
         step_count(duration, dt)
     return dt
+
+
+def articulated_sample_numbers(model: "Model") -> int:
+    """The numbers one sample of an articulated Motion carries: coordinates, a pose (7) per body, actuator
+    forces and three contact-force components per point (an estimate, within the few series tasks add)."""
+    return model.nq + 7 * len(model.bodies) + model.nu + 3 * sum(len(b.contacts) for b in model.bodies)
+
+
+def result_size_problem(steps: int, every: int | None, per_sample: int) -> str | None:
+    """What is wrong with a result kept every `every` steps of `steps` (None: the builder's default, bounded),
+    if it is over the server's limit: how many numbers it would be and what output_every would fit."""
+    if every is None:
+        return None
+    samples = steps // every + 2
+    limit = get_settings().max_result_numbers
+    if samples * per_sample <= limit:
+        return None
+    fits = -(-steps * per_sample // limit)
+    return (f"keeps {samples} samples of {per_sample} numbers, {samples * per_sample:,} in all; this server sends "
+            f"at most {limit:,} (PHYSANIM_MAX_RESULT_NUMBERS): use output_every {fits} or more")

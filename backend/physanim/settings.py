@@ -41,6 +41,8 @@ class Settings(BaseSettings):
     # Task limits, enforced at validation so a request never starts a job it cannot finish.
     max_steps: int = Field(default=200_000, ge=3, description="time samples per task")
     max_duration_s: float = Field(default=600.0, gt=0, description="simulated seconds per task")
+    max_result_numbers: int = Field(default=5_000_000, ge=1000, description="numbers a result may carry (about "
+                                    "20 bytes each as JSON): a spec whose output_every would keep more is a 422")
 
     @model_validator(mode="after")
     def _default_database(self) -> "Settings":

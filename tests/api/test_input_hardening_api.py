@@ -95,3 +95,16 @@ def test_a_body_over_the_size_limit_is_a_413_before_it_is_read(server_factory, t
     assert "transfer-encoding" not in declared.request.headers and "transfer-encoding" in streamed.request.headers
     assert fine.status_code == 202 and health.status_code == 200
     assert len(big) > 65536
+
+
+def test_a_result_too_large_to_send_is_a_422_at_output_every_before_it_runs(live_server) -> None:
+    """20 s of the humanoid at 0.1 ms with every step kept made a 445 MB result (3.9 GB in the job's process)."""
+    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+        before = client.get("/api/jobs").json()["count"]
+        spec = {"kind": "simulate", "model": "humanoid", "duration": 20.0, "dt": 1e-4, "output_every": 1,
+                "q0": {"root_y": 1.5}}
+        message = _error(client.post("/api/jobs", json=spec))
+        assert message.startswith("output_every: keeps 200002 samples") and "use output_every 8 or more" in message
+        fits = client.post("/api/jobs", json={**spec, "output_every": 8})  # what it says fits is taken
+        assert fits.status_code == 202 and client.get("/api/jobs").json()["count"] == before + 1
+        client.post(f"/api/jobs/{fits.json()['id']}/cancel")  # (not run through: 200 000 humanoid steps)

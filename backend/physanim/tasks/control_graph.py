@@ -13,7 +13,7 @@ from __future__ import annotations
 import time
 from typing import Any, Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from physanim.control.graph import scenario as graphs
 from physanim.control.graph.scenario import GraphScenario
@@ -22,6 +22,7 @@ from physanim.motion.build import step_report
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation.validity import blown_up
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
+from physanim.tasks.fields import check_result_size
 
 
 class ControlGraphSpec(GraphScenario, SpecBase):
@@ -33,6 +34,11 @@ class ControlGraphSpec(GraphScenario, SpecBase):
     kind: Literal["control_graph"]
     output_every: int | None = Field(default=None, ge=1, le=1_000_000, description="keep every k-th step in the "
                                      "Motion (and the last); default: at most 2001 samples")
+
+    @model_validator(mode="after")
+    def _result_fits(self) -> ControlGraphSpec:
+        check_result_size("ControlGraphSpec", self.steps, self.output_every, self.model)
+        return self
 
 
 def prepare(spec: ControlGraphSpec) -> None:

@@ -11,6 +11,9 @@ from typing import Any
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator
 
+from physanim.limits import articulated_sample_numbers, result_size_problem
+from physanim.models.checks import FieldErrors
+from physanim.models.schema import Model
 from physanim.motion.capture import MotionCapture
 from physanim.settings import get_settings
 from physanim.tasks.base import SpecBase
@@ -59,3 +62,13 @@ def samples_or_bvh(value: Any, info: ValidationInfo) -> Any:
         times, values = MotionCapture.model_validate(value).coordinates(model)
         return Samples(times=times.tolist(), values={name: v.tolist() for name, v in values.items()})
     return value
+
+
+def check_result_size(title: str, steps: int, every: int | None, model: Model) -> None:
+    """A spec's `output_every` keeps a result the server can send (a 422 at output_every, before anything runs:
+    20 s of the humanoid at 0.1 ms with every step kept was a 445 MB result)."""
+    said = result_size_problem(steps, every, articulated_sample_numbers(model))
+    if said is not None:
+        errors = FieldErrors()
+        errors.add(("output_every",), every, "result_too_large", said)
+        errors.raise_if_any(title)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 from typing import Any, Literal
 
-from pydantic import Field, ValidationInfo, field_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from physanim.dynamics import Figure
 from physanim.limits import step_count
@@ -21,6 +21,7 @@ from physanim.settings import get_settings
 from physanim.simulation import plant_of
 from physanim.simulation.hybrid import simulate_hybrid
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
+from physanim.tasks.fields import check_result_size
 
 
 class HybridSpec(SpecBase):
@@ -48,6 +49,12 @@ class HybridSpec(SpecBase):
     ground: GroundContact | None = Field(default=None, description="ground parameters; default the model's own")
     output_every: int | None = Field(default=None, ge=1, le=1_000_000, description="keep every k-th step in the "
                                      "Motion (and the last); default: at most 2001 samples")
+
+    @model_validator(mode="after")
+    def _result_fits(self) -> HybridSpec:
+        steps = step_count(self.times[-1] - self.times[0], self.dt)
+        check_result_size("HybridSpec", steps, self.output_every, self.model)
+        return self
 
     @field_validator("times")
     @classmethod

@@ -15,7 +15,11 @@ import numpy as np
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from physanim.dynamics import Figure
-from physanim.limits import DurationLimit, dt_within_step_limit, step_count
+from physanim.limits import (
+    DurationLimit,
+    dt_within_step_limit,
+    step_count,
+)
 from physanim.models import GroundContact
 from physanim.models.checks import FieldErrors
 from physanim.models.fields import ModelRef, StateGiven, check_names, checked_initial_state, configuration, velocity
@@ -24,7 +28,7 @@ from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation import simulate
 from physanim.simulation.validity import blown_up, energy_validity, inside_floor, max_penetration
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
-from physanim.tasks.fields import Samples
+from physanim.tasks.fields import Samples, check_result_size
 
 
 class SimulateSpec(SpecBase):
@@ -55,6 +59,11 @@ class SimulateSpec(SpecBase):
     _initial_state = field_validator("q0", "v0")(checked_initial_state)
 
     _steps_within_limit = field_validator("dt")(dt_within_step_limit)
+
+    @model_validator(mode="after")
+    def _result_fits(self) -> SimulateSpec:
+        check_result_size("SimulateSpec", step_count(self.duration, self.dt), self.output_every, self.model)
+        return self
 
     @model_validator(mode="after")
     def _on_the_floor(self) -> SimulateSpec:
