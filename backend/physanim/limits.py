@@ -2,14 +2,11 @@
 request never starts a job it cannot finish. The numbers live in settings."""
 
 import math
-from typing import TYPE_CHECKING, Annotated
+from typing import Annotated
 
 from pydantic import AfterValidator, ValidationInfo
 
 from physanim.settings import get_settings
-
-if TYPE_CHECKING:
-    from physanim.models.schema import Model
 
 
 def _check_steps(value: int) -> int:
@@ -49,12 +46,6 @@ def dt_within_step_limit(dt: float, info: ValidationInfo) -> float:
     if (duration := info.data.get("duration")) is not None:
         step_count(duration, dt)
     return dt
-
-
-def articulated_sample_numbers(model: "Model") -> int:
-    """The numbers one sample of an articulated Motion carries: coordinates, a pose (7) per body, actuator
-    forces and three contact-force components per point (an estimate, within the few series tasks add)."""
-    return model.nq + 7 * len(model.bodies) + model.nu + 3 * sum(len(b.contacts) for b in model.bodies)
 
 
 def result_size_problem(steps: int, every: int | None, per_sample: int) -> str | None:

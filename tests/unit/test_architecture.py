@@ -13,7 +13,8 @@ PACKAGE = ROOT / "backend" / "physanim"
 # bottom up; a package may import any package of a lower rank, never one of its own rank or above
 RANK = {"models": 1, "dynamics": 2, "simulation": 3, "motion": 3, "spacetime": 4, "control": 4, "tasks": 5,
         "jobs": 6, "api": 7, "cli": 8}
-UTILITIES = {"cache", "progress", "settings", "limits", "__init__"}  # below everything, importable everywhere
+# below everything, importable everywhere
+UTILITIES = {"cache", "progress", "settings", "limits", "lifetime", "__init__"}
 
 
 def modules() -> list[tuple[str, Path]]:

@@ -96,7 +96,8 @@ class RolloutPool:
     gives a value per candidate, and that pickles); map() splits candidates among them."""
 
     def __init__(self, problem: Any, processes: int):
-        env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+        env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+               "PHYSANIM_POOL_PARENT": str(os.getpid())}
         self.workers: list[subprocess.Popen] = []
         try:
             for _ in range(processes):

@@ -1,12 +1,16 @@
 """A rollout worker of a RolloutPool: `python -m physanim.control.worker` (see pool.py)."""
 
+import os
 import sys
 
 from physanim.control.pool import receive, send
+from physanim.lifetime import die_with_parent
 
 
 def worker_main() -> None:
-    """A worker: read messages from stdin until 'quit' or EOF, answer on stdout."""
+    """A worker: read messages from stdin until 'quit' or EOF, answer on stdout. It dies with its job's process
+    (stdin closing ends it only between rollouts; a kill of the job mid-generation must end it too)."""
+    die_with_parent(int(os.environ["PHYSANIM_POOL_PARENT"]) if "PHYSANIM_POOL_PARENT" in os.environ else None)
     inp, out = sys.stdin.buffer, sys.stdout.buffer
     sys.stdout = sys.stderr  # whatever else prints must not corrupt the protocol
     evaluator = None

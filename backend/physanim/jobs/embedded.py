@@ -59,8 +59,8 @@ class EmbeddedEngine:
 
     def _start_zygote(self) -> None:
         self._conn, child = self._ctx.Pipe()
-        self._zygote = self._ctx.Process(target=zygote_main, args=(child, PRELOAD), name="physanim-zygote",
-                                         daemon=True)
+        self._zygote = self._ctx.Process(target=zygote_main, args=(child, PRELOAD, os.getpid()),
+                                         name="physanim-zygote", daemon=True)
         self._zygote.start()
         child.close()
 

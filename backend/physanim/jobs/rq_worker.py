@@ -25,6 +25,7 @@ from physanim.jobs.rq_engine import alive_key, stop_key
 from physanim.jobs.runner import run_job
 from physanim.jobs.store import JobStore, utcnow
 from physanim.jobs.zygote import JOB_NICENESS
+from physanim.lifetime import die_with_parent
 from physanim.settings import get_settings
 
 log = logging.getLogger("physanim.worker")
@@ -45,7 +46,8 @@ def _horse_store() -> JobStore:
 
 
 def perform(job_id: str) -> str:
-    """Runs in the work-horse."""
+    """Runs in the work-horse (which dies with its worker: a kill -9 of the worker left it running)."""
+    die_with_parent()
     os.nice(JOB_NICENESS)
     settings = get_settings()
     store = _horse_store()

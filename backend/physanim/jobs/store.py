@@ -310,9 +310,13 @@ class JobStore:
     def add_progress(self, job_id: str, progress: dict[str, Any]) -> None:
         # Core statements in one transaction: a solver reports every iteration, and the ORM's unit of
         # work cost more than the two statements themselves
+        # only while it runs: a job process orphaned by a killed server must not write into a job that was
+        # since marked interrupted
         with self.engine.begin() as connection:
-            connection.execute(update(JobRow).where(JobRow.id == job_id).values(progress=progress))
-            connection.execute(insert(EventRow).values(job_id=job_id, type="progress", data=progress))
+            done = connection.execute(update(JobRow).where(JobRow.id == job_id, JobRow.status == "running")
+                                      .values(progress=progress))
+            if done.rowcount == 1:
+                connection.execute(insert(EventRow).values(job_id=job_id, type="progress", data=progress))
 
     def events_after(self, job_id: str, after_id: int, *, limit: int = 500) -> list[tuple[int, str, dict[str, Any]]]:
         with self._session() as s:

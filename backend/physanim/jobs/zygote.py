@@ -18,6 +18,8 @@ import signal
 import sys
 from typing import Any
 
+from physanim.lifetime import die_with_parent
+
 log = logging.getLogger(__name__)
 # Solves yield the CPU to the server that shares their machine: the API stays responsive under load.
 JOB_NICENESS = 10
@@ -53,8 +55,9 @@ def _prepare(spec: dict[str, Any]) -> None:
         log.exception("prepare failed; the job will build what it needs")
 
 
-def zygote_main(conn: Any, preload: list[str]) -> None:
-    """Entry point of the zygote process."""
+def zygote_main(conn: Any, preload: list[str], server_pid: int | None = None) -> None:
+    """Entry point of the zygote process: it dies with the server, and each job process with it."""
+    die_with_parent(server_pid)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     for module in preload:
         __import__(module)
@@ -78,10 +81,12 @@ def zygote_main(conn: Any, preload: list[str]) -> None:
         if message[0] == "quit":
             return
         _, job_id, spec, database_url, timeout_s = message
+        zygote = os.getpid()
         pid = os.fork()
         if pid == 0:
             code = 1
             try:
+                die_with_parent(zygote)
                 conn.close()
                 code = _run_child(job_id, database_url, timeout_s)
             except BaseException:  # noqa: BLE001 (a child must never return into the zygote's loop)

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator
 
-from physanim.limits import articulated_sample_numbers, result_size_problem
+from physanim.limits import result_size_problem
 from physanim.models.checks import FieldErrors
 from physanim.models.schema import Model
 from physanim.motion.capture import MotionCapture
@@ -62,6 +62,12 @@ def samples_or_bvh(value: Any, info: ValidationInfo) -> Any:
         times, values = MotionCapture.model_validate(value).coordinates(model)
         return Samples(times=times.tolist(), values={name: v.tolist() for name, v in values.items()})
     return value
+
+
+def articulated_sample_numbers(model: Model) -> int:
+    """The numbers one sample of an articulated Motion carries: coordinates, a pose (7) per body, actuator
+    forces and three contact-force components per point (an estimate, within the few series tasks add)."""
+    return model.nq + 7 * len(model.bodies) + model.nu + 3 * sum(len(b.contacts) for b in model.bodies)
 
 
 def check_result_size(title: str, steps: int, every: int | None, model: Model) -> None:

@@ -1,0 +1,30 @@
+"""A child process that dies with its parent: no process of a job outlives the process that ran it.
+
+Linux's PR_SET_PDEATHSIG has the kernel send SIGKILL to this process when the thread that forked it
+ends, however it ends (a SIGKILL of the server included, which no handler sees). The job processes the
+zygote forks, the zygote itself, a tune job's rollout workers and an rq work-horse each ask for it, so
+killing the server (or the rq worker) kills the whole tree below it. Elsewhere it does nothing.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+import sys
+
+PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(parent_pid: int | None = None) -> None:
+    """From now on, this process is killed when its parent dies. `parent_pid`: the parent it was forked from,
+    so that a parent that died before this call (a race with the kernel's bookkeeping) is noticed too."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        return
+    if parent_pid is not None and os.getppid() != parent_pid:
+        os._exit(1)  # orphaned already: adopted by init before the request took effect
