@@ -2,6 +2,7 @@
 // HTTP status and the server's body, so the spec editor can show 422 details by field.
 
 import { PACKED_MEDIA_TYPE, unpackMotion } from './packed.js';
+import { authorization, signIn } from './signin.js';
 
 export class ApiError extends Error {
   constructor(status, body, fallback) {
@@ -19,15 +20,23 @@ function describe(status, body, fallback) {
   return `${fallback} (HTTP ${status})`;
 }
 
+// One request with the signed-in key (signin.js); a 401 asks the person for a key and sends it again
+// with the new one, until they give up (then the 401 is what the caller sees).
 async function send(method, url, body) {
-  try {
-    return await fetch(url, {
-      method,
-      headers: body === undefined ? {} : { 'Content-Type': 'application/json' },
-      body: body === undefined ? undefined : JSON.stringify(body),
-    });
-  } catch (err) {
-    throw new ApiError(0, null, `cannot reach the server at ${url}: ${err.message}`);
+  for (;;) {
+    let res;
+    try {
+      res = await fetch(url, {
+        method,
+        headers: { ...authorization(), ...(body === undefined ? {} : { 'Content-Type': 'application/json' }) },
+        body: body === undefined ? undefined : JSON.stringify(body),
+      });
+    } catch (err) {
+      throw new ApiError(0, null, `cannot reach the server at ${url}: ${err.message}`);
+    }
+    if (res.status !== 401) return res;
+    const why = await res.clone().json().then((b) => b?.detail ?? '', () => '');
+    if (!(await signIn(why))) return res;
   }
 }
 
@@ -61,16 +70,7 @@ async function models() {
 }
 
 async function request(method, url, body) {
-  let res;
-  try {
-    res = await fetch(url, {
-      method,
-      headers: body === undefined ? {} : { 'Content-Type': 'application/json' },
-      body: body === undefined ? undefined : JSON.stringify(body),
-    });
-  } catch (err) {
-    throw new ApiError(0, null, `cannot reach the server at ${url}: ${err.message}`);
-  }
+  const res = await send(method, url, body);
   const text = await res.text();
   let data = null;
   try { data = text ? JSON.parse(text) : null; } catch { data = { message: text }; }
@@ -110,7 +110,7 @@ export const api = {
   follow(id, { onProgress, onStatus, onJob = () => {} }) {
     let stopped = false;
     let timer = null;
-    const source = new EventSource(`/api/jobs/${encodeURIComponent(id)}/events`);
+    const reader = new AbortController();
     const finish = (job) => {
       if (stopped) return;
       stop();
@@ -125,25 +125,56 @@ export const api = {
       } catch { /* keep polling: the server may be restarting */ }
       timer = setTimeout(poll, 500);
     };
-    source.addEventListener('progress', (e) => { if (!stopped) onProgress(JSON.parse(e.data)); });
-    source.addEventListener('job', (e) => { if (!stopped) onJob(JSON.parse(e.data)); }); // queued -> running
-    source.addEventListener('status', (e) => {
-      const job = JSON.parse(e.data);
-      if (isFinished(job.status)) finish(job); else if (!stopped) onJob(job);
-    });
-    source.onerror = () => {
-      // EventSource would reconnect by itself and replay; polling is simpler to reason about.
-      source.close();
-      if (!stopped && timer === null) poll();
+    const handlers = {
+      progress: (data) => onProgress(data),
+      job: (data) => onJob(data), // queued -> running
+      status: (data) => (isFinished(data.status) ? finish(data) : onJob(data)),
     };
+    // The stream read with fetch, not EventSource: EventSource cannot send the API key's header.
+    // If it breaks before the status event, polling takes over (simpler to reason about than a replay).
+    readEvents(`/api/jobs/${encodeURIComponent(id)}/events`, reader.signal, (kind, data) => {
+      if (!stopped && handlers[kind]) handlers[kind](data);
+    }).catch(() => {}).finally(() => { if (!stopped && timer === null) poll(); });
     function stop() {
       stopped = true;
-      source.close();
+      reader.abort();
       if (timer !== null) clearTimeout(timer);
     }
     return stop;
   },
 };
+
+// Server-sent events over fetch: calls onEvent(kind, data) per event until the stream ends.
+async function readEvents(url, signal, onEvent) {
+  const res = await fetch(url, { headers: { ...authorization(), Accept: 'text/event-stream' }, signal });
+  if (!res.ok || !res.body) throw new ApiError(res.status, null, `GET ${url} failed`);
+  const stream = res.body.getReader();
+  const decoder = new TextDecoder();
+  let buffer = '';
+  for (;;) {
+    const { done, value } = await stream.read();
+    if (done) return;
+    buffer += decoder.decode(value, { stream: true });
+    let end;
+    while ((end = buffer.indexOf('\n\n')) >= 0) {
+      const block = buffer.slice(0, end);
+      buffer = buffer.slice(end + 2);
+      const event = parseEvent(block);
+      if (event) onEvent(event.kind, event.data);
+    }
+  }
+}
+
+// One event block ("event: k\ndata: {...}"; comments start with ':'), or null for a keep-alive.
+export function parseEvent(block) {
+  let kind = 'message';
+  const data = [];
+  for (const line of block.split('\n')) {
+    if (line.startsWith('event:')) kind = line.slice(6).trim();
+    else if (line.startsWith('data:')) data.push(line.slice(5).replace(/^ /, ''));
+  }
+  return data.length ? { kind, data: JSON.parse(data.join('\n')) } : null;
+}
 
 export const FINISHED = ['succeeded', 'infeasible', 'failed', 'cancelled'];
 export const isFinished = (status) => FINISHED.includes(status);

@@ -4,7 +4,10 @@
 // Events in use (name: payload):
 //   spec-changed: {spec, reason}        the current spec was replaced (edit, undo, load)
 //   solve-requested: {spec}             someone wants the current spec solved
-//   job: job                            the current job changed (submitted, progress, finished)
+//   job: job                            the current job changed (submitted, progress, finished); before
+//                                       the server answers a Solve {id: null, status: 'submitting' |
+//                                       'rejected' | 'failed'}, and {id: null, status: 'idle'} when a
+//                                       kind picked has no result
 //   spec-errors: {message, detail}      the server (or JSON parsing) rejected the spec
 //   motion: {motion, job}               a new Motion to play, and the job it came from
 //   time: t                             the playhead moved (seconds)
@@ -16,7 +19,10 @@
 //   settings: settings                  playback settings changed (speed, loop)
 //   window: {enabled, window}           spacetime windows offered or not; the selected one ({t0, t1} | null)
 //   ghosts: settings.ghosts             a ghost of a composed motion was shown or hidden
-//   error: {code, message}              something to tell in the job panel
+//   error: {code, message}              something to tell in the status strip
+//   stale: bool                         the motion on screen is not of the spec's kind (hidden, greyed)
+//   hold: bool                          Hold switched on or off (session.setHold)
+//   side-tab: name                      the side panel's tab shown (task, results, jobs, view)
 
 export function createBus() {
   const listeners = new Map();

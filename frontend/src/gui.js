@@ -12,6 +12,8 @@ export function createGui(el, { settings, actions, exportFormats = {} }) {
   gui.add(settings, 'loop').name('loop').onChange(actions.settingsChanged);
   gui.add(actions, 'stepBack').name('◀ previous sample');
   gui.add(actions, 'stepForward').name('next sample ▶');
+  // The software renderer takes most of a core; a solver on this machine needs it (solvepause.js).
+  gui.add(settings, 'pauseWhileSolving').name('pause while solving');
   const view = gui.addFolder('View');
   view.add(settings, 'shadows').name('shadows').onChange(actions.setShadows);
   view.add(settings, 'grid').name('grid').onChange(actions.setGrid);
@@ -19,6 +21,7 @@ export function createGui(el, { settings, actions, exportFormats = {} }) {
   view.add(settings, 'arrows').name('contact forces').onChange(actions.setArrows);
   view.add(settings, 'compare', { off: 'off', ghost: 'ghost', 'side by side': 'beside' }).name('compare').onChange(actions.setCompare);
   view.add(actions, 'frame').name('frame the motion (F)');
+  view.add(settings, 'follow').name('follow the root body (G)').onChange(actions.setFollow);
   const trails = gui.addFolder('Trails of bodies').close();
   let trailControllers = [];
   const ghosts = gui.addFolder('Ghosts');

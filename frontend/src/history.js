@@ -6,6 +6,7 @@ import { api, hasResult } from './api.js';
 
 const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const PAGE = 10;
+const KNOWN = 50; // jobs fetched, whatever is shown
 
 export function objectiveText(v) {
   if (v == null || !Number.isFinite(v)) return '–';
@@ -39,7 +40,7 @@ export function createHistory(el, { bus, onOpen, onCompare }) {
   let timer = null;
 
   function draw() {
-    list.innerHTML = jobs.map((j) => {
+    list.innerHTML = jobs.slice(0, limit).map((j) => {
       const rt = runTime(j);
       const can = hasResult(j.status);
       return `<li data-id="${esc(j.id)}" class="${j.id === currentId ? 'current' : ''}">
@@ -57,10 +58,11 @@ export function createHistory(el, { bus, onOpen, onCompare }) {
     clearTimeout(timer);
     timer = null;
     try {
-      const { data, count } = await api.jobs(0, limit);
+      // More than are shown: picking a kind looks here for its last result (specanswers.js).
+      const { data, count } = await api.jobs(0, Math.max(limit, KNOWN));
       jobs = data;
-      el.querySelector('.history-count').textContent = `${data.length} of ${count}`;
-      el.querySelector('[data-act=more]').disabled = data.length >= count;
+      el.querySelector('.history-count').textContent = `${Math.min(limit, data.length)} of ${count}`;
+      el.querySelector('[data-act=more]').disabled = limit >= count;
       el.querySelector('.history-error').hidden = true;
       draw();
     } catch (err) {
@@ -96,6 +98,7 @@ export function createHistory(el, { bus, onOpen, onCompare }) {
   el.querySelector('[data-act=refresh]').addEventListener('click', refresh);
 
   bus.on('job', (job) => {
+    if (!job.id) return; // not submitted yet, or refused: nothing on the server's list
     const known = jobs.find((j) => j.id === job.id);
     if (!known || known.status !== job.status) soon();
   });

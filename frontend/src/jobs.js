@@ -1,8 +1,11 @@
-// The job panel: Solve and Cancel, the current job's status with live solver progress (from
-// the job's server-sent events: iteration, objective, constraint violation, and a chart of
-// them), the solver's own report once it is done, and any error in words. One job is current
-// at a time: solving again cancels the previous one if it is still running, and late events of
-// a superseded job are ignored. (The history of jobs is history.js.)
+// The job runner and its two places on the screen. The status strip (always in sight, at the top
+// of the side panel): Solve, Cancel, Hold, the current job's status in words and any error. The
+// Results tab: live solver progress (from the job's server-sent events: iteration, objective,
+// constraint violation, and a chart of them) and the solver's report once it is done. One job
+// is current at a time: solving again, or reopening a finished job, cancels the previous one if
+// it is still running, and late events of a superseded job are ignored. Finished results are
+// kept for a few jobs, so reopening one (undo, a kind picked again) costs no request. (The
+// history of jobs is history.js.)
 
 import { api, ApiError, hasResult, isFinished } from './api.js';
 import { createProgressChart } from './progresschart.js';
@@ -18,29 +21,74 @@ const STATUS_WORDS = {
   infeasible: 'The solver stopped without satisfying every constraint; playing its last iterate.',
   failed: 'The job failed.',
   cancelled: 'Cancelled.',
-  rejected: 'The server refused the spec (see the task panel).',
+  rejected: 'The server refused the spec: its reasons are beside the fields in the Task tab.',
+  reopening: 'Reopening the job that holds this spec\'s answer…',
 };
+const KEPT = 8; // finished motions kept in memory for reopening
 
-export function createJobsPanel(el, { bus, onSolve }) {
+// A validity figure's name says its unit at its end (docs/studio.md): "resimulated_end_error_m" is
+// "resimulated end error" in m. Longest suffix first, so "_m_s" is a speed, not a length.
+const UNITS = [
+  ['_rad_s', 'rad/s'], ['_m_s', 'm/s'], ['_per_s', '/s'], ['_m', 'm'], ['_s', 's'], ['_rad', 'rad'],
+  ['_deg', '°'], ['_n', 'N'], ['_j', 'J'], ['_w', 'W'], ['_kg', 'kg'], ['_pct', '%'],
+];
+export function validityFigure(key) {
+  const name = String(key);
+  const [suffix, unit] = UNITS.find(([s]) => name.toLowerCase().endsWith(s)) ?? ['', ''];
+  return { label: name.slice(0, name.length - suffix.length).replace(/_/g, ' '), unit };
+}
+
+// One sentence a person can act on: what the solver says about the motion on screen.
+export function verdict(motion) {
+  const s = motion?.solver ?? {};
+  const status = s.status ?? 'unknown';
+  const its = Number.isFinite(s.iterations) ? ` in ${s.iterations} iteration${s.iterations === 1 ? '' : 's'}` : '';
+  const time = Number.isFinite(s.wall_time_s) ? ` (${num(s.wall_time_s, 3)} s)` : '';
+  const violated = motion?.violated_constraints ?? [];
+  const viol = Number.isFinite(s.constraint_violation) ? `, largest constraint violation ${num(s.constraint_violation)}` : '';
+  // A simulation reports steps, not an optimizer's violation: its own words say what it did.
+  if (status === 'succeeded' && !Number.isFinite(s.constraint_violation) && s.return_status) return `Done: ${s.return_status}${time}.`;
+  if (status === 'succeeded') return `Solved${its}${time}${viol}.`;
+  if (status === 'infeasible') {
+    return `Not every constraint could be met${its}${time}: ${violated.length ? `${violated.length} violated (listed below)` : `violation ${num(s.constraint_violation)}`}; the motion shown is the solver's last iterate.`;
+  }
+  return `The solver ended ${status}${its}${time}${viol}.`;
+}
+
+export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {} }) {
   el.innerHTML = `
     <div class="row solve-row">
       <button class="primary" data-act="solve" title="submit the spec (Ctrl+Enter in the editor)">Solve</button>
       <button data-act="cancel" disabled>Cancel</button>
+      <label class="hold" title="hold: edits are kept without solving until released or Solve"><input type="checkbox" aria-label="hold re-solving"> hold</label>
       <span class="status-badge" data-status="idle">idle</span>
     </div>
-    <div class="status-text">Nothing solved yet.</div>
+    <div class="status-text" role="status">Nothing solved yet.</div>
+    <div class="muted warm" hidden></div>
+    <div class="job-error" role="alert" hidden></div>`;
+  resultsEl.innerHTML = `
+    <div class="panel-title">Result <span class="hint results-job"></span></div>
+    <div class="results-empty muted">No result yet: press Solve.</div>
     <div class="progress" hidden></div>
     <div class="progress-chart" hidden></div>
-    <div class="solver-report" hidden></div>
-    <div class="job-error" role="alert" hidden></div>`;
-  const $ = (s) => el.querySelector(s);
+    <div class="verdict" hidden></div>
+    <div class="solver-report" hidden></div>`;
+  const $ = (s) => el.querySelector(s) ?? resultsEl.querySelector(s);
   const badge = $('.status-badge');
   const cancelBtn = $('[data-act=cancel]');
+  const hold = $('.hold input');
 
   let current = null;     // the current job (latest known JSON)
   let stopFollow = null;
-  let submissions = 0;    // a later Solve supersedes an earlier one still being submitted
+  let submissions = 0;    // a later Solve (or reopen) supersedes an earlier one still on its way
+  const kept = new Map(); // job id -> its Motion, the last KEPT
   const chart = createProgressChart($('.progress-chart'));
+
+  function keep(id, motion) {
+    kept.delete(id);
+    kept.set(id, motion);
+    if (kept.size > KEPT) kept.delete(kept.keys().next().value);
+  }
 
   function setStatus(status, words) {
     badge.dataset.status = status;
@@ -49,16 +97,21 @@ export function createJobsPanel(el, { bus, onSolve }) {
     cancelBtn.disabled = !(current && !isFinished(current.status) && status !== 'rejected');
   }
 
+  // The warm start (or window) of the job on screen, beside its status.
+  function showWarm(job) {
+    const box = $('.warm');
+    const w = job?.spec?.window;
+    const from = job?.spec?.warm_start ? String(job.spec.warm_start).slice(0, 8) : null;
+    box.hidden = !from;
+    box.textContent = !from ? '' : w ? `window ${num(w.t0)}–${num(w.t1)} s of job ${from}, the rest held` : `warm start from job ${from}`;
+  }
+
   function showProgress(p) {
     const box = $('.progress');
     if (!p) { box.hidden = true; return; }
     box.hidden = false;
-    const w = current?.spec?.window;
-    const warm = !current?.spec?.warm_start ? ''
-      : w ? `<div class="muted warm">window ${num(w.t0)}–${num(w.t1)} s of job ${esc(String(current.spec.warm_start).slice(0, 8))}, the rest held</div>`
-        : `<div class="muted warm">warm start from job ${esc(String(current.spec.warm_start).slice(0, 8))}</div>`;
     box.innerHTML = `iteration <b class="p-iteration">${p.iteration ?? '–'}</b> · objective <b class="p-objective">${num(p.objective)}</b> · violation <b class="p-violation">${num(p.constraint_violation)}</b>`
-      + (p.message ? `<div class="muted">${esc(p.message)}</div>` : '') + warm;
+      + (p.message ? `<div class="muted">${esc(p.message)}</div>` : '');
   }
 
   function showError(err) {
@@ -69,10 +122,16 @@ export function createJobsPanel(el, { bus, onSolve }) {
     box.hidden = false;
   }
 
-  function showReport(motion) {
+  function showReport(motion, job) {
     const box = $('.solver-report');
-    if (!motion) { box.hidden = true; return; }
+    const said = $('.verdict');
+    $('.results-job').textContent = motion && job?.id ? `job ${String(job.id).slice(0, 8)}` : '';
+    $('.results-empty').hidden = Boolean(motion) || !$('.progress').hidden;
+    if (!motion) { box.hidden = true; said.hidden = true; return; }
     const s = motion.solver ?? {};
+    said.textContent = verdict(motion);
+    said.dataset.status = s.status ?? '';
+    said.hidden = false;
     const rows = [
       ['solver', `${esc(s.name)} · ${esc(s.return_status)}`],
       ['status', esc(s.status)],
@@ -80,7 +139,10 @@ export function createJobsPanel(el, { bus, onSolve }) {
       ['objective', num(s.objective, 6)],
       ['constraint violation', num(s.constraint_violation)],
       ['wall time', `${num(s.wall_time_s, 3)} s`],
-      ...Object.entries(motion.validity ?? {}).map(([k, v]) => [`validity: ${esc(k)}`, num(v)]),
+      ...Object.entries(motion.validity ?? {}).map(([k, v]) => {
+        const { label, unit } = validityFigure(k);
+        return [`<span title="${esc(k)}">validity: ${esc(label)}</span>`, `${num(v)}${unit ? ` ${esc(unit)}` : ''}`];
+      }),
     ];
     const violated = (motion.violated_constraints ?? []).map((c) => `<li><code>${esc(c.name)}</code>${c.time == null ? '' : ` at t = ${num(c.time, 3)} s`} by ${num(c.size)}</li>`).join('');
     box.innerHTML = `<table>${rows.map(([k, v]) => `<tr><th>${k}</th><td>${v}</td></tr>`).join('')}</table>`
@@ -92,9 +154,11 @@ export function createJobsPanel(el, { bus, onSolve }) {
     if (current?.id === job.id && job.progress == null && current.progress != null) job = { ...job, progress: current.progress };
     current = job;
     bus.emit('job', job);
-    const words = job.status === 'running' && job.progress ? `Solving… ${job.progress.message ?? ''}` : undefined;
+    const p = job.progress;
+    const words = job.status === 'running' && p ? `Solving… iteration ${p.iteration ?? '–'}, violation ${num(p.constraint_violation)}${p.message ? ` · ${p.message}` : ''}` : undefined;
     setStatus(job.status, words);
-    showProgress(job.progress);
+    showWarm(job);
+    showProgress(p);
     showError(job.error);
   }
 
@@ -104,26 +168,35 @@ export function createJobsPanel(el, { bus, onSolve }) {
     if (!hasResult(job.status)) return;
     try {
       const motion = await api.result(job.id);
+      keep(job.id, motion);
       if (current?.id === job.id) bus.emit('motion', { motion, job });
     } catch (err) {
       showError({ code: 'result', message: `could not load the result: ${err.message}` });
     }
   }
 
-  async function solve(spec) {
-    if (current && !isFinished(current.status)) {
+  // The job on screen gives way to another: if it still runs, it is not wanted any more.
+  function supersede(nextId = null) {
+    if (current && current.id && current.id !== nextId && !isFinished(current.status)) {
       const old = current;
-      stopFollow?.();
       api.cancel(old.id).catch(() => { /* it may have finished meanwhile */ });
     }
-    current = null;
+    stopFollow?.();
     stopFollow = null;
+  }
+
+  async function solve(spec) {
+    supersede();
+    current = null;
     bus.emit('spec-errors', null);
     showError(null);
     showProgress(null);
     showReport(null); // the report under the status is the current job's only
     chart.reset();
     setStatus('submitting');
+    showWarm({ spec });
+    // No job yet: nothing on screen is this solve's answer (tests and panels read state.job).
+    bus.emit('job', { id: null, kind: spec.kind, status: 'submitting', spec });
     const submission = ++submissions;
     let job;
     try {
@@ -132,9 +205,11 @@ export function createJobsPanel(el, { bus, onSolve }) {
       if (submission !== submissions) return null;
       if (err instanceof ApiError && err.status === 422) {
         setStatus('rejected');
+        bus.emit('job', { id: null, kind: spec.kind, status: 'rejected', spec });
         bus.emit('spec-errors', { message: err.message, detail: err.body?.detail });
       } else {
         setStatus('failed', `Could not submit: ${err.message}`);
+        bus.emit('job', { id: null, kind: spec.kind, status: 'failed', spec });
       }
       return null;
     }
@@ -159,9 +234,33 @@ export function createJobsPanel(el, { bus, onSolve }) {
     });
   }
 
+  // A finished job with a result becomes the current one again, without solving: its motion
+  // from memory when kept, else from the server. Resolves to {job, motion}, or null when
+  // something newer (a Solve, another reopen) took over meanwhile, or to {error} when it could
+  // not be loaded (the server forgot it).
+  async function reopen(id) {
+    supersede(id);
+    const submission = ++submissions;
+    if (current?.id !== id) { current = null; showProgress(null); chart.reset(); showError(null); bus.emit('spec-errors', null); }
+    setStatus('reopening', `Reopening job ${String(id).slice(0, 8)}, which holds this spec's answer…`);
+    try {
+      const [job, motion] = await Promise.all([api.job(id), kept.get(id) ?? api.result(id)]);
+      if (submission !== submissions) return null;
+      keep(id, motion);
+      update(job);
+      bus.emit('motion', { motion, job });
+      return { job, motion };
+    } catch (err) {
+      if (submission !== submissions) return null;
+      setStatus('failed', `Could not reopen job ${String(id).slice(0, 8)}: ${err.message}`);
+      return { error: err };
+    }
+  }
+
   $('[data-act=solve]').addEventListener('click', () => onSolve());
+  hold.addEventListener('change', () => onHold(hold.checked));
   cancelBtn.addEventListener('click', async () => {
-    if (!current) return;
+    if (!current?.id) return;
     const id = current.id;
     try {
       const job = await api.cancel(id);
@@ -171,22 +270,52 @@ export function createJobsPanel(el, { bus, onSolve }) {
       showError({ code: 'cancel', message: err.message });
     }
   });
-  bus.on('motion', ({ motion }) => showReport(motion));
+  bus.on('motion', ({ motion, job }) => {
+    showReport(motion, job);
+    // The status line says what the solver says, not only "succeeded".
+    if (current?.id && current.id === job?.id && hasResult(current.status)) $('.status-text').textContent = verdict(motion);
+  });
 
   // A job opened from the history (its motion at hand) or from a URL (follow: still going, or
   // its motion to fetch) becomes the current one.
-  function show(job) {
-    stopFollow?.();
-    stopFollow = null;
+  function show(job, motion = null) {
+    supersede(job.id);
+    ++submissions;
     chart.reset();
+    if (motion) keep(job.id, motion);
     update(job);
   }
   function follow(job) {
-    stopFollow?.();
-    stopFollow = null;
+    supersede(job.id);
+    ++submissions;
     chart.reset();
     track(job);
   }
 
-  return { solve, show, follow, setStatus, showError, get current() { return current; }, get progressPoints() { return chart.length; } };
+  // No job on screen (a kind picked that has no result yet): a running one is not wanted.
+  function clear(words) {
+    supersede();
+    ++submissions;
+    current = null;
+    chart.reset();
+    showProgress(null);
+    showReport(null);
+    showError(null);
+    showWarm(null);
+    bus.emit('spec-errors', null);
+    setStatus('idle', words);
+    bus.emit('job', { id: null, status: 'idle' });
+  }
+
+  // The current job's own status again, after a word about something else (holding, edited).
+  function restate() {
+    if (!current) return;
+    setStatus(current.status, hasResult(current.status) && kept.has(current.id) ? verdict(kept.get(current.id)) : undefined);
+  }
+
+  return {
+    solve, reopen, show, follow, clear, restate, setStatus, showError,
+    setHold(on) { hold.checked = on; },
+    get current() { return current; }, get progressPoints() { return chart.length; },
+  };
 }

@@ -1,6 +1,6 @@
 // Wires the areas of the screen together through the bus, owns the current spec and the
 // command stack, and exposes a small hook on window for tests and the console. How a job is
-// solved, reopened and compared is session.js.
+// solved, reopened and compared is session.js; the keys are keys.js.
 
 import { Vector3 } from 'three';
 import { createBus } from './bus.js';
@@ -24,10 +24,16 @@ import { keyframeEdit, keyframeName } from './controlpoints.js';
 import { hasField } from './schemaform.js';
 import { seamMarks } from './composed.js';
 import { createGhostView } from './ghostview.js';
+import { createKeys } from './keys.js';
+import { createSideTabs } from './sidetabs.js';
+import { createSolvePause, sameMachine } from './solvepause.js';
 
 performance.mark('physanim-modules-loaded'); // every module fetched and evaluated (bench/studio_bench.py)
 const bus = createBus();
-const settings = { timeScale: 1, loop: true, shadows: true, grid: true, trails: true, arrows: true, compare: 'off', warmStart: true, ghosts: {} };
+const settings = {
+  timeScale: 1, loop: true, shadows: true, grid: true, trails: true, arrows: true, compare: 'off', warmStart: true, ghosts: {},
+  follow: false, pauseWhileSolving: sameMachine(location.hostname),
+};
 const commands = createCommandStack();
 const $ = (id) => document.getElementById(id);
 
@@ -51,7 +57,8 @@ const timeline = createTimeline($('timeline'), { bus, viewport, settings, onPhas
 const plots = createPlots($('plots'), {
   bus, settings, ...windows, onKeyframe: dropControlPoint, canKeyframe, onSeek: (t) => { timeline.pause(); timeline.setTime(t); },
 });
-const jobs = createJobsPanel($('jobs'), { bus, onSolve: () => session.solveFromPanel() });
+const sideTabs = createSideTabs(document.querySelector('.side'), { bus });
+const jobs = createJobsPanel($('jobs'), $('results'), { bus, onSolve: () => session.solveFromPanel(), onHold: (on) => session.setHold(on) });
 const jobHistory = createHistory($('history'), { bus, onOpen: (r) => session.open(r), onCompare: (a, b) => session.compareTwo(a, b) });
 const task = createTaskPanel($('task'), {
   onKind: (kind) => session.switchKind(kind),
@@ -76,6 +83,7 @@ const gui = createGui($('gui'), {
     stepBack: () => timeline.step(-1),
     stepForward: () => timeline.step(1),
     frame: () => viewport.reframe(),
+    setFollow: (on) => viewport.setFollow(on),
     settingsChanged: () => bus.emit('settings', settings),
     setShadows: (on) => viewport.setShadows(on),
     setGrid: (on) => viewport.setGrid(on),
@@ -91,7 +99,9 @@ const gui = createGui($('gui'), {
     screenshot: () => exporters.screenshot().catch(failed('screenshot')),
   },
 });
-session.attach({ jobs, task, timeline, handles, poses });
+session.attach({ jobs, task, timeline, handles, poses, history: jobHistory });
+createSolvePause({ bus, timeline, enabled: () => settings.pauseWhileSolving });
+$('view-options').innerHTML = `<div class="panel-title">View</div><div class="key-hint">space play/pause · <kbd>,</kbd> <kbd>.</kbd> step · <kbd>F</kbd> frame · <kbd>G</kbd> follow · <kbd>?</kbd> all keys</div>`;
 
 bus.on('error', (e) => jobs.showError(e));
 bus.on('settings', () => gui.refresh());
@@ -106,26 +116,35 @@ const ghosts = createGhostView({ bus, viewport, settings });
 bus.on('time', (t) => { state.time = t; viewport.seek(t); });
 const skin = createSkin({ bus, viewport }); // after the seek above: it reads the nodes the player moved
 bus.on('playing', (p) => { state.playing = p; });
+// A kind picked that has no result yet: the last motion's plots and timeline greyed, its graph or
+// network hidden (their views show themselves again with the next motion that carries one).
+let stale = false;
+bus.on('stale', (on) => {
+  stale = on;
+  $('plots').classList.toggle('stale', on);
+  $('timeline').classList.toggle('stale', on);
+  if (on) { $('graph').hidden = true; $('network').hidden = true; }
+});
 
-document.addEventListener('keydown', (e) => {
-  if (e.target.closest?.('textarea, input, select')) return; // typing keeps its own keys
-  if (e.key === ' ' && e.target.closest?.('button, summary, [role=slider]')) return; // space presses a focused control
-  const mod = e.ctrlKey || e.metaKey;
-  const key = e.key.toLowerCase();
-  const busy = handles.dragging || timeline.phaseStrip.dragging || plots.coordinates.marks.dragging;
-  if (mod && key === 'z' && !busy) { e.preventDefault(); if (e.shiftKey) commands.redo(); else commands.undo(); }
-  else if (mod && key === 'y' && !busy) { e.preventDefault(); commands.redo(); }
-  else if (!mod && e.key === ' ') { e.preventDefault(); timeline.toggle(); }
-  else if (!mod && e.key === ',') timeline.step(-1);
-  else if (!mod && e.key === '.') timeline.step(1);
-  else if (!mod && key === 'f') viewport.reframe();
+const keys = createKeys({
+  overlay: $('keys-overlay'),
+  button: document.querySelector('[data-act=keys]'),
+  busy: () => handles.dragging || timeline.phaseStrip.dragging || plots.coordinates.marks.dragging,
+  actions: {
+    toggle: () => { if (!stale) timeline.toggle(); }, // nothing of the spec's kind to play
+    step: (n) => timeline.step(n),
+    frame: () => viewport.reframe(),
+    follow: () => { settings.follow = !settings.follow; viewport.setFollow(settings.follow); gui.refresh(); },
+    undo: () => commands.undo(),
+    redo: () => commands.redo(),
+  },
 });
 
 session.start();
 
 // A small hook for tests and the console. Screen points are CSS pixels in page coordinates.
 window.physanim = {
-  state, bus, commands, settings, viewport, session, jobHistory, graphView, networkView, skin, ghosts, plots,
+  state, bus, commands, settings, viewport, session, jobHistory, graphView, networkView, skin, ghosts, plots, keys, sideTabs, timeline,
   project: (xyz) => viewport.project(xyz),
   gizmoArrow: (axis = 'X') => { const w = handles.gizmoArrowWorld(axis); return w && viewport.project(w); },
   handlePositions: () => handles.positions(),

@@ -1,6 +1,7 @@
 // The 3D view: scene, lights with shadows, the floor and its grid (floor.js), the current
-// Motion and another to compare it with as layers (layer.js), a pose preview, the camera and its
-// framing; frames are drawn on demand by renderloop.js.
+// Motion and another to compare it with as layers (layer.js), a pose preview, the camera, its
+// framing (on every new motion) and its optional follow of the root body; frames are drawn on
+// demand by renderloop.js.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
@@ -31,6 +32,10 @@ export function createViewport(container) {
   const hint = document.createElement('div');
   hint.className = 'viewport-hint';
   container.append(hint);
+  const compareLabel = document.createElement('div');
+  compareLabel.className = 'compare-label';
+  compareLabel.hidden = true;
+  container.append(compareLabel);
 
   const labels = new CSS2DRenderer();
   labels.domElement.className = 'viewport-labels';
@@ -57,6 +62,12 @@ export function createViewport(container) {
     moving: () => [current?.bodies, current?.arrowsGroup, compare?.bodies, compare?.arrowsGroup, ...[...movers].flatMap((f) => f())],
   });
   const { requestRender, addAnimator, stats } = loop;
+  // A view much narrower or wider than when it was framed (a phone turned, the window resized)
+  // cuts the motion off at the sides: frame it again. (The render loop's observer, made first,
+  // has set the camera's new aspect by now.)
+  new ResizeObserver(() => {
+    if (current && framedAspect && Math.abs(Math.log(camera.aspect / framedAspect)) > 0.3) { frame({ keepDirection: true }); requestRender(); }
+  }).observe(container);
   const orbit = new OrbitControls(camera, renderer.domElement);
   orbit.addEventListener('change', () => requestRender());
 
@@ -67,41 +78,65 @@ export function createViewport(container) {
   let modelKey = null;
   let characterKey = null;
   let sceneRadius = 1;
-  let framed = false;
+  let framedAspect = null;   // the view's aspect when it was last framed
+  let following = false;     // the camera keeps the root body where it is on screen
+  let lastRoot = null;       // where the root body was at the last seek (following)
   let trailChoice = null;    // names of bodies with trails; null: the default choice
   let contactDetail = null;  // full model (contact points in body frames), when the server gives it
   let time = 0;
   let trailsOn = true;
   let arrowsOn = true;
 
-  // Bounds of everything the motion visits (all samples of all bodies, plus its handles).
-  function motionBounds(motion, offset = [0, 0, 0]) {
+  // The body the camera follows: the model's first body without a parent (the pelvis, the base),
+  // else the motion's first body.
+  function rootBody(motion) {
+    const bodies = motion?.model?.bodies ?? [];
+    const name = (bodies.find((b) => !b.parent) ?? bodies[0])?.name;
+    return name && motion.bodies?.[name] ? name : Object.keys(motion?.bodies ?? {})[0] ?? null;
+  }
+  function rootNow() {
+    const name = current && rootBody(current.motion);
+    const node = name && current.bodies.children.find((o) => o.userData.body === name);
+    return node ? node.getWorldPosition(new THREE.Vector3()) : null;
+  }
+
+  // Bounds of everything the motion visits (all samples of all bodies, plus its handles). With
+  // `around` (a point), the figure's extent as it travels: every body relative to the root body
+  // at the same sample, placed around that point (what a following camera must hold).
+  function motionBounds(motion, offset = [0, 0, 0], around = null) {
     const box = new THREE.Box3();
     const radius = new Map((motion.model?.bodies ?? []).map((b) => [b.name, bodyRadius(b)]));
     const p = new THREE.Vector3();
     const shift = new THREE.Vector3().fromArray(offset);
+    const root = around && motion.bodies?.[rootBody(motion)]?.position;
+    const q = new THREE.Vector3();
     for (const [name, track] of Object.entries(motion.bodies ?? {})) {
       const r = radius.get(name) ?? 0;
       // a stride keeps this quick on long motions; the radius covers the samples skipped
       const stride = Math.max(1, Math.floor(track.position.length / 400));
       for (let i = 0; i < track.position.length; i += stride) {
         p.fromArray(track.position[i]).add(shift);
+        if (root?.[i]) p.sub(q.fromArray(root[i])).add(around).setY(track.position[i][1]);
         box.expandByPoint(p.clone().addScalar(r)).expandByPoint(p.clone().addScalar(-r));
       }
     }
-    for (const h of motion.handles ?? []) box.expandByPoint(p.fromArray(h.position));
+    if (!root) for (const h of motion.handles ?? []) box.expandByPoint(p.fromArray(h.position));
     if (box.isEmpty()) box.set(new THREE.Vector3(-0.5, 0, -0.5), new THREE.Vector3(0.5, 1, 0.5));
     return box;
   }
 
-  // Looks at the motion from the front (+z), a little above, so world +x goes to the right.
-  function frameBounds(box) {
+  // Looks at the motion from the front (+z), a little above, so world +x goes to the right; with
+  // keepDirection, from where the camera looks now (an orbit the person chose is kept).
+  const FRONT = new THREE.Vector3(0.15, 0.45, 1).normalize();
+  function frameBounds(box, { keepDirection = false } = {}) {
     const center = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3());
     sceneRadius = Math.max(size.length() / 2, 0.25);
     const fov = THREE.MathUtils.degToRad(camera.fov);
     const dist = (sceneRadius * 1.35) / Math.sin(fov / 2) / Math.min(camera.aspect, 1.6);
-    camera.position.copy(center).add(new THREE.Vector3(0.15, 0.45, 1).normalize().multiplyScalar(dist));
+    const dir = keepDirection ? camera.position.clone().sub(orbit.target).normalize() : FRONT.clone();
+    if (!(dir.lengthSq() > 0.5)) dir.copy(FRONT);
+    camera.position.copy(center).add(dir.multiplyScalar(dist));
     camera.near = dist / 100;
     camera.far = dist * 40;
     scene.fog.near = dist * 3;
@@ -109,6 +144,7 @@ export function createViewport(container) {
     camera.updateProjectionMatrix();
     orbit.target.copy(center);
     orbit.update();
+    framedAspect = camera.aspect;
   }
 
   function placeLights(box) {
@@ -149,11 +185,13 @@ export function createViewport(container) {
     current?.dispose({ keepBodies: Boolean(reuse) });
     modelKey = key;
     current = createLayer(scene, motion, { bodies: reuse, modelDetail: contactDetail });
-    // A new character deserves a new view; an edit of the same one keeps the camera still
-    // (its shapes may change size with the spec, as the particle's radius does).
+    // Every new motion is framed (a walk after a 47 m flight is not a speck); a new character
+    // from the front, the same one from where the person orbited to.
     const character = JSON.stringify([motion.model?.name, (motion.model?.bodies ?? []).map((b) => b.name)]);
-    if (character !== characterKey) { characterKey = character; framed = false; trailChoice = null; }
-    if (!framed) { frameBounds(motionBounds(motion)); framed = true; }
+    const sameCharacter = character === characterKey;
+    if (!sameCharacter) { characterKey = character; trailChoice = null; }
+    current.seek(time);
+    frame({ keepDirection: sameCharacter });
     current.setTrailBodies(trailNames(motion));
     current.setContacts(contactDetail, arrowLength());
     current.trails.visible = trailsOn;
@@ -164,14 +202,24 @@ export function createViewport(container) {
     requestRender();
   }
 
-  // Side by side: the other motion moved along the horizontal axis the motions extend least in,
-  // by that extent plus a margin, so the two never overlap.
+  // Side by side: the other motion moved to the right on screen (the camera's right, flattened onto
+  // the floor) until all it visits lies right of all the current one visits, plus a margin; moved
+  // along the floor's depth instead it would stand behind the first, hidden by it.
   function besideOffset(a, b) {
-    const box = motionBounds(a).union(motionBounds(b));
-    const size = box.getSize(new THREE.Vector3());
-    const axis = size.z <= size.x ? 'z' : 'x';
-    const gap = Math.max(size[axis] * 1.3, 0.25 * Math.max(size.x, size.z), 0.3);
-    return axis === 'z' ? [0, 0, -gap] : [gap, 0, 0];
+    camera.updateMatrixWorld();
+    const right = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 0).setY(0);
+    if (right.lengthSq() < 1e-6) right.set(1, 0, 0);
+    right.normalize();
+    const along = (box) => {
+      const c = box.getCenter(new THREE.Vector3()).dot(right);
+      const s = box.getSize(new THREE.Vector3());
+      const half = (Math.abs(right.x) * s.x + Math.abs(right.z) * s.z) / 2;
+      return [c - half, c + half];
+    };
+    const [, aMax] = along(motionBounds(a));
+    const [bMin, bMax] = along(motionBounds(b));
+    const shift = aMax - bMin + Math.max(0.15 * (bMax - bMin), 0.2);
+    return right.multiplyScalar(shift).toArray();
   }
 
   function setCompare(motion, mode = 'ghost') {
@@ -186,6 +234,8 @@ export function createViewport(container) {
       compare.trails.visible = trailsOn;
       compare.arrowsGroup.visible = arrowsOn;
       compare.seek(time);
+      // Both in view, from where the camera looks now.
+      if (mode === 'beside' && current && !following) frameBounds(motionBounds(current.motion).union(motionBounds(motion, offset)), { keepDirection: true });
     }
     updateScene();
     requestRender();
@@ -198,7 +248,32 @@ export function createViewport(container) {
     time = t;
     current?.seek(t);
     compare?.seek(t);
-    requestRender({ partial: step >= 0 && step <= 0.25 });
+    const moved = following && follow();
+    requestRender({ partial: !moved && step >= 0 && step <= 0.25 });
+  }
+
+  // Following: the camera and its target move with the root body along the floor (not up and
+  // down: a hop would shake the view). Returns whether the camera moved.
+  function follow() {
+    const now = rootNow();
+    if (!now) return false;
+    const was = lastRoot;
+    lastRoot = now;
+    if (!was) return false;
+    const d = now.clone().sub(was).setY(0);
+    if (d.lengthSq() === 0) return false;
+    camera.position.add(d);
+    orbit.target.add(d);
+    orbit.update();
+    return true;
+  }
+
+  // The whole motion in view; following, the figure around where its root is now.
+  function frame({ keepDirection = false } = {}) {
+    if (!current) return;
+    const root = following ? rootNow() : null;
+    frameBounds(motionBounds(current.motion, [0, 0, 0], root), { keepDirection });
+    lastRoot = root;
   }
 
   // A still pose (from the pose sliders) drawn as a ghost of the current character.
@@ -236,7 +311,21 @@ export function createViewport(container) {
     requestRender, addAnimator, setMotion, setCompare, seek, project, setPosePreview,
     addMoving: (f) => { movers.add(f); return () => movers.delete(f); },
     renderNow: loop.renderNow,
-    reframe: () => { if (current) frameBounds(motionBounds(current.motion)); requestRender(); },
+    reframe: () => { frame({ keepDirection: true }); requestRender(); },
+    // Follow the root body (View tab); turning it on frames the figure around where it is.
+    setFollow(on) {
+      following = Boolean(on);
+      lastRoot = null;
+      frame({ keepDirection: true });
+      requestRender();
+    },
+    get following() { return following; },
+    rootBody: () => (current ? rootBody(current.motion) : null),
+    // The figure of another kind than the spec's is not shown (a kind picked, not solved yet).
+    setStale(on) {
+      for (const l of [current, compare]) if (l) l.group.visible = !on;
+      requestRender();
+    },
     get sceneRadius() { return sceneRadius; },
     get bodies() { return current?.bodies ?? null; },
     get current() { return current; },
@@ -261,5 +350,7 @@ export function createViewport(container) {
     setArrows(on) { arrowsOn = on; for (const l of [current, compare]) if (l) l.arrowsGroup.visible = on; requestRender(); },
     // A sentence over the view (e.g. "Solving…" before the first motion); '' hides it.
     setHint(text) { hint.textContent = text; hint.hidden = !text; },
+    // Which two jobs are compared, named over the view; '' hides it.
+    setCompareLabel(text) { compareLabel.textContent = text; compareLabel.hidden = !text; },
   };
 }

@@ -55,7 +55,7 @@ def solve_in_page(page: Page, spec: dict, ready: str, timeout: int = SOLVE_TIMEO
     page.get_by_role("tab", name="JSON").click()
     page.locator(".spec-text").fill(json.dumps(spec))
     page.get_by_role("button", name="Solve", exact=True).click()
-    page.wait_for_function(f"() => {{ const s = physanim.state; return s.job && s.motionJobId === s.jobId && "
+    page.wait_for_function(f"() => {{ const s = physanim.state; return s.jobId && s.motionJobId === s.jobId && "
                            f"({ready}); }}", timeout=timeout)
     job = state(page, "job")
     assert job["status"] == "succeeded", job
@@ -152,3 +152,8 @@ def gltf_animation(gltf: dict) -> dict[tuple[str, str], tuple[list, list]]:
         times, values = gltf_accessor(gltf, sampler["input"]), gltf_accessor(gltf, sampler["output"])
         out[(node, ch["target"]["path"])] = (times, values)
     return out
+
+
+def side_tab(page: Page, name: str) -> None:
+    """Bring one of the side panel's tabs (Task, Results, Jobs, View) forward, as a person clicks it."""
+    page.locator(f".side-tabs [data-side-tab={name.lower()}]").click()

@@ -5,6 +5,7 @@ The Motion is handed to the page as if a job had returned it."""
 import math
 
 from playwright.sync_api import Page, expect
+from studio_page import side_tab
 
 N = 41
 DURATION = 2.0
@@ -104,6 +105,7 @@ def test_an_articulated_motion_plays_with_the_same_player(page: Page, physanim_s
     # Trails of chosen bodies: all three at first (a small figure); unticking one removes its trail.
     trails = "physanim.viewport.current.trails.children.map((l) => l.userData.body)"
     assert sorted(set(page.evaluate(trails))) == sorted(motion["bodies"])
+    side_tab(page, "View")
     page.locator("#gui .lil-title", has_text="Trails of bodies").click()
     page.locator("#gui .lil-controller", has_text="base").get_by_role("checkbox").uncheck()
     assert sorted(set(page.evaluate(trails))) == ["lower.link", "upper link"]

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from playwright.sync_api import Page, expect
-from studio_page import solve_in_page, state, submit_and_wait, unexpected, wait_for_new_motion
+from studio_page import side_tab, solve_in_page, state, submit_and_wait, unexpected, wait_for_new_motion
 
 from physanim.motion.packing import pack_motion
 
@@ -23,8 +23,8 @@ PENDULUM = {"kind": "spacetime", "model": "pendulum", "transcription": "bspline"
                             {"type": "pose", "at": "end", "q": {"hinge": 3.14159}, "v": {"hinge": 0}}]}
 MARKERS = "[data-plot=coordinates] .cp-marker"
 KEY_TIME = 1.0  # a knot of the 30 steps over 2 s, where a keyframe is met exactly
-# Picking the kind in solve_in_page solves its default spec, which the typed spec's Solve cancels:
-# if that job has just finished, the server answers the cancel with 409.
+# A job superseded by a Solve is cancelled: if it has just finished, the server answers the cancel
+# with 409. (Picking the kind in solve_in_page solves nothing since issue 21.)
 RACE = ("409",)
 
 
@@ -281,7 +281,8 @@ def test_seams_and_ghosts_of_a_composed_motion(page: Page, physanim_server, cons
     page.wait_for_timeout(200)
     page.locator(".app").screenshot(path=str(artifacts / "seams_and_ghosts.png"))
 
-    # A toggle per ghost hides it in the view and on the plots.
+    # A toggle per ghost (View tab) hides it in the view and on the plots.
+    side_tab(page, "View")
     page.locator("#gui .lil-controller", has_text="ghost: cross-fade").get_by_role("checkbox").uncheck()
     assert page.evaluate(GHOST_LOOK, "fade")["visible"] is False
     assert page.evaluate(GHOST_LOOK, "hermite")["visible"] is True

@@ -9,13 +9,14 @@ import struct
 import urllib.request
 
 from playwright.sync_api import Page, expect
-from studio_page import gltf_animation, solve_in_page, unexpected
+from studio_page import gltf_animation, side_tab, solve_in_page, unexpected
 
 SPEC = {"kind": "particle", "mass": 1.0, "start": 0.0, "end": 1.2, "duration": 1.0, "steps": 40}
 
 
 def open_export_menu(page: Page):
-    """The GUI's Export folder, opened if it is closed (its title says so in aria-expanded)."""
+    """The GUI's Export folder (View tab), opened if it is closed (its title says so in aria-expanded)."""
+    side_tab(page, "View")
     title = page.locator(".lil-gui > .lil-title", has_text=re.compile(r"^Export$"))
     if title.get_attribute("aria-expanded") == "false":
         title.click()

@@ -146,6 +146,9 @@ def test_a_new_kind_gets_form_phases_poses_handles_and_warm_started_resolves(pag
     page.goto("/?autosolve=0")
     expect(page.get_by_label("task kind").locator("option[value=hop]")).to_have_count(1)
     page.get_by_label("task kind").select_option("hop")
+    page.wait_for_timeout(300)
+    assert stand_in.sent == []  # picking a kind solves nothing
+    page.get_by_role("button", name="Solve", exact=True).click()
     first = wait_for_new_motion(page, None)
     assert stand_in.sent[-1] == HopSpec(kind="hop").model_dump(mode="json")  # the schema's defaults, all of them
     assert "warm_start" not in stand_in.sent[-1] or stand_in.sent[-1]["warm_start"] is None  # nothing to warm from
@@ -174,12 +177,12 @@ def test_a_new_kind_gets_form_phases_poses_handles_and_warm_started_resolves(pag
     assert sent["warm_start"] == first["id"]                          # warm-started from the current job
     assert abs(state(page, "motion")["times"][-1] - (sent["phases"][0]["duration"] + 0.6)) < 1e-9
 
-    # Undo restores the duration, and solves again, warm from the job now current.
+    # Undo restores the duration and reopens the first job, which holds that spec's answer: no solve.
     page.mouse.click(5, 5)
     page.keyboard.press("Control+z")
     third = wait_for_new_motion(page, second["id"])
-    assert stand_in.sent[-1]["phases"][0]["duration"] == 0.4
-    assert stand_in.sent[-1]["warm_start"] == second["id"]
+    assert third["id"] == first["id"] and len(stand_in.sent) == 2
+    assert state(page, "spec")["phases"][0]["duration"] == 0.4
 
     # Pose the keyframe with a slider: the pose shows while sliding, one solve on release.
     knee = page.get_by_role("slider", name="knee")
@@ -245,6 +248,7 @@ def test_progress_streams_in_and_cancel_stops_the_job(page: Page, stand_in, cons
     stand_in.running = True
     page.goto("/?autosolve=0")
     page.get_by_label("task kind").select_option("hop")
+    page.get_by_role("button", name="Solve", exact=True).click()
     progress = page.locator(".progress")
     expect(progress.locator(".p-iteration")).to_have_text("3")
     expect(progress.locator(".p-violation")).to_have_text("0.001")

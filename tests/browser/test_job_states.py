@@ -5,14 +5,14 @@ the previous job's report until its own result arrives."""
 import json
 
 from playwright.sync_api import Page
-from studio_page import solve_in_page, unexpected, wait_for_new_motion
+from studio_page import side_tab, solve_in_page, unexpected, wait_for_new_motion
 
 SPEC = {"kind": "fish", "learn": {"generations": 6, "seed": 1}, "duration": 3.0}
 
 WATCH = """() => {
   window.__statusLog = [];
   const text = document.querySelector('#jobs .status-text');
-  const report = document.querySelector('#jobs .solver-report');
+  const report = document.querySelector('#results .solver-report');
   const note = () => window.__statusLog.push({ text: text.textContent, status: physanim.state.job?.status ?? null,
                                                report: !report.hidden });
   new MutationObserver(note).observe(text, { childList: true, characterData: true, subtree: true });
@@ -35,5 +35,6 @@ def test_waits_are_labelled_as_they_are_and_reports_belong_to_their_job(page: Pa
     assert not [e for e in log if e["status"] == "running" and e["text"].startswith("Queued")], log
     waiting = [e for e in log if e["status"] in ("queued", "running") or e["text"].startswith("Submitting")]
     assert waiting and not [e for e in waiting if e["report"]], log
-    assert page.locator("#jobs .solver-report").is_visible()  # the new job's own report, once it is done
+    side_tab(page, "Results")
+    assert page.locator("#results .solver-report").is_visible()  # the new job's own report, once it is done
     assert unexpected(console_errors) == []

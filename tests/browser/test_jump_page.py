@@ -7,7 +7,7 @@ import json
 
 import pytest
 from playwright.sync_api import Page, expect
-from studio_page import drag_arrow, get_json, gltf_animation, state, unexpected, wait_for_new_motion
+from studio_page import drag_arrow, get_json, gltf_animation, side_tab, state, unexpected, wait_for_new_motion
 
 SOLVE_MS = 180_000  # a cold jump on a busy 2-core machine
 
@@ -31,13 +31,13 @@ def test_jump_path_solve_drag_target_warm_resolve_undo_export(page: Page, physan
     page.goto("/?autosolve=0")
     page.get_by_label("task kind").select_option("jump")
     expect(page.locator("[data-field='target.x']")).to_be_visible()
-    # The form re-solves on every committed field: set the target, and the jump is solved.
+    # Picking the kind solved nothing; set the target and press Solve (later edits re-solve by themselves).
     target = page.locator("[data-field='target.x'] input")
     target.fill("0.4")
     target.press("Enter")
-    # (choosing the kind solved its default spec first; that job is superseded by this one)
+    page.get_by_role("button", name="Solve", exact=True).click()
     page.wait_for_function("""() => { const s = physanim.state;
-        return s.lastSubmittedSpec?.target?.x === 0.4 && s.job && s.motionJobId === s.jobId; }""", timeout=SOLVE_MS)
+        return s.lastSubmittedSpec?.target?.x === 0.4 && s.jobId && s.motionJobId === s.jobId; }""", timeout=SOLVE_MS)
     job = state(page, "job")
     assert job["status"] == "succeeded", job
     assert page.evaluate("physanim.state.job.progress.iteration") > 1
@@ -96,6 +96,7 @@ def test_jump_path_solve_drag_target_warm_resolve_undo_export(page: Page, physan
     assert state(page, "motion")["times"][-1] > state(page, "spec")["durations"]["takeoff"]
     page.locator(".app").screenshot(path=str(artifacts / "jump-longer-takeoff.png"))
 
+    side_tab(page, "View")
     with page.expect_download() as d:
         page.get_by_role("button", name="glTF (.gltf)").click()
     tracks = gltf_animation(json.loads(open(d.value.path()).read()))  # the server's file of this job

@@ -1,7 +1,7 @@
 """Every kind whose spec needs more than its kind, and every kind whose bare spec would show nothing, opens
-in the studio on its schema's example: a person picks the kind from the list, the page solves that spec
-(as it does on every edit) and plays a motion in which some body moves at least 5 cm, with no 422 and no
-console errors."""
+in the studio on its schema's example: a person picks the kind from the list (which solves nothing, and may
+show that kind's last result from the jobs list), puts back its default (JSON tab, Default), presses Solve,
+and the page plays a motion in which some body moves at least 5 cm, with no 422 and no console errors."""
 
 import math
 
@@ -24,6 +24,9 @@ def test_a_kind_opens_on_a_spec_the_server_accepts(page: Page, physanim_server, 
     page.wait_for_function("window.physanim?.state?.ready === true")
     page.get_by_label("task kind").select_option(kind)
     page.wait_for_function(f"physanim.state.spec.kind === '{kind}'")
+    page.get_by_role("tab", name="JSON").click()
+    page.get_by_role("button", name="Default").click()
+    page.get_by_role("button", name="Solve", exact=True).click()
     page.wait_for_function(f"""() => {{ const s = physanim.state;
         return s.job && ['succeeded', 'failed', 'infeasible', 'cancelled'].includes(s.job.status)
                && s.job.kind === '{kind}' && s.motion?.kind === '{kind}'; }}""", timeout=SOLVE_MS)

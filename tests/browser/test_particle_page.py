@@ -6,7 +6,7 @@ invalid field explained next to the field."""
 import json
 
 from playwright.sync_api import Page, expect
-from studio_page import CANVAS_STATS_JS, chroma, get_json, hex_rgb, state, unexpected, wait_for_new_motion
+from studio_page import CANVAS_STATS_JS, chroma, get_json, hex_rgb, side_tab, state, unexpected, wait_for_new_motion
 
 
 def particle_x(page: Page) -> float:
@@ -110,14 +110,23 @@ def test_particle_path_solve_play_scrub_drag_undo(page: Page, physanim_server, c
     expect(page.locator("[data-field=end] input")).to_have_value(str(new_end))
     assert state(page, "playing"), "the new motion plays"
 
-    # Before and after: the motion before the drag, as a ghost, then side by side.
+    # Before and after: the motion before the drag, as a ghost, then side by side (View tab).
+    side_tab(page, "View")
     compare = page.locator("#gui .lil-controller", has_text="compare").locator("select")
     compare.select_option("ghost")
     ghost_end = page.evaluate("physanim.viewport.compare.motion.coordinates.x.at(-1)")
     assert abs(ghost_end - old_end) < 1e-6
     assert page.evaluate("physanim.viewport.compare.group.position.toArray()") == [0, 0, 0]
     compare.select_option("side by side")
-    assert page.evaluate("physanim.viewport.compare.group.position.z") < 0
+    # Side by side on screen: the compared particle right of the current one at the same time, both in view.
+    page.evaluate("physanim.seek(0)")
+    here = page.evaluate("physanim.project(physanim.bodyPosition('particle'))")
+    there = page.evaluate("""(() => { const o = physanim.viewport.compare.bodies.children
+        .find((c) => c.userData.body === 'particle');
+        return physanim.project(o.getWorldPosition(o.position.clone()).toArray()); })()""")
+    canvas = page.locator("#viewport canvas").bounding_box()
+    assert there["x"] - here["x"] > 100 and abs(there["y"] - here["y"]) < 0.5 * (there["x"] - here["x"]), (here, there)
+    assert canvas["x"] < here["x"] and there["x"] < canvas["x"] + canvas["width"], (here, there, canvas)
     expect(page.locator("#plots")).to_contain_text("x (compared)")
     page.evaluate(f"physanim.seek({motion['times'][-1] * 0.6})")
     page.wait_for_timeout(200)
@@ -149,9 +158,13 @@ def test_an_invalid_field_is_explained_next_to_it(page: Page, physanim_server, c
     expect(mass.locator(".field-error")).to_have_text('"heavy" is not a number')
     assert state(page, "jobId") is None
 
-    # A number the server refuses: its 422 in words, next to the field, and the field marked.
+    # A number the server refuses: its 422 in words, next to the field, and the field marked. Nothing
+    # of this kind was solved yet, so the edit waits for Solve.
     mass.locator("input").fill("-1")
     mass.locator("input").press("Enter")
+    expect(page.locator(".status-text")).to_contain_text("press Solve")
+    assert state(page, "jobId") is None
+    page.get_by_role("button", name="Solve", exact=True).click()
     expect(page.locator(".status-badge")).to_have_text("rejected")
     expect(mass.locator(".field-error")).to_contain_text("must be greater than 0")
     expect(mass.locator("input")).to_have_attribute("aria-invalid", "true")

@@ -7,7 +7,7 @@ import urllib.request
 
 import pytest
 from playwright.sync_api import Page, expect
-from studio_page import state, submit_and_wait, unexpected
+from studio_page import side_tab, state, submit_and_wait, unexpected
 
 SPEC = {"kind": "particle", "mass": 1.0, "start": 0.0, "duration": 1.0, "steps": 40}
 
@@ -39,6 +39,7 @@ def test_a_url_reopens_a_job_and_the_jobs_panel_compares_two(page: Page, physani
     assert job_count(physanim_server.url) == before, "reopening a job does not solve it again"
 
     # The jobs panel lists both with status, objective and run time; open the first, compare both.
+    side_tab(page, "Jobs")
     rows = page.locator(".history-list li")
     expect(rows.filter(has_text=a["id"][:8])).to_contain_text("succeeded")
     expect(rows.filter(has_text=a["id"][:8])).to_contain_text("obj ")
@@ -63,7 +64,8 @@ def test_exports_json_and_a_screenshot(page: Page, physanim_server, two_jobs, co
     page.goto(f"/?job={a['id']}")
     page.wait_for_function("id => physanim.state.motionJobId === id", arg=a["id"], timeout=30_000)
 
-    # The Motion as JSON: exactly the server's stored result.
+    # The Motion as JSON: exactly the server's stored result (View tab, Export).
+    side_tab(page, "View")
     with page.expect_download() as d:
         page.get_by_role("button", name="Motion (.json)").click()
     with urllib.request.urlopen(f"{physanim_server.url}/api/jobs/{a['id']}/result", timeout=10) as r:
