@@ -26,7 +26,7 @@ from fastapi.security import APIKeyHeader, HTTPAuthorizationCredentials, HTTPBea
 
 from physanim.api.errors import TooManyRequests, Unauthorized
 from physanim.jobs.store import Job, JobStore
-from physanim.settings import Settings
+from physanim.settings import Settings, get_settings
 
 _bearer = HTTPBearer(auto_error=False, description="an API key (physanim keys create --owner NAME)")
 _header = APIKeyHeader(name="X-API-Key", auto_error=False, description="the same key, in a header of its own")
@@ -53,7 +53,7 @@ OPEN = Principal(owner=None, admin=True)
 
 def _principal(request: Request, bearer: HTTPAuthorizationCredentials | None = Security(_bearer),  # noqa: B008
                header: str | None = Security(_header)) -> Principal:
-    settings: Settings = request.app.state.settings
+    settings: Settings = getattr(request.app.state, "settings", None) or get_settings()  # an app built bare
     secret = bearer.credentials if bearer is not None else header
     if not secret:
         if settings.require_keys:
