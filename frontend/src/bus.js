@@ -23,6 +23,7 @@
 //   stale: bool                         the motion on screen is not of the spec's kind (hidden, greyed)
 //   hold: bool                          Hold switched on or off (session.setHold)
 //   side-tab: name                      the side panel's tab shown (task, results, jobs, view)
+//   open-spec: {spec, label}            make this the current spec, as one undoable edit (a tuned spec)
 
 export function createBus() {
   const listeners = new Map();

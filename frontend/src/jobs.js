@@ -9,6 +9,7 @@
 
 import { api, ApiError, hasResult, isFinished } from './api.js';
 import { createProgressChart } from './progresschart.js';
+import { tunedOf, tunedText } from './tuned.js';
 
 const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const num = (v, digits = 4) => (v == null || !Number.isFinite(v) ? '–' : Math.abs(v) >= 1e5 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(2) : Number(v.toPrecision(digits)).toString());
@@ -72,6 +73,7 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
     <div class="progress" hidden></div>
     <div class="progress-chart" hidden></div>
     <div class="verdict" hidden></div>
+    <div class="tuned" hidden></div>
     <div class="solver-report" hidden></div>`;
   const $ = (s) => el.querySelector(s) ?? resultsEl.querySelector(s);
   const badge = $('.status-badge');
@@ -127,7 +129,7 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
     const said = $('.verdict');
     $('.results-job').textContent = motion && job?.id ? `job ${String(job.id).slice(0, 8)}` : '';
     $('.results-empty').hidden = Boolean(motion) || !$('.progress').hidden;
-    if (!motion) { box.hidden = true; said.hidden = true; return; }
+    if (!motion) { box.hidden = true; said.hidden = true; showTuned(null); return; }
     const s = motion.solver ?? {};
     said.textContent = verdict(motion);
     said.dataset.status = s.status ?? '';
@@ -148,6 +150,24 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
     box.innerHTML = `<table>${rows.map(([k, v]) => `<tr><th>${k}</th><td>${v}</td></tr>`).join('')}</table>`
       + (violated ? `<div class="violated">Violated constraints:<ul>${violated}</ul></div>` : '');
     box.hidden = false;
+    showTuned(motion);
+  }
+
+  // A tune job's numbers, and its spec to run again (opened as an edit, undoable) or copied as JSON.
+  function showTuned(motion) {
+    const box = $('.tuned');
+    const tuned = tunedOf(motion);
+    box.hidden = !tuned;
+    if (!tuned) { box.innerHTML = ''; return; }
+    const rows = Object.entries(tuned.numbers).map(([k, v]) =>
+      `<tr><th><code>${esc(k)}</code></th><td>${Array.isArray(v) ? v.map((x) => num(x)).join(', ') : num(v, 6)}</td></tr>`).join('');
+    box.innerHTML = `<div class="panel-title">Tuned numbers</div><table>${rows}</table>
+      <div class="row">${tuned.spec ? `<button data-act="open-tuned" title="the ${esc(tuned.spec.kind)} spec with these numbers, as an edit you can undo">Open the tuned ${esc(tuned.spec.kind)} spec</button>` : ''}
+      <button data-act="copy-tuned" title="copy as JSON">Copy JSON</button></div>`;
+    box.querySelector('[data-act=open-tuned]')?.addEventListener('click', () => bus.emit('open-spec', { spec: tuned.spec, label: 'tuned spec' }));
+    box.querySelector('[data-act=copy-tuned]').addEventListener('click', () => {
+      navigator.clipboard?.writeText(tunedText(tuned)).catch(() => { /* no clipboard (insecure origin): the table shows them */ });
+    });
   }
 
   function update(job) {

@@ -288,6 +288,8 @@ export function createSession({ bus, commands, settings, viewport }) {
     if (forced) solve(spec, { window });
     else if (!opening) settle(spec, { window });
   });
+  // A spec another panel hands over (a tune job's tuned spec): one undoable edit, solved as edits are.
+  bus.on('open-spec', ({ spec, label }) => commands.execute(replaceSpec(store, spec, label ?? 'open spec')));
   bus.on('spec-errors', (e) => ui.task.showErrors(e && { ...e, title: 'The server refused this spec' }));
   bus.on('job', (job) => {
     state.job = job;

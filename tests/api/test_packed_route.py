@@ -12,7 +12,7 @@ from support import synthetic_motion
 from physanim.api.errors import install_error_handlers
 from physanim.api.routes import packed
 from physanim.jobs.store import JobStore
-from physanim.motion.packing import unpack_motion
+from physanim.motion.packing import pack_motion, unpack_motion
 
 
 @pytest.fixture
@@ -60,3 +60,14 @@ def test_unknown_unfinished_and_bad_format_are_refused_in_words(client):
     done = finished_job(store, synthetic_motion(5))
     bad = http.get(f"/api/jobs/{done}/result", params={"format": "xml"})
     assert bad.status_code == 422 and "format" in bad.json()["message"]
+
+
+def test_a_tune_jobs_packed_motion_keeps_what_the_page_shows_of_it() -> None:
+    """The tuned numbers and the spec to run again travel; the search's history and other kinds' warm-start
+    state do not."""
+    motion = synthetic_motion(20)
+    state = {"tuned": {"arm.kp": 900.0}, "tracking": {"kind": "tracking", "objects": []},
+             "search": {"history": [{"best": 1.0}] * 50}}
+    read = unpack_motion(pack_motion({**motion, "kind": "tune", "solver_state": state}))
+    assert read["solver_state"] == {"tuned": {"arm.kp": 900.0}, "tracking": {"kind": "tracking", "objects": []}}
+    assert "solver_state" not in unpack_motion(pack_motion({**motion, "solver_state": state}))

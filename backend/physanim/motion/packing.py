@@ -14,7 +14,9 @@ inside "motion" each packed series is replaced by {"$array": index}. `times` and
 stay float64 (they are the motion's own numbers, compared to spec values); body poses, forces
 and contact positions are float32 (7 significant digits, a tenth of a micrometre on a 1 m
 figure). `solver_state` (what a warm start on the server reads, often as large as the motion)
-is left out: the page warm-starts by job id. The page reads it with frontend/src/packed.js.
+is left out: the page warm-starts by job id; only a tune job's is kept (its tuned numbers and the
+spec to run them again, which the page shows), without the search's history. The page reads it
+with frontend/src/packed.js.
 """
 
 import json
@@ -53,6 +55,8 @@ def pack_motion(motion: dict[str, Any]) -> bytes:
     """A Motion (as parsed JSON) -> the packed bytes described above."""
     p = _Packer()
     out = {k: v for k, v in motion.items() if k != "solver_state"}
+    if motion.get("kind") == "tune" and motion.get("solver_state"):  # what the page shows of a tuning
+        out["solver_state"] = {k: v for k, v in motion["solver_state"].items() if k != "search"}
     out["times"] = p.add(motion.get("times", []), "f8")
     out["coordinates"] = {k: p.add(v, "f8") for k, v in motion.get("coordinates", {}).items()}
     out["forces"] = {k: p.add(v, "f4") for k, v in motion.get("forces", {}).items()}
