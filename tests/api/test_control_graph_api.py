@@ -59,5 +59,5 @@ def test_a_graph_is_tuned_by_a_tune_job(live_server) -> None:
     assert motion["kind"] == "tune" and motion["graph"]["states"]
     assert motion["solver"]["objective"] < motion["validity"]["initial_objective"]
     assert set(motion["solver_state"]["tuned"]) == {"placement_gain"}
-    assert bad.status_code == 422 and bad.json()["detail"][0]["field"] == "graph"
-    assert "'nope' not a number of this graph" in bad.json()["detail"][0]["msg"]
+    assert bad.status_code == 422 and bad.json()["detail"][0]["field"] == "graph.parameters"
+    assert "'nope' is not a number of this control graph" in bad.json()["detail"][0]["msg"]
