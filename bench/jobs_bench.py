@@ -187,9 +187,13 @@ def main() -> None:
                    "PHYSANIM_DATABASE_URL": base.rsplit("/", 1)[0] + f"/{database}",
                    "PHYSANIM_QUEUE_NAME": "bench"},
         }
+        # one open server's clients share one owner: its rate and unfinished-job limits would refuse the burst
+        # this benchmark sends (per-owner limits with keys: issue 20's benchmark, not measured here)
+        unlimited = {"PHYSANIM_SUBMIT_RATE_PER_MINUTE": "1000000", "PHYSANIM_MAX_UNFINISHED_JOBS": "1000000"}
         for engine, env in engines.items():
             if engine not in args.engines.split(","):
                 continue
+            env = {**env, **unlimited}
             with tempfile.TemporaryDirectory() as directory:
                 idle_start = start_start_latency(engine, env, Path(directory))
             for pace in map(float, args.paces.split(",")):
