@@ -164,3 +164,25 @@ def test_a_queued_job_that_redis_lost_is_queued_again(deployment_factory, tmp_pa
         finally:
             stop_process(worker)
         assert job["status"] == "succeeded", job
+
+
+# a jump whose solver takes seconds to build (600 steps over four hops) before its first iteration
+BUILDING = {"kind": "jump", "hops": 4}
+
+
+def test_a_job_cancelled_while_its_solver_builds_stops_within_a_second(deployment_factory) -> None:
+    """No stop flag is read while a solver is being built: the cancel waited the whole grace period and
+    then killed the job (2.2-3.7 s). A job that has reported nothing yet is stopped at once."""
+    d = deployment_factory(PHYSANIM_CANCEL_GRACE_S="5.0")
+    with httpx.Client(base_url=d.url, timeout=60) as client:
+        warm = client.post("/api/jobs", json=QUICK).json()  # the engine is up (a zygote, a worker) and has run one
+        assert wait_for(client, warm["id"], finished)["status"] == "succeeded"
+        job = client.post("/api/jobs", json=BUILDING).json()
+        running = wait_for(client, job["id"], lambda j: j["status"] == "running", timeout=60)
+        assert running["progress"] is None  # still building
+        asked = time.monotonic()
+        assert client.post(f"/api/jobs/{job['id']}/cancel").status_code == 200
+        ended = wait_for(client, job["id"], finished, timeout=30)
+        waited = time.monotonic() - asked
+    assert ended["status"] == "cancelled", ended
+    assert waited < 1.5 + (1.0 if d.engine == "rq" else 0.0), waited  # rq: the monitor looks every second

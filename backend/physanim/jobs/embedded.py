@@ -32,6 +32,7 @@ class _Running:
     pid: int | None = None
     stop_sent: bool = False
     kill_at: float | None = None
+    killed: bool = False  # SIGKILL sent; its exit may be reported much later (the zygote is preparing)
 
 
 class EmbeddedEngine:
@@ -97,10 +98,14 @@ class EmbeddedEngine:
             return True
         if not self.store.request_cancel(job_id):
             return False
+        job = self.store.get(job_id)
+        # A job that has reported nothing yet is still building its solver, where no stop flag is read:
+        # waiting the grace period for it only delays the cancel (2.2-3.7 s); it has no iterate to keep.
+        grace = self.settings.cancel_grace_s if job is not None and job.progress is not None else 0.0
         with self._lock:
             run = self._running.get(job_id)
             if run is not None:
-                run.kill_at = time.monotonic() + self.settings.cancel_grace_s
+                run.kill_at = time.monotonic() + grace
                 if run.pid is not None:
                     run.stop_sent = self._signal(run.pid, signal.SIGUSR1)
         self._wake.set()
@@ -167,11 +172,20 @@ class EmbeddedEngine:
     def _enforce_limits(self) -> None:
         now = time.monotonic()
         with self._lock:
-            runs = list(self._running.values())
-        for run in runs:
+            runs = list(self._running.items())
+        for job_id, run in runs:
             overdue = now - run.started > self.settings.job_timeout_s + self.settings.cancel_grace_s
-            if run.pid is not None and ((run.kill_at is not None and now >= run.kill_at) or overdue):
-                self._signal(run.pid, signal.SIGKILL)
+            cancelled = run.kill_at is not None and now >= run.kill_at
+            if run.pid is None or run.killed or not (cancelled or overdue):
+                continue
+            run.killed = self._signal(run.pid, signal.SIGKILL)
+            if run.killed and cancelled and not overdue:
+                # said now: the zygote reports the exit only once it has prepared the next structure, which
+                # may take as long as the build the cancel interrupted
+                self.store.finish(job_id, "cancelled", error={
+                    "code": "cancelled", "details": None,
+                    "message": "cancelled; the job's process was stopped (after the grace period, if it was "
+                               "iterating)"})
 
     def _ended(self, job_id: str, code: int, run: _Running) -> None:
         job = self.store.get(job_id)
@@ -179,8 +193,8 @@ class EmbeddedEngine:
             return  # the job recorded its own outcome
         if job.cancel_requested:
             self.store.finish(job_id, "cancelled", error={
-                "code": "cancelled", "message": "cancelled; the job's process was stopped after the grace period",
-                "details": None})
+                "code": "cancelled", "details": None,
+                "message": "cancelled; the job's process was stopped (after the grace period, if it was iterating)"})
         elif time.monotonic() - run.started > self.settings.job_timeout_s:
             self.store.fail_running(job_id, "timeout", f"the job ran past its time limit of "
                                     f"{self.settings.job_timeout_s:g} s and its process was killed")

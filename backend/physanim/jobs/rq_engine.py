@@ -84,8 +84,11 @@ class RQEngine:
         if not self.store.request_cancel(job_id):
             return False
         self.redis.set(stop_key(job_id), 1, ex=86400)
+        job = self.store.get(job_id)
+        # nothing reported yet: still building its solver, where the stop flag is not read (see embedded.py)
+        grace = self.settings.cancel_grace_s if job is not None and job.progress is not None else 0.0
         with self._lock:
-            self._hard_stop_at[job_id] = time.monotonic() + self.settings.cancel_grace_s
+            self._hard_stop_at[job_id] = time.monotonic() + grace
         return True
 
     def running_count(self) -> int:
