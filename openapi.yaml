@@ -6400,7 +6400,10 @@ components:
       required:
       - kind
       title: TuneSpec
-      description: Tune a creature's gait by CMA-ES over rollouts.
+      description: 'Tune a controller by CMA-ES over rollouts: a creature''s gait, or the named numbers
+        of a control graph or a
+
+        tracking scene (`task`).'
     TunedNumber:
       properties:
         name:

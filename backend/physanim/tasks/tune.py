@@ -34,7 +34,8 @@ from physanim.tasks.base import Solved, SpecBase, TaskKind
 
 
 class TuneSpec(SpecBase):
-    """Tune a creature's gait by CMA-ES over rollouts."""
+    """Tune a controller by CMA-ES over rollouts: a creature's gait, or the named numbers of a control graph or a
+    tracking scene (`task`)."""
 
     kind: Literal["tune"]
     creature: Literal["swimmer"] = Field(default="swimmer", description="a creature of control/creatures.py")
