@@ -1953,6 +1953,44 @@ components:
       type: object
       title: FishTrial
       description: Which body, in which water, stepped how.
+    FloorSeek:
+      properties:
+        target:
+          type: number
+          maximum: 100.0
+          minimum: -100.0
+          title: Target
+          description: x of the point on the floor to go to (m); the biped walks forward only, so its
+            target is ahead of its start (x = 0)
+        velocity:
+          type: number
+          maximum: 5.0
+          exclusiveMinimum: 0.0
+          title: Velocity
+          description: cruising speed (m/s)
+          default: 0.75
+        arrive_radius:
+          type: number
+          maximum: 10.0
+          exclusiveMinimum: 0.0
+          title: Arrive Radius
+          description: arrived within this distance (m); hopping in place the hopper rocks by about 0.1
+            m, so less than 0.15 is hard to hold
+          default: 0.3
+        hold:
+          type: number
+          maximum: 60.0
+          minimum: 0.0
+          title: Hold
+          description: stay at the target this long (s)
+          default: 3.0
+      additionalProperties: false
+      type: object
+      required:
+      - target
+      title: FloorSeek
+      description: Go to a point on the floor and stop there (the hopper hops in place, the biped steps
+        in place).
     Fluid:
       properties:
         tangential_drag:
@@ -2637,42 +2675,6 @@ components:
       - engine
       - running_jobs
       title: HealthPublic
-    HopSeek:
-      properties:
-        target:
-          type: number
-          maximum: 100.0
-          minimum: -100.0
-          title: Target
-          description: x of the point on the floor to hop to (m)
-        velocity:
-          type: number
-          maximum: 5.0
-          exclusiveMinimum: 0.0
-          title: Velocity
-          description: cruising speed (m/s)
-          default: 0.75
-        arrive_radius:
-          type: number
-          maximum: 10.0
-          exclusiveMinimum: 0.0
-          title: Arrive Radius
-          description: arrived within this distance (m); hopping in place it rocks by about 0.1 m, so
-            less than 0.15 is hard to hold
-          default: 0.3
-        hold:
-          type: number
-          maximum: 60.0
-          minimum: 0.0
-          title: Hold
-          description: hop in place at the target this long (s)
-          default: 3.0
-      additionalProperties: false
-      type: object
-      required:
-      - target
-      title: HopSeek
-      description: Hop to a point on the floor and stop there, hopping in place.
     HybridSpec:
       properties:
         kind:
@@ -3389,8 +3391,10 @@ components:
           enum:
           - swimmer
           - hopper
+          - biped
           title: Creature
-          description: the swimmer (in water) or Raibert's planar hopper (under its control graph)
+          description: 'the swimmer (in water), Raibert''s planar hopper or the planar biped (each under
+            its control graph: raibert_hopper, simbicon_walk)'
           default: swimmer
         skills:
           anyOf:
@@ -3425,11 +3429,11 @@ components:
         seek:
           anyOf:
           - $ref: '#/components/schemas/physanim__control__supervisor__Seek'
-          - $ref: '#/components/schemas/HopSeek'
+          - $ref: '#/components/schemas/FloorSeek'
           - type: 'null'
           title: Seek
-          description: 'the swimmer: a point in the plane to swim to; the hopper: a point on the floor
-            (x) to hop to and stop at'
+          description: 'the swimmer: a point in the plane to swim to; the hopper and the biped: a point
+            on the floor (x) to go to and stop at'
         duration:
           type: number
           exclusiveMinimum: 0.0

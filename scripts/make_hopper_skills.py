@@ -17,26 +17,47 @@ from pathlib import Path
 import numpy as np
 
 from physanim.control.graph.presets import preset
+from physanim.control.graph.scenario import GraphScenario
 from physanim.control.graph.segments import SegmentedRun
 from physanim.control.graph.skills import (
-    TABLE_FILE,
-    HopEntry,
-    HopperSkillTable,
-    calibrate_speed,
+    LEGGED,
+    GraphSkillTable,
+    SkillEntry,
+    cycle_speed,
     fell,
-    hop_speed,
-    hopper_scenario,
+    legged_scenario,
     ramp,
     ramp_and_hold,
+    secant,
+    steady_speed,
 )
 
-OUT = Path(__file__).resolve().parents[1] / "backend" / "physanim" / "control" / "builtin" / TABLE_FILE
+HOPPER = LEGGED["hopper"]
+OUT = Path(__file__).resolve().parents[1] / "backend" / "physanim" / "control" / "builtin" / HOPPER.table_file
 HOLD_S, MEASURE_S = 30.0, 20.0  # s held at the speed after the ramp; s of it measured (whole hops): at low speeds
 # the hop speed swings by +-0.25 m/s over a cycle of about five hops, and 20 s averages that out to about 0.01 m/s
 
 
-def calibrate(grid: list[float], gains: list[float], acceleration: float) -> HopperSkillTable:
-    scenario = hopper_scenario()
+def calibrate_speed(scenario: GraphScenario, velocity: float, fixed: dict[str, float], *, acceleration: float,
+                    hold_s: float, measure_s: float) -> tuple[float, float]:
+    """The `speed` parameter whose steady hopping (with the other numbers `fixed`, `speed` ramped up to it)
+    averages `velocity` m/s: a secant search from speed = velocity, the second guess as if speed were
+    proportional. Returns (speed, measured speed)."""
+
+    def measured(speed: float) -> float:
+        try:
+            return steady_speed(HOPPER, scenario, lambda ref: {**fixed, "speed": ref}, speed,
+                                acceleration=acceleration, hold_s=hold_s, measure_s=measure_s)
+        except ValueError as down:
+            raise ValueError(f"the hopper falls at speed {speed:.3f} (for {velocity} m/s): {down}") from None
+
+    if velocity == 0.0:  # symmetric: hopping in place needs no calibration
+        return 0.0, measured(0.0)
+    return secant(measured, velocity, velocity, lambda m0: velocity * velocity / m0 if m0 > 0 else 0.9 * velocity)
+
+
+def calibrate(grid: list[float], gains: list[float], acceleration: float) -> GraphSkillTable:
+    scenario = legged_scenario("hopper")
     entries = []
     for v in grid:
         for k, gain in enumerate(gains):
@@ -48,21 +69,21 @@ def calibrate(grid: list[float], gains: list[float], acceleration: float) -> Hop
                 if k == len(gains) - 1:
                     raise
                 print(f"  v = {v}: {fall}; trying placement_gain {gains[k + 1]}")
-        entries.append(HopEntry(velocity=v, parameters={"speed": round(speed, 5), "placement_gain": gain},
+        entries.append(SkillEntry(velocity=v, parameters={"speed": round(speed, 5), "placement_gain": gain},
                                 measured_speed=round(measured, 5)))
         print(f"v = {v:6.4f} m/s: speed {speed:.4f}, placement_gain {gain}, measured {measured:.4f} m/s", flush=True)
-    return HopperSkillTable(acceleration=acceleration, move_forward=entries)
+    return GraphSkillTable(acceleration=acceleration, move_forward=entries)
 
 
-def check(table: HopperSkillTable) -> None:
+def check(table: GraphSkillTable) -> None:
     """Speed errors at grid and interpolated speeds, and a script of changes (no fall allowed)."""
-    scenario = hopper_scenario(table.dt, table.integrator)
+    scenario = legged_scenario("hopper", table.dt, table.integrator)
     vs = [e.velocity for e in table.move_forward]
     points = sorted(set(vs) | {round((a + b) / 2, 4) for a, b in zip(vs, vs[1:], strict=False)})
     for v in points:
         run = ramp_and_hold(scenario, table.parameters, v, acceleration=table.acceleration, hold_s=HOLD_S)
         Z = run.run().x
-        speed = hop_speed(scenario, Z, after=len(Z) * scenario.dt - MEASURE_S)
+        speed = cycle_speed(HOPPER, scenario, Z, after=len(Z) * scenario.dt - MEASURE_S)
         error = f"{abs(speed - v) / v:6.2%}" if v else f"{speed:+.4f} m/s"
         kind = "grid" if v in vs else "interpolated"
         print(f"check {kind:12s} v = {v:6.3f}: measured {speed:.4f} m/s, error {error}", flush=True)
@@ -74,7 +95,7 @@ def check(table: HopperSkillTable) -> None:
             ref = ramp(ref, goal, table.acceleration, 0.1)
             run.advance(table.parameters(ref), steps)
     Z = run.run().x
-    said = fell(scenario, Z)
+    said = fell(HOPPER, scenario, Z)
     n = int(round(6.0 / scenario.dt))
     x = Z[:, 0]
     means = [(x[(i + 1) * n] - x[i * n + n // 2]) / (n // 2 * scenario.dt) for i in range(len(plan))]

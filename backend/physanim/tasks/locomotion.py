@@ -2,9 +2,10 @@
 
 The swimmer (control/supervisor.py): the skills are the spec's own table, the table a `tune` job with
 `skill` learned (`warm_start`: that job's id, copied into `skills` when the job is submitted), or the one
-shipped for it. The hopper (control/graph/locomotion.py): Raibert's planar hopper under its control graph,
-its move_forward(v) the shipped table of the graph's numbers (control/graph/skills.py); it hops forward,
-rests (hops in place) and seeks a point on the floor.
+shipped for it. The legged creatures (control/graph/locomotion.py): Raibert's planar hopper and the planar
+biped under their control graphs (`raibert_hopper`, `simbicon_walk`), each with its move_forward(v) the
+shipped table of its graph's numbers (control/graph/skills.py); they go forward, rest (hop or step in
+place) and seek a point on the floor.
 """
 
 from __future__ import annotations
@@ -14,9 +15,9 @@ from typing import Any, Literal
 from pydantic import Field, ValidationInfo, ValidatorFunctionWrapHandler, field_validator, model_validator
 
 from physanim.control.creatures import Fluid, cached_gait_loop
-from physanim.control.graph.locomotion import HopSeek, check_hopper, run_hopper
+from physanim.control.graph.locomotion import FloorSeek, check_commands, run_legged
 from physanim.control.graph.scenario import rollout_of
-from physanim.control.graph.skills import builtin_hopper_skills, hopper_scenario
+from physanim.control.graph.skills import LEGGED, legged_scenario, shipped_table
 from physanim.control.skills import SkillTable, builtin_skills
 from physanim.control.supervisor import Command, Seek, check_velocities, run_supervised
 from physanim.limits import DurationLimit
@@ -32,14 +33,15 @@ class LocomotionSpec(SpecBase):
                                            "arrive_radius": 0.15}})
 
     kind: Literal["locomotion"]
-    creature: Literal["swimmer", "hopper"] = Field(default="swimmer", description="the swimmer (in water) or "
-                                                   "Raibert's planar hopper (under its control graph)")
+    creature: Literal["swimmer", "hopper", "biped"] = Field(
+        default="swimmer", description="the swimmer (in water), Raibert's planar hopper or the planar biped (each "
+                                       "under its control graph: raibert_hopper, simbicon_walk)")
     skills: SkillTable | None = Field(default=None, description="a learned skill table; default: the shipped one")
     warm_start: str | None = Field(default=None, max_length=64, description="id of a tune job whose skill table "
                                                                              "to use (a `tune` with `skill`)")
     script: list[Command] | None = Field(default=None, min_length=1, max_length=200)
-    seek: Seek | HopSeek | None = Field(default=None, description="the swimmer: a point in the plane to swim to; "
-                                        "the hopper: a point on the floor (x) to hop to and stop at")
+    seek: Seek | FloorSeek | None = Field(default=None, description="the swimmer: a point in the plane to swim to; "
+                                          "the hopper and the biped: a point on the floor (x) to go to and stop at")
     duration: DurationLimit = Field(default=30.0, gt=0.0, description="longest simulated time (s)")
     dt: float = Field(default=1e-3, ge=1e-4, le=1e-2, description="simulation step (s)")
     integrator: Literal["rk4", "euler"] = "rk4"
@@ -49,23 +51,24 @@ class LocomotionSpec(SpecBase):
     @field_validator("seek", mode="wrap")
     @classmethod
     def _seek_of_creature(cls, value: Any, handler: ValidatorFunctionWrapHandler,
-                          info: ValidationInfo) -> Seek | HopSeek | None:
+                          info: ValidationInfo) -> Seek | FloorSeek | None:
         """The creature says which seek it is: validated as that one alone, so an error names its own field
         (seek.target.1), not a branch of the union."""
-        form = HopSeek if info.data.get("creature") == "hopper" else Seek
+        form = FloorSeek if info.data.get("creature") in LEGGED else Seek
         if value is None or isinstance(value, form):
             return value
-        return form.model_validate(value.model_dump() if isinstance(value, Seek | HopSeek) else value)
+        return form.model_validate(value.model_dump() if isinstance(value, Seek | FloorSeek) else value)
 
     @field_validator("script", "seek")
     @classmethod
-    def _learned(cls, value: list | Seek | HopSeek | None, info: ValidationInfo) -> list | Seek | HopSeek | None:
+    def _learned(cls, value: list | Seek | FloorSeek | None, info: ValidationInfo) -> list | Seek | FloorSeek | None:
         """Velocities must lie in the range the skills were learned for (checked here when the table is known)."""
         if value is None:
             return value
         script = value if isinstance(value, list) else None
-        if info.data.get("creature") == "hopper":
-            check_hopper(builtin_hopper_skills(), script, value if isinstance(value, HopSeek) else None)
+        if info.data.get("creature") in LEGGED:
+            seek = value if isinstance(value, FloorSeek) else None
+            check_commands(shipped_table(info.data["creature"]), script, seek)
             return value
         table = info.data.get("skills") or (None if info.data.get("warm_start") else
                                             builtin_skills(info.data.get("creature", "swimmer")))
@@ -74,17 +77,18 @@ class LocomotionSpec(SpecBase):
         return value
 
     @model_validator(mode="after")
-    def _hopper_runs_its_table(self) -> LocomotionSpec:
-        """The hopper's table was calibrated with one step and integrator, and is the shipped one."""
-        if self.creature != "hopper":
+    def _legged_runs_its_table(self) -> LocomotionSpec:
+        """A legged creature's table was calibrated with one step and integrator, and is the shipped one."""
+        if self.creature not in LEGGED:
             return self
         if self.skills is not None or self.warm_start:
-            raise ValueError("skills, warm_start: the hopper runs its shipped table (a swimmer's skill table does "
-                             "not drive it); leave them out")
-        table = builtin_hopper_skills()
+            raise ValueError(f"skills, warm_start: the {self.creature} runs its shipped table (a swimmer's skill "
+                             "table does not drive it); leave them out")
+        table = shipped_table(self.creature)
         if abs(self.dt - table.dt) > 1e-12 or self.integrator != table.integrator:
-            raise ValueError(f"dt, integrator: the hopper's table was calibrated with dt = {table.dt} s and "
-                             f"{table.integrator}; other steps hop at other speeds")
+            raise ValueError(f"dt, integrator: the {self.creature}'s table was calibrated with dt = {table.dt} s and "
+                             f"{table.integrator}; other steps {LEGGED[self.creature].goes.removesuffix('s')} at "
+                             "other speeds")
         return self
 
     @model_validator(mode="after")
@@ -115,8 +119,8 @@ def solve(spec: LocomotionSpec, *, report: ReportFn = no_report, should_stop: St
     if spec.skills is None and spec.warm_start:
         raise ValueError(f"warm_start: the skill table of job {spec.warm_start} is copied in by the server when the "
                          "job is submitted (POST /api/jobs); without one, give `skills`")
-    if spec.creature == "hopper":
-        return Solved(run_hopper(spec, builtin_hopper_skills(), report=report, should_stop=should_stop))
+    if spec.creature in LEGGED:
+        return Solved(run_legged(spec, shipped_table(spec.creature), report=report, should_stop=should_stop))
     table = spec.skills or builtin_skills(spec.creature)
     if table is None:
         raise ValueError(f"no skill table is shipped for '{spec.creature}'; give `skills` or `warm_start`")
@@ -124,8 +128,8 @@ def solve(spec: LocomotionSpec, *, report: ReportFn = no_report, should_stop: St
 
 
 def prepare(spec: LocomotionSpec) -> None:
-    if spec.creature == "hopper":
-        rollout_of(hopper_scenario(spec.dt, spec.integrator))
+    if spec.creature in LEGGED:
+        rollout_of(legged_scenario(spec.creature, spec.dt, spec.integrator))
     else:
         cached_gait_loop(spec.creature, spec.dt, spec.integrator)
 

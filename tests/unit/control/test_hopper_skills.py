@@ -12,8 +12,8 @@ import pytest
 from pydantic import ValidationError
 
 from physanim import tasks
-from physanim.control.graph.locomotion import run_hopper
-from physanim.control.graph.skills import builtin_hopper_skills
+from physanim.control.graph.locomotion import run_legged
+from physanim.control.graph.skills import shipped_table
 from physanim.tasks import locomotion
 
 EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
@@ -31,7 +31,7 @@ def speed(motion: object, start: float, end: float) -> float:
 
 
 def test_the_shipped_table_covers_rest_to_its_top_speed_and_mirrors_backwards() -> None:
-    table = builtin_hopper_skills()
+    table = shipped_table("hopper")
     low, high = table.velocity_range()
     assert low == 0.0 and high >= 1.5
     forward, backward = table.parameters(0.8), table.parameters(-0.8)
@@ -85,9 +85,9 @@ def test_seek_hops_to_the_target_and_stays_there(target: float) -> None:
 
 def test_a_fall_is_a_failed_run_saying_so() -> None:
     """A table that lets the command jump (20 m/s^2 instead of its 1) tips the hopper over."""
-    table = builtin_hopper_skills().model_copy(update={"acceleration": 20.0})
+    table = shipped_table("hopper").model_copy(update={"acceleration": 20.0})
     spec = hopper(duration=10, script=[{"command": "move_forward", "velocity": 1.75, "duration": 10}])
-    motion = run_hopper(spec, table)
+    motion = run_legged(spec, table)
     assert motion.solver.status == "failed" and "fell" in motion.solver.return_status
     assert motion.validity["fell"] == 1.0 and motion.times[-1] < 10.0
 

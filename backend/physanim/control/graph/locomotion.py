@@ -1,19 +1,25 @@
-"""The hopper's skills sequenced: a supervisor over the `raibert_hopper` graph, from a script or a seek.
+"""Legged creatures' skills sequenced: a supervisor over a creature's control graph, from a script or a seek.
 
+The creature is data (skills.LEGGED: the hopper under `raibert_hopper`, the biped under `simbicon_walk`) and
+so is its move_forward(v) (its shipped table, skills.GraphSkillTable); everything here is the same for both.
 Every `decision_interval` the supervisor picks a goal speed (a script's move_forward or rest, or the seek
 law below), moves its reference speed towards the goal at the table's acceleration (a jump in command
 tips the hopper over), and hands the graph the table's numbers for the reference speed. The compiled
 step takes the numbers as an input and keeps the graph's own state (active state, memories, clock), so
 each interval is one more segment of the same rollout (segments.py): nothing is rebuilt or reset.
 
-seek: the target is a point on the floor (x, m). The goal speed is v = sign(e) min(velocity, SEEK_GAIN |e|)
-for the distance e = target - x: full speed far away, slowing in proportion as it nears, so the hopper's
-lag (a hop or two) does not carry it past. Within `arrive_radius` it has arrived: the command becomes rest
-(hopping in place) with the same law holding it at the target (a drift of a few cm is stepped back), and
-the motion ends `hold` s later. Backwards (a target behind) is the mirror image of the table.
+rest is the table's 0 m/s: the hopper hops in place, the biped steps in place (SIMBICON never stands still).
 
-A hopper whose body pitches beyond 1 rad or sinks below 0.3 m has fallen: the run ends there, failed,
-saying when and how (skills.fell), never a succeeded motion.
+seek: the target is a point on the floor (x, m). The goal speed is v = sign(e) min(velocity, SEEK_GAIN |e|)
+for the distance e = target - x: full speed far away, slowing in proportion as it nears, so the creature's
+lag (a hop or a step or two) does not carry it past. Within `arrive_radius` it has arrived: the command
+becomes rest with the same law holding it at the target (a drift of a few cm is stepped back), and the
+motion ends `hold` s later. The goal is kept within what the table can do: the hopper goes backwards (the
+mirror image of its table), the biped only forwards (a target behind its start is refused; past the
+target it steps in place).
+
+A creature whose body pitches or sinks beyond its limits (skills.Legged) has fallen: the run ends there,
+failed, saying when and how (skills.fell), never a succeeded motion.
 """
 
 from __future__ import annotations
@@ -24,64 +30,90 @@ from typing import Annotated, Literal, Protocol
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from physanim.control.graph.presets import INITIAL_STATES
 from physanim.control.graph.scenario import graph_motion
 from physanim.control.graph.segments import SegmentedRun
-from physanim.control.graph.skills import HopperSkillTable, fell, hopper_scenario, ramp
+from physanim.control.graph.skills import GraphSkillTable, Legged, fell, legged_scenario, ramp
 from physanim.motion import Handle, Motion, SolverReport
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 SEEK_GAIN = 0.5  # 1/s: goal speed per metre to go near the target (an e-folding of 2 s as it arrives)
 MEASURED_S = 4.0  # a move_forward at least this long has its speed checked (over its second half)
+SPEED_WINDOW = 1.0  # s: the seek's speed estimate is the mean over this long (a step or two of the biped)
 
 
-class HopSeek(BaseModel):
-    """Hop to a point on the floor and stop there, hopping in place."""
+class FloorSeek(BaseModel):
+    """Go to a point on the floor and stop there (the hopper hops in place, the biped steps in place)."""
 
     model_config = _STRICT
-    target: float = Field(ge=-100.0, le=100.0, description="x of the point on the floor to hop to (m)")
+    target: float = Field(ge=-100.0, le=100.0, description="x of the point on the floor to go to (m); the biped "
+                          "walks forward only, so its target is ahead of its start (x = 0)")
     velocity: float = Field(default=0.75, gt=0.0, le=5.0, description="cruising speed (m/s)")
     arrive_radius: float = Field(default=0.3, gt=0.0, le=10.0, description="arrived within this distance (m); "
-                                 "hopping in place it rocks by about 0.1 m, so less than 0.15 is hard to hold")
-    hold: float = Field(default=3.0, ge=0.0, le=60.0, description="hop in place at the target this long (s)")
+                                 "hopping in place the hopper rocks by about 0.1 m, so less than 0.15 is hard "
+                                 "to hold")
+    hold: float = Field(default=3.0, ge=0.0, le=60.0, description="stay at the target this long (s)")
 
 
-class Hopping(Protocol):
-    """What the hopper's supervisor runs: a script of commands (move_forward, rest) or a seek, and a step."""
+class Legwork(Protocol):
+    """What a legged creature's supervisor runs: a script of commands (move_forward, rest) or a seek, and a step."""
 
     script: list | None
-    seek: HopSeek | None
+    seek: FloorSeek | None
     duration: float
     dt: float
     integrator: Literal["rk4", "euler"]
     decision_interval: float
 
 
-def check_hopper(table: HopperSkillTable, script: list | None, seek: HopSeek | None) -> None:
-    """A clear error for what the hopper cannot do: turn, or a speed outside its table."""
-    low, high = table.velocity_range()
+def start_x(table: GraphSkillTable) -> float:
+    """Where the creature's graph preset starts it on the floor (base_x, m)."""
+    return float(INITIAL_STATES.get(table.graph, {}).get("q0", {}).get("base_x", 0.0))
+
+
+def check_commands(table: GraphSkillTable, script: list | None, seek: FloorSeek | None) -> None:
+    """A clear error for what the creature cannot do: turn, a speed outside its table, a target behind it
+    when it goes forward only."""
+    creature = table.legged
+    low, high = table.command_range()
     for k, c in enumerate(script or []):
         if c.command not in ("move_forward", "rest"):
-            raise ValueError(f"command {k} ({c.command}): the hopper hops in a plane and cannot turn; its commands "
-                             "are move_forward and rest")
+            raise ValueError(f"command {k} ({c.command}): the {creature.name} {creature.goes} in a plane and cannot "
+                             "turn; its commands are move_forward and rest")
         if c.command == "move_forward" and not low - 1e-9 <= c.velocity <= high + 1e-9:
-            raise ValueError(f"command {k}: move_forward velocity {c.velocity} m/s is outside the hopper's table, "
+            raise ValueError(f"command {k}: move_forward velocity {c.velocity} m/s is outside the {creature.name}'s "
+                             f"table, [{low}, {high}] m/s")
+    if seek is not None:
+        if not low - 1e-9 <= seek.velocity <= high + 1e-9:
+            raise ValueError(f"velocity {seek.velocity} m/s is outside the {creature.name}'s table, "
                              f"[{low}, {high}] m/s")
-    if seek is not None and seek.velocity > high + 1e-9:
-        raise ValueError(f"velocity {seek.velocity} m/s is outside the hopper's table, [{low}, {high}] m/s")
+        if table.signed_range()[0] >= 0 and seek.target < start_x(table):
+            raise ValueError(f"target {seek.target} m: the {creature.name} {creature.goes} forward only and starts at "
+                             f"x = {start_x(table)} m, so a target behind it is out of reach")
 
 
 COMMAND_CODE = {"rest": 0.0, "move_forward": 1.0}
 Choice = Annotated[tuple[float, str, float], "goal speed (m/s, signed), command, commanded velocity"]
 
 
-class HopSupervisor:
+class FloorSupervisor:
     """The goal speed for the next interval, from the script or the distance to the target."""
 
-    def __init__(self, spec: Hopping):
-        self.spec = spec
+    def __init__(self, spec: Legwork, table: GraphSkillTable):
+        self.spec, self.lead = spec, table.legged.seek_lead
+        self.lowest, self.highest = table.signed_range()
         self.index, self.started = 0, 0.0
         self.arrived_at: float | None = None
+        self.track: list[tuple[float, float]] = []  # (t, x) at each decision, for the seek's speed estimate
+
+    def speed(self, t: float, x: float) -> float:
+        """The mean speed (m/s) over the last SPEED_WINDOW s of decisions (0 before the second)."""
+        self.track.append((t, x))
+        while len(self.track) > 2 and self.track[1][0] <= t - SPEED_WINDOW + 1e-9:
+            self.track.pop(0)
+        (t0, x0) = self.track[0]
+        return (x - x0) / (t - t0) if t > t0 else 0.0
 
     def decide(self, t: float, x: float) -> Choice | None:
         if self.spec.seek is not None:
@@ -102,20 +134,22 @@ class HopSupervisor:
         e = seek.target - x
         if self.arrived_at is None and abs(e) < seek.arrive_radius:
             self.arrived_at = t
-        goal = float(np.sign(e) * min(seek.velocity, SEEK_GAIN * abs(e)))
+        ahead = e - self.lead * self.speed(t, x) if self.lead else e  # from where it will be, `lead` s on
+        goal = float(np.clip(np.sign(ahead) * min(seek.velocity, SEEK_GAIN * abs(ahead)), self.lowest, self.highest))
         if self.arrived_at is not None:
             return None if t >= self.arrived_at + seek.hold - 1e-9 else (goal, "rest", goal)
         return goal, "move_forward", goal
 
 
-def run_hopper(spec: Hopping, table: HopperSkillTable, *, report: ReportFn = no_report,
+def run_legged(spec: Legwork, table: GraphSkillTable, *, report: ReportFn = no_report,
                should_stop: StopFn = never_stop) -> Motion:
-    """The hopper's graph run segment by segment with the numbers the supervisor chose for each."""
+    """The table's creature's graph run segment by segment with the numbers the supervisor chose for each."""
     started = time.perf_counter()
-    scenario = hopper_scenario(spec.dt, spec.integrator)
+    creature = table.legged
+    scenario = legged_scenario(creature.name, spec.dt, spec.integrator)
     run = SegmentedRun(scenario)
     setup = time.perf_counter() - started
-    supervisor = HopSupervisor(spec)
+    supervisor = FloorSupervisor(spec, table)
     steps = max(1, int(round(spec.decision_interval / spec.dt)))
     limit = int(round(spec.duration / spec.dt))
     ix = scenario.model.coordinate_names().index("base_x")
@@ -136,7 +170,7 @@ def run_hopper(spec: Hopping, table: HopperSkillTable, *, report: ReportFn = no_
         commanded += [velocity] * k
         refs += [ref] * k
         n += k
-        down = fell(scenario, part.x)
+        down = fell(creature, scenario, part.x, t0=(n - k) * spec.dt)
         if part.status != "succeeded" or down:
             status, said = "failed", part.message if part.status != "succeeded" else down
             cut = k - part.steps  # steps a blown-up segment did not reach
@@ -151,23 +185,23 @@ def run_hopper(spec: Hopping, table: HopperSkillTable, *, report: ReportFn = no_
         raise ValueError("the script ends before the first step")
     series = {"command": np.append(codes, codes[-1]), "commanded_velocity": np.append(commanded, commanded[-1]),
               "reference_velocity": np.append(refs, refs[-1])}
-    validity = _validity(spec, scenario, supervisor, whole.x, series, status == "failed" and bool(said))
+    validity = _validity(spec, creature, scenario, supervisor, whole.x, series, status == "failed" and bool(said))
     handles = [Handle(name="target", label="target", position=[spec.seek.target, 0.0, 0.0],
                       bind={"x": "seek.target"})] if spec.seek else []
-    solver = SolverReport(name=f"hopper-supervisor-{spec.integrator}", status=status,
+    solver = SolverReport(name=f"{creature.name}-supervisor-{spec.integrator}", status=status,
                           return_status=said or f"done after {whole.steps} steps", iterations=len(run.outputs),
                           wall_time_s=time.perf_counter() - started, setup_s=setup)
     return graph_motion(scenario, whole, kind="locomotion", every=None, solver=solver, series=series,
                         validity=validity, handles=handles)
 
 
-def _validity(spec: Hopping, scenario, supervisor: HopSupervisor, Z: np.ndarray,  # noqa: ANN001
-              series: dict[str, np.ndarray], failed: bool) -> dict[str, float]:
+def _validity(spec: Legwork, creature: Legged, scenario, supervisor: FloorSupervisor,  # noqa: ANN001
+              Z: np.ndarray, series: dict[str, np.ndarray], failed: bool) -> dict[str, float]:
     names, dt = scenario.model.coordinate_names(), spec.dt
     x, pitch, height = (Z[:, names.index(c)] for c in ("base_x", "base_theta", "base_y"))
     out = {"distance_m": float(np.abs(np.diff(x)).sum()), "travel_m": float(x[-1] - x[0]),
            "max_pitch_rad": float(np.abs(pitch).max()), "min_height_m": float(height.min()),
-           "fell": float(failed and fell(scenario, Z) is not None)}
+           "fell": float(failed and fell(creature, scenario, Z) is not None)}
     if spec.seek is not None:
         out["final_distance_to_target_m"] = float(abs(x[-1] - spec.seek.target))
         out["arrived"] = float(supervisor.arrived_at is not None)
