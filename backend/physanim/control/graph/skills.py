@@ -60,7 +60,6 @@ class Legged:
     mirrored: tuple[str, ...] = ()  # graph numbers negated backwards (left-right symmetric); () forward only
     seek_lead: float = 0.0  # s: a seek aims from where it will be this long on at its speed (its gait's lag)
     goes: str = "hops"  # words: how it moves
-    rest: str = "hops in place"  # words: what rest is
 
     @property
     def table_file(self) -> str:
@@ -70,9 +69,9 @@ class Legged:
 LEGGED: dict[str, Legged] = {
     # hopping it pitches < 0.3 rad and stays above 0.39 m
     "hopper": Legged("hopper", "raibert_hopper", "flight", 1.0, 0.3, mirrored=("speed",)),
-    # walking 0-1 m/s its torso pitches < 0.3 rad and its hips stay above 0.9 m
-    "biped": Legged("biped", "simbicon_walk", "state0", 0.8, 0.75, seek_lead=1.5, goes="walks",
-                    rest="steps in place"),
+    # walking 0-1 m/s its torso pitches < 0.4 rad and its hips stay above 0.88 m; its speed lags its numbers
+    # by about 1.5 s (docs/control_graph.md)
+    "biped": Legged("biped", "simbicon_walk", "state0", 0.8, 0.75, seek_lead=1.5, goes="walks"),
 }
 
 
@@ -134,7 +133,6 @@ class GraphSkillTable(BaseModel):
             if n in out and velocity < 0:
                 out[n] = -out[n]
         return out
-
 
 
 @cache
