@@ -4,6 +4,11 @@ Linux's PR_SET_PDEATHSIG has the kernel send SIGKILL to this process when the th
 ends, however it ends (a SIGKILL of the server included, which no handler sees). The job processes the
 zygote forks, the zygote itself, a tune job's rollout workers and an rq work-horse each ask for it, so
 killing the server (or the rq worker) kills the whole tree below it. Elsewhere it does nothing.
+
+A job process also leads a process group of its own (lead_process_group), and a cancel or a timeout kills
+the group (kill_group): the C compiler a job runs while it builds a solver (gcc and its cc1, which ask the
+kernel for nothing) dies with the job instead of compiling on for minutes. When the server itself is killed
+the kernel kills the job, but not the compiler: that one finishes its file and exits (the cache keeps it).
 """
 
 from __future__ import annotations
@@ -28,3 +33,26 @@ def die_with_parent(parent_pid: int | None = None) -> None:
         return
     if parent_pid is not None and os.getppid() != parent_pid:
         os._exit(1)  # orphaned already: adopted by init before the request took effect
+
+
+def lead_process_group() -> None:
+    """This process leads a process group of its own: its children (a compiler) are killed with it."""
+    try:
+        os.setpgid(0, 0)
+    except OSError:  # already a group or session leader
+        pass
+
+
+def kill_group(pid: int) -> bool:
+    """SIGKILL to the process group `pid` led (what is left of it, even once the leader is gone), or to `pid`
+    alone if it led none; False if nothing was there to kill."""
+    try:
+        os.killpg(pid, signal.SIGKILL)
+        return True
+    except ProcessLookupError:  # no such group: the job never made one
+        pass
+    try:
+        os.kill(pid, signal.SIGKILL)
+        return True
+    except ProcessLookupError:
+        return False

@@ -1,6 +1,7 @@
 """The same behaviour from both engines: embedded (SQLite, a process per job) and rq (Redis
 queue, `physanim worker` processes, PostgreSQL store), over a real server."""
 
+import contextlib
 import os
 import signal
 import time
@@ -186,3 +187,48 @@ def test_a_job_cancelled_while_its_solver_builds_stops_within_a_second(deploymen
         waited = time.monotonic() - asked
     assert ended["status"] == "cancelled", ended
     assert waited < 1.5 + (1.0 if d.engine == "rq" else 0.0), waited  # rq: the monitor looks every second
+
+
+def alive(pid: int) -> bool:
+    """A process that exists and is not a zombie."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def test_a_job_cancelled_while_it_compiles_takes_its_compiler_with_it(deployment_factory, tmp_path) -> None:  # noqa: ANN001
+    """A job builds its solver's functions with the C compiler (gcc, and gcc's cc1): a kill of the job alone left
+    the compiler running on for as long as the file took. The job leads a process group; the kill is the group's.
+    The compiler here is a stand-in that says who ran it and takes 30 s before it compiles."""
+    record = tmp_path / "compilers.txt"
+    cc = tmp_path / "slow-cc"
+    cc.write_text(f'#!/bin/sh\necho "$$ $PPID" >> {record}\nsleep 30\nexec gcc "$@"\n')
+    cc.chmod(0o755)
+    d = deployment_factory(CC=str(cc), PHYSANIM_CACHE_DIR=str(tmp_path / "compiled"))  # nothing compiled yet
+
+    def compilers_of(pid: int) -> list[int]:
+        lines = record.read_text().split("\n") if record.exists() else []
+        return [int(line.split()[0]) for line in lines if line and int(line.split()[1]) == pid]
+
+    try:
+        with httpx.Client(base_url=d.url, timeout=60) as client:
+            job = client.post("/api/jobs", json={"kind": "jump"}).json()
+            running = wait_for(client, job["id"], lambda j: j["status"] == "running" and j["pid"], timeout=60)
+            deadline = time.monotonic() + 60
+            while not compilers_of(running["pid"]) and time.monotonic() < deadline:
+                time.sleep(0.05)
+            compiling = compilers_of(running["pid"])
+            assert compiling and all(alive(p) for p in compiling), "the job ran no compiler"
+            assert client.post(f"/api/jobs/{job['id']}/cancel").status_code == 200
+            assert wait_for(client, job["id"], finished, timeout=30)["status"] == "cancelled"
+        deadline = time.monotonic() + 3
+        while any(alive(p) for p in compiling) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not [p for p in compiling if alive(p)], "the cancelled job's compiler runs on"
+    finally:  # the engine's own preparation of the next job ran the slow compiler too: it compiles nothing now
+        lines = record.read_text().split("\n") if record.exists() else []
+        for pid in [int(line.split()[0]) for line in lines if line]:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)

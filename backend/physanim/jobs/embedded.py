@@ -20,6 +20,7 @@ from typing import Any
 
 from physanim.jobs.store import JobStore
 from physanim.jobs.zygote import zygote_main
+from physanim.lifetime import kill_group
 from physanim.settings import Settings
 
 log = logging.getLogger(__name__)
@@ -221,6 +222,8 @@ class EmbeddedEngine:
 
     @staticmethod
     def _signal(pid: int, signum: int) -> bool:
+        if signum == signal.SIGKILL:  # the job and what it runs (a compiler); a stop request is for the job alone
+            return kill_group(pid)
         try:
             os.kill(pid, signum)
             return True

@@ -9,8 +9,8 @@ import contextlib
 import itertools
 import logging
 import os
-import signal
 import socket
+import threading
 import time
 from collections.abc import Callable
 from typing import Any
@@ -25,7 +25,7 @@ from physanim.jobs.rq_engine import alive_key, stop_key
 from physanim.jobs.runner import run_job
 from physanim.jobs.store import JobStore, utcnow
 from physanim.jobs.zygote import JOB_NICENESS
-from physanim.lifetime import die_with_parent
+from physanim.lifetime import die_with_parent, kill_group
 from physanim.settings import get_settings
 
 log = logging.getLogger("physanim.worker")
@@ -81,20 +81,27 @@ class PhysanimWorker(Worker):
     """Records in the store a job whose work-horse died or was stopped, and keeps a per-job
     heartbeat from the worker's main process (a solver holding the GIL cannot starve it)."""
 
+    _preparing: threading.Thread | None = None
+
     def fork_work_horse(self, job: Any, queue: Any) -> None:
+        # no fork while the last preparation is half-way: the horse would inherit its half-built caches
+        self._finish_preparing()
         super().fork_work_horse(job, queue)
-        # In the worker, after the fork: the next work-horse of this structure inherits the solver.
-        # Building it holds up this process's heartbeats, so the job's liveness lasts through it.
-        self.connection.set(alive_key(job.id), self.name,
-                            ex=max(PREPARE_GRACE_S, round(3 * get_settings().heartbeat_s)))
+        # After the fork, beside the horse: the next work-horse of this structure inherits the solver. Off the
+        # main thread, which watches the horse meanwhile: built there, a cancel or a crash of the horse was seen
+        # only once the build (6-30 s) was done. A build holds up heartbeats (CasADi keeps the GIL), so the
+        # job's liveness lasts as long as a build may.
+        self.connection.set(alive_key(job.id), self.name, ex=PREPARE_GRACE_S)
         if _store is not None and job.args:
             record = _store.get(job.args[0])
             if record is not None:
-                try:
-                    tasks.prepare(tasks.parse_spec(record.spec))
-                except Exception:  # the job meets the same problem itself and reports it
-                    pass
-        self.connection.set(alive_key(job.id), self.name, ex=max(1, round(3 * get_settings().heartbeat_s)))
+                self._preparing = threading.Thread(target=_prepare, args=(record.spec,), name="prepare", daemon=True)
+                self._preparing.start()
+
+    def _finish_preparing(self) -> None:
+        if self._preparing is not None:
+            self._preparing.join()
+            self._preparing = None
 
     def wait_for_horse(self) -> tuple[int | None, int | None, Any]:
         """RQ waits in one blocking wait4, which its monitoring alarm interrupts by raising: an alarm landing
@@ -112,7 +119,9 @@ class PhysanimWorker(Worker):
 
     def maintain_heartbeats(self, job: Any) -> None:
         super().maintain_heartbeats(job)
-        self.connection.set(alive_key(job.id), self.name, ex=max(1, round(3 * get_settings().heartbeat_s)))
+        preparing = self._preparing is not None and self._preparing.is_alive()
+        expiry = PREPARE_GRACE_S if preparing else max(1, round(3 * get_settings().heartbeat_s))
+        self.connection.set(alive_key(job.id), self.name, ex=expiry)
 
     def handle_job_failure(self, job: Any, queue: Any, started_job_registry: Any = None, exc_string: str = "") -> None:
         super().handle_job_failure(job, queue, started_job_registry=started_job_registry, exc_string=exc_string)
@@ -135,6 +144,13 @@ class PhysanimWorker(Worker):
                 store.fail_running(job.id, "process_died", f"the job's work-horse died: {reason}")
         finally:
             store.close()
+
+
+def _prepare(spec: dict[str, Any]) -> None:
+    try:
+        tasks.prepare(tasks.parse_spec(spec))
+    except Exception:  # the job meets the same problem itself and reports it
+        log.debug("prepare failed; the job builds what it needs", exc_info=True)
 
 
 def _wait_for(what: str, ready: Callable[[], object], errors: tuple[type[BaseException], ...]) -> None:
@@ -163,8 +179,8 @@ def _end_horse(worker: Worker) -> None:
     pid = getattr(worker, "horse_pid", 0) or 0
     if pid <= 0:
         return
-    with contextlib.suppress(ProcessLookupError, ChildProcessError):
-        os.kill(pid, signal.SIGKILL)
+    kill_group(pid)  # RQ makes each work-horse a process group: the compiler it may run goes with it
+    with contextlib.suppress(ChildProcessError):
         os.waitpid(pid, 0)
 
 

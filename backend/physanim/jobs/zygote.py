@@ -12,13 +12,14 @@ A job process stops cooperatively on SIGUSR1 (the handler only sets a flag that 
 iteration callback reads; CasADi would swallow an exception raised there).
 """
 
+import contextlib
 import logging
 import os
 import signal
 import sys
 from typing import Any
 
-from physanim.lifetime import die_with_parent
+from physanim.lifetime import die_with_parent, lead_process_group
 
 log = logging.getLogger(__name__)
 # Solves yield the CPU to the server that shares their machine: the API stays responsive under load.
@@ -87,6 +88,7 @@ def zygote_main(conn: Any, preload: list[str], server_pid: int | None = None) ->
             code = 1
             try:
                 die_with_parent(zygote)
+                lead_process_group()  # a kill of the job kills the compiler it runs too
                 conn.close()
                 code = _run_child(job_id, database_url, timeout_s)
             except BaseException:  # noqa: BLE001 (a child must never return into the zygote's loop)
@@ -96,6 +98,8 @@ def zygote_main(conn: Any, preload: list[str], server_pid: int | None = None) ->
                 sys.stderr.flush()
                 os._exit(code)
         children[pid] = job_id
+        with contextlib.suppress(OSError):  # (the parent's half of the usual race: either call makes the group)
+            os.setpgid(pid, pid)
         conn.send(("started", job_id, pid))
         # After the fork: the job does not wait for this (it builds what the cache lacks itself),
         # but the next job of the same structure is forked with it built. Tasks keep prepare cheap.
