@@ -277,7 +277,9 @@ paths:
         running: a job builds its solver before its first progress), one `progress` per solver iteration,
         then
 
-        `status` with the final job.'
+        `status` with the final job. Pushed as they happen: the stream waits for word of a change
+
+        (jobs/signals.py), it does not poll.'
       operationId: jobs-events
       security:
       - HTTPBearer: []
@@ -305,6 +307,13 @@ paths:
             application/json:
               schema: {}
             text/event-stream: {}
+        '429':
+          description: the owner holds as many open event streams as it may (PHYSANIM_MAX_EVENT_STREAMS);
+            Retry-After says when to try again (s)
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '404':
           description: no such job (or another owner's)
           content:
@@ -3434,6 +3443,14 @@ components:
           title: Seek
           description: 'the swimmer: a point in the plane to swim to; the hopper and the biped: a point
             on the floor (x) to go to and stop at'
+        obstacles:
+          items:
+            $ref: '#/components/schemas/physanim__control__graph__obstacles__Obstacle'
+          type: array
+          maxItems: 16
+          title: Obstacles
+          description: 'the hopper: boxes on the floor it sees ahead and leaps (a collision fails the
+            run)'
         duration:
           type: number
           exclusiveMinimum: 0.0
@@ -6722,6 +6739,34 @@ components:
       required:
       - target
       title: Seek
+    physanim__control__graph__obstacles__Obstacle:
+      properties:
+        x:
+          type: number
+          maximum: 100.0
+          minimum: -100.0
+          title: X
+          description: the box's centre on the floor (m)
+        width:
+          type: number
+          maximum: 2.0
+          exclusiveMinimum: 0.0
+          title: Width
+          description: its extent along x (m)
+          default: 0.2
+        height:
+          type: number
+          maximum: 1.0
+          exclusiveMinimum: 0.0
+          title: Height
+          description: its height (m)
+      additionalProperties: false
+      type: object
+      required:
+      - x
+      - height
+      title: Obstacle
+      description: 'A box on the floor, across the creature''s plane: nothing of it may enter the box.'
     physanim__control__san__creature__Servo:
       properties:
         joint:

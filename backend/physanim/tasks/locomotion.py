@@ -15,7 +15,8 @@ from typing import Any, Literal
 from pydantic import Field, ValidationInfo, ValidatorFunctionWrapHandler, field_validator, model_validator
 
 from physanim.control.creatures import Fluid, cached_gait_loop
-from physanim.control.graph.locomotion import FloorSeek, check_commands, run_legged
+from physanim.control.graph.locomotion import FloorSeek, check_commands, check_obstacles, run_legged
+from physanim.control.graph.obstacles import Obstacle
 from physanim.control.graph.scenario import rollout_of
 from physanim.control.graph.skills import LEGGED, legged_scenario, shipped_table
 from physanim.control.skills import SkillTable, builtin_skills
@@ -42,6 +43,8 @@ class LocomotionSpec(SpecBase):
     script: list[Command] | None = Field(default=None, min_length=1, max_length=200)
     seek: Seek | FloorSeek | None = Field(default=None, description="the swimmer: a point in the plane to swim to; "
                                           "the hopper and the biped: a point on the floor (x) to go to and stop at")
+    obstacles: list[Obstacle] = Field(default_factory=list, max_length=16, description="the hopper: boxes on the "
+                                      "floor it sees ahead and leaps (a collision fails the run)")
     duration: DurationLimit = Field(default=30.0, gt=0.0, description="longest simulated time (s)")
     dt: float = Field(default=1e-3, ge=1e-4, le=1e-2, description="simulation step (s)")
     integrator: Literal["rk4", "euler"] = "rk4"
@@ -89,6 +92,13 @@ class LocomotionSpec(SpecBase):
             raise ValueError(f"dt, integrator: the {self.creature}'s table was calibrated with dt = {table.dt} s and "
                              f"{table.integrator}; other steps {LEGGED[self.creature].goes.removesuffix('s')} at "
                              "other speeds")
+        return self
+
+    @model_validator(mode="after")
+    def _obstacles_it_can_leap(self) -> LocomotionSpec:
+        """Boxes only for a creature that leaps them, clear of its start and its target, not too tall."""
+        if self.obstacles:
+            check_obstacles(self.creature, self.obstacles, self.seek if isinstance(self.seek, FloorSeek) else None)
         return self
 
     @model_validator(mode="after")

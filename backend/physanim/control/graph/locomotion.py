@@ -30,16 +30,20 @@ from typing import Annotated, Literal, Protocol
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from physanim.control.graph.obstacles import CHUNK_S, GAP, BoxCheck, Leaper, Obstacle, leap_reach
 from physanim.control.graph.presets import INITIAL_STATES
 from physanim.control.graph.scenario import graph_motion
 from physanim.control.graph.segments import SegmentedRun
-from physanim.control.graph.skills import GraphSkillTable, Legged, fell, legged_scenario, ramp
+from physanim.control.graph.skills import LEGGED, GraphSkillTable, Legged, fell, legged_scenario, ramp
+from physanim.dynamics.figure import Figure
+from physanim.models.geometry import BodyDisplay, Geometry
 from physanim.motion import Handle, Motion, SolverReport
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 SEEK_GAIN = 0.5  # 1/s: goal speed per metre to go near the target (an e-folding of 2 s as it arrives)
 MEASURED_S = 4.0  # a move_forward at least this long has its speed checked (over its second half)
+START_CLEARANCE = 0.3  # m: a box at least this far from the figure at its start (its first hops wander)
 SPEED_WINDOW = 1.0  # s: the seek's speed estimate is the mean over this long (a step or two of the biped)
 
 
@@ -93,6 +97,42 @@ def check_commands(table: GraphSkillTable, script: list | None, seek: FloorSeek 
                              f"x = {start_x(table)} m, so a target behind it is out of reach")
 
 
+def check_obstacles(creature: str, obstacles: list[Obstacle], seek: FloorSeek | None) -> None:
+    """A clear error (naming obstacles.k.<field>) for a box the creature cannot leap: a creature that does not
+    leap, a box over its start or its target, a box taller than its full-thrust leap lifts its foot."""
+    legged = LEGGED.get(creature)
+    if legged is None or legged.leap is None:
+        raise ValueError(f"obstacles: only the hopper leaps boxes on the floor (not the {creature})")
+    scenario = legged_scenario(legged.name)
+    figure = Figure.of(scenario.model)
+    start = initial_state_x(scenario, figure)
+    reach = leap_reach(scenario, legged.leap)
+    for k, box in enumerate(obstacles):
+        if box.near - START_CLEARANCE < start[1] and box.far + START_CLEARANCE > start[0]:
+            raise ValueError(f"obstacles.{k}.x: the box spans x = {box.near:.2f} to {box.far:.2f} m, over the "
+                             f"{legged.name}'s start (its body and leg span x = {start[0]:.2f} to {start[1]:.2f} m); "
+                             f"keep it {START_CLEARANCE} m clear of them")
+        if box.height > reach - GAP:
+            raise ValueError(f"obstacles.{k}.height: {box.height} m is too tall for the {legged.name}: with its leg's "
+                             f"full thrust its foot rises about {reach:.2f} m, and it keeps {GAP} m above a box")
+        if seek is not None and box.near - seek.arrive_radius < seek.target < box.far + seek.arrive_radius:
+            raise ValueError(f"obstacles.{k}.x: the box spans x = {box.near:.2f} to {box.far:.2f} m, at the seek's "
+                             f"target {seek.target} m (within its arrive_radius); the {legged.name} cannot stop on it")
+
+
+def initial_state_x(scenario, figure: Figure) -> tuple[float, float]:  # noqa: ANN001
+    """The x extent (m) of the figure's shapes at its preset's start."""
+    from physanim.control.graph.obstacles import figure_shapes, shape_ends
+    from physanim.control.graph.scenario import initial_state
+
+    shapes = figure_shapes(figure)
+    q = initial_state(scenario)[None, :figure.nq]
+    a, b = shape_ends(figure, shapes, q)
+    r = np.array([s.radius for s in shapes])
+    xs = np.r_[a[0, :, 0] - r, a[0, :, 0] + r, b[0, :, 0] - r, b[0, :, 0] + r]
+    return float(xs.min()), float(xs.max())
+
+
 COMMAND_CODE = {"rest": 0.0, "move_forward": 1.0}
 Choice = Annotated[tuple[float, str, float], "goal speed (m/s, signed), command, commanded velocity"]
 
@@ -142,20 +182,28 @@ class FloorSupervisor:
 
 
 def run_legged(spec: Legwork, table: GraphSkillTable, *, report: ReportFn = no_report,
-               should_stop: StopFn = never_stop) -> Motion:
-    """The table's creature's graph run segment by segment with the numbers the supervisor chose for each."""
+               should_stop: StopFn = never_stop, leap: bool = True) -> Motion:
+    """The table's creature's graph run segment by segment with the numbers the supervisor chose for each.
+    With `obstacles` on the floor every step is checked against them (a collision ends the run failed), and
+    near one the hopper's leap (obstacles.Leaper) sets each stance's thrust; leap=False leaves it out (the
+    hopper hops on at its table's numbers)."""
     started = time.perf_counter()
     creature = table.legged
     scenario = legged_scenario(creature.name, spec.dt, spec.integrator)
     run = SegmentedRun(scenario)
+    obstacles = list(getattr(spec, "obstacles", None) or [])
+    check = BoxCheck(Figure.of(scenario.model), obstacles) if obstacles else None
+    leaper = Leaper(scenario, obstacles, creature.leap[0]) if obstacles and leap and creature.leap else None
     setup = time.perf_counter() - started
     supervisor = FloorSupervisor(spec, table)
     steps = max(1, int(round(spec.decision_interval / spec.dt)))
+    chunk = max(1, int(round(CHUNK_S / spec.dt)))
     limit = int(round(spec.duration / spec.dt))
     ix = scenario.model.coordinate_names().index("base_x")
+    nq = scenario.model.nq
     ref, codes, commanded, refs = 0.0, [], [], []
     status, said, n = "succeeded", "", 0
-    while n < limit:
+    while n < limit and status == "succeeded":
         if should_stop():
             status, said = "cancelled", f"stopped at t = {n * spec.dt:.2f} s"
             break
@@ -165,18 +213,24 @@ def run_legged(spec: Legwork, table: GraphSkillTable, *, report: ReportFn = no_r
         goal, command, velocity = choice
         ref = ramp(ref, goal, table.acceleration, spec.decision_interval)
         k = min(steps, limit - n)
-        part = run.advance(table.parameters(ref), k)
-        codes += [COMMAND_CODE[command]] * k
-        commanded += [velocity] * k
-        refs += [ref] * k
-        n += k
-        down = fell(creature, scenario, part.x, t0=(n - k) * spec.dt)
-        if part.status != "succeeded" or down:
-            status, said = "failed", part.message if part.status != "succeeded" else down
-            cut = k - part.steps  # steps a blown-up segment did not reach
-            if cut:
-                del codes[-cut:], commanded[-cut:], refs[-cut:]
-            break
+        numbers = table.parameters(ref)
+        done = 0
+        while done < k:  # near a box the leap needs to see each touchdown: pieces of `chunk` steps
+            piece = min(chunk, k - done) if leaper is not None and leaper.near(float(run.state[ix])) else k - done
+            part = run.advance(numbers | (leaper.numbers(run.state) if leaper is not None else {}), piece)
+            t0 = (n + done) * spec.dt
+            done += part.steps
+            codes += [COMMAND_CODE[command]] * part.steps
+            commanded += [velocity] * part.steps
+            refs += [ref] * part.steps
+            if leaper is not None:
+                leaper.see(part.x[1:])
+            down = fell(creature, scenario, part.x, t0=t0)
+            hit = check.collision(part.x[1:, :nq], t0 + spec.dt, spec.dt) if check is not None else None
+            if part.status != "succeeded" or down or hit:
+                status, said = "failed", part.message if part.status != "succeeded" else (hit or down)
+                break
+        n += done
         if n % int(round(1.0 / spec.dt)) < k:
             report(Progress(iteration=int(n * spec.dt), message=f"t = {n * spec.dt:.1f} s: {command} "
                                                                  f"{velocity:+.2f} m/s"))
@@ -186,13 +240,42 @@ def run_legged(spec: Legwork, table: GraphSkillTable, *, report: ReportFn = no_r
     series = {"command": np.append(codes, codes[-1]), "commanded_velocity": np.append(commanded, commanded[-1]),
               "reference_velocity": np.append(refs, refs[-1])}
     validity = _validity(spec, creature, scenario, supervisor, whole.x, series, status == "failed" and bool(said))
+    if check is not None:
+        for k, clearance in enumerate(check.clearances(whole.x[:, :nq]), start=1):
+            if clearance is not None:
+                validity[f"obstacle_{k}_clearance_m"] = clearance
+        validity["obstacles_hit"] = float(status == "failed" and said.endswith("s") and " hit obstacle " in said)
+        validity["hops"] = float(hops(scenario, creature, whole.x))
+        if leaper is not None:
+            validity["leaps"] = float(leaper.leaps)
     handles = [Handle(name="target", label="target", position=[spec.seek.target, 0.0, 0.0],
                       bind={"x": "seek.target"})] if spec.seek else []
+    handles += [Handle(name=f"obstacle_{k}", label=f"obstacle {k}", position=[box.x, box.height, 0.0],
+                       bind={"x": f"obstacles.{k - 1}.x", "y": f"obstacles.{k - 1}.height"})
+                for k, box in enumerate(obstacles, start=1)]
     solver = SolverReport(name=f"{creature.name}-supervisor-{spec.integrator}", status=status,
                           return_status=said or f"done after {whole.steps} steps", iterations=len(run.outputs),
                           wall_time_s=time.perf_counter() - started, setup_s=setup)
     return graph_motion(scenario, whole, kind="locomotion", every=None, solver=solver, series=series,
-                        validity=validity, handles=handles)
+                        validity=validity, handles=handles, extra_bodies=obstacle_bodies(obstacles))
+
+
+def hops(scenario, creature: Legged, Z: np.ndarray) -> int:  # noqa: ANN001
+    """How many times the run entered the creature's cycle state (the hopper's lift-offs)."""
+    nq, nv = scenario.model.nq, scenario.model.nv
+    state = scenario.graph.state_index(creature.cycle_state)
+    inside = np.rint(Z[:, nq + nv]).astype(int) == state
+    return int(np.count_nonzero(inside[1:] & ~inside[:-1]))
+
+
+def obstacle_bodies(obstacles: list[Obstacle]) -> dict[str, tuple[BodyDisplay, list[float]]]:
+    """The boxes as still scene bodies of the Motion (as the Luxo jump's obstacle is drawn)."""
+    out = {}
+    for k, box in enumerate(obstacles, start=1):
+        shape = Geometry(type="box", size=[box.width, box.height, 0.3], position=(0.0, box.height / 2, 0.0),
+                         color="#a0522d")
+        out[f"obstacle_{k}"] = (BodyDisplay(name=f"obstacle_{k}", geometry=[shape]), [box.x, 0.0, 0.0])
+    return out
 
 
 def _validity(spec: Legwork, creature: Legged, scenario, supervisor: FloorSupervisor,  # noqa: ANN001

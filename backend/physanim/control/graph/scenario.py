@@ -200,11 +200,12 @@ def state_record(scenario: GraphScenario, Z: np.ndarray, keep: np.ndarray) -> Gr
 
 def graph_motion(scenario: GraphScenario, run: Run, *, kind: str, every: int | None, solver: SolverReport,
                  series: Mapping[str, np.ndarray] | None = None, validity: Mapping[str, float] | None = None,
-                 handles: list[Handle] | None = None) -> Motion:
+                 handles: list[Handle] | None = None,
+                 extra_bodies: Mapping[str, tuple[Any, Any]] | None = None) -> Motion:
     """The Motion of a run: coordinates, actuator forces, contact forces, body poses; the graph, its active
     state per sample and every transition taken; in solver_state the parameter vector by name. `series`:
     more plots, one value per state of the run (steps + 1, e.g. a supervisor's commands); `validity`: more
-    figures beside the graph's own."""
+    figures beside the graph's own; `extra_bodies`: still scene bodies (articulated_motion's)."""
     figure, step = Figure.of(scenario.model), rollout_of(scenario).step
     keep = recorded(run.steps, every)
     rows = np.minimum(keep, max(run.steps - 1, 0))  # the last sample shows the last step's forces
@@ -220,5 +221,5 @@ def graph_motion(scenario: GraphScenario, run: Run, *, kind: str, every: int | N
                "transitions": float(len(record.switches)), **(validity or {})}
     names, values = parameter_vector(scenario)
     return articulated_motion(kind, figure, keep * scenario.dt, run.x[keep, :figure.nq], forces, solver, figures,
-                              handles=handles, graph=record,
+                              handles=handles, graph=record, extra_bodies=extra_bodies,
                               solver_state={"parameters": dict(zip(names, values.tolist(), strict=True))})

@@ -60,6 +60,13 @@ class Legged:
     mirrored: tuple[str, ...] = ()  # graph numbers negated backwards (left-right symmetric); () forward only
     seek_lead: float = 0.0  # s: a seek aims from where it will be this long on at its speed (its gait's lag)
     goes: str = "hops"  # words: how it moves
+    # it leaps boxes (obstacles.Leaper): (the share of its leg's compression over which extra thrust works,
+    # its lift-off speed (m/s) and leg compression (m) cruising at its table's top speed), measured
+    leap: tuple[float, float, float] | None = None
+
+    @property
+    def leaps(self) -> bool:
+        return self.leap is not None
 
     @property
     def table_file(self) -> str:
@@ -68,7 +75,10 @@ class Legged:
 
 LEGGED: dict[str, Legged] = {
     # hopping it pitches < 0.3 rad and stays above 0.39 m
-    "hopper": Legged("hopper", "raibert_hopper", "flight", 1.0, 0.3, mirrored=("speed",)),
+    # the extra lift-off energy per newton of extra thrust in one stance, m d(v^2) / 2 dF, is 0.80-0.87 of the
+    # leg's compression in it over thrusts 0-300 N at 0.5-1.5 m/s; at 1.5 m/s it lifts off at 1.69 m/s after
+    # a 0.139 m compression (the least of its speeds: the lowest full-thrust leap)
+    "hopper": Legged("hopper", "raibert_hopper", "flight", 1.0, 0.3, mirrored=("speed",), leap=(0.83, 1.69, 0.139)),
     # walking 0-1 m/s its torso pitches < 0.4 rad and its hips stay above 0.88 m; its speed lags its numbers
     # by about 1.5 s (docs/control_graph.md)
     "biped": Legged("biped", "simbicon_walk", "state0", 0.8, 0.75, seek_lead=1.5, goes="walks"),
