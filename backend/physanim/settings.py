@@ -38,6 +38,8 @@ class Settings(BaseSettings):
     submit_rate_per_minute: int = Field(default=120, ge=1, description="POST /api/jobs per owner per minute "
                                         "(a burst of as many, refilled evenly); over it: 429 with Retry-After")
     max_unfinished_jobs: int = Field(default=50, ge=1, description="queued and running jobs per owner; over it: 429")
+    max_event_streams: int = Field(default=20, ge=1, description="event streams one owner may hold open in one API "
+                                   "process; over it: 429 (the studio holds one per job it follows)")
     # Task limits, enforced at validation so a request never starts a job it cannot finish.
     max_steps: int = Field(default=200_000, ge=3, description="time samples per task")
     max_duration_s: float = Field(default=600.0, gt=0, description="simulated seconds per task")

@@ -8,12 +8,13 @@ from fastapi.openapi.utils import get_openapi
 from fastapi.staticfiles import StaticFiles
 
 from physanim import __version__
-from physanim.api.auth import SubmitLimits, announce_access
+from physanim.api.auth import StreamQuota, SubmitLimits, announce_access
 from physanim.api.body_limit import BodyLimit
 from physanim.api.errors import install_error_handlers
 from physanim.api.routes import bodies, graphs, health, jobs, models, packed, tasks
 from physanim.api.stored_models import stored_lookup
 from physanim.jobs.engines import make_job_engine
+from physanim.jobs.signals import Listener
 from physanim.jobs.store import JobStore
 from physanim.models.library import use_stored_models
 from physanim.settings import Settings, get_settings
@@ -30,12 +31,15 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         announce_access(store, settings)
         engine = make_job_engine(store, settings)
         engine.start()
-        app.state.store, app.state.engine = store, engine
+        signals = Listener(settings.database_url or "")  # one per process: it wakes the event streams
+        signals.start()
+        app.state.store, app.state.engine, app.state.signals = store, engine, signals
         use_stored_models(stored_lookup(store))  # a spec may name an imported model; submission puts it inline
         try:
             yield
         finally:
             use_stored_models(None)
+            signals.stop()
             engine.stop()
             store.close()
 
@@ -44,6 +48,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                               "fetch the Motion.")
     app.state.settings = settings
     app.state.limits = SubmitLimits(settings.submit_rate_per_minute, settings.max_unfinished_jobs)
+    app.state.streams = StreamQuota(settings.max_event_streams)
     install_error_handlers(app, sorted(KINDS))
     app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
     app.include_router(health.router, prefix="/api")

@@ -18,6 +18,7 @@ import logging
 import math
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Annotated
 
@@ -94,6 +95,37 @@ class SubmitLimits:
                 raise TooManyRequests(f"more than {int(self.capacity)} submissions a minute "
                                       f"(PHYSANIM_SUBMIT_RATE_PER_MINUTE); try again in {wait} s", wait)
             self._buckets[owner] = (tokens - 1.0, now)
+
+
+class StreamQuota:
+    """The event streams each owner holds open in this process, at most `most` at once."""
+
+    def __init__(self, most: int):
+        self.most = most
+        self._open: dict[str | None, int] = {}
+        self._lock = threading.Lock()
+
+    def take(self, owner: str | None) -> Callable[[], None]:
+        """One stream's place for `owner` (TooManyRequests when it holds `most`), and how to give it back (once;
+        later calls do nothing)."""
+        with self._lock:
+            if self._open.get(owner, 0) >= self.most:
+                raise TooManyRequests(f"{self.most} event streams of yours are open already, the most one owner "
+                                      "may hold (PHYSANIM_MAX_EVENT_STREAMS); close one", 5)
+            self._open[owner] = self._open.get(owner, 0) + 1
+        given = threading.Event()
+
+        def give_back() -> None:
+            with self._lock:
+                if not given.is_set():
+                    given.set()
+                    self._open[owner] -= 1
+
+        return give_back
+
+    def open_count(self, owner: str | None) -> int:
+        with self._lock:
+            return self._open.get(owner, 0)
 
 
 def announce_access(store: JobStore, settings: Settings) -> None:

@@ -33,6 +33,7 @@ from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, sessionmaker
 
+from physanim.jobs.signals import Announcer
 from physanim.models.schema import Model
 
 FINISHED = ("succeeded", "infeasible", "failed", "cancelled")
@@ -191,6 +192,7 @@ class JobStore:
         self.url = url
         self.engine = make_engine(url)
         self._session = sessionmaker(self.engine, expire_on_commit=False)
+        self.announcer = Announcer(url)  # every change of a job is said to the event streams following it
 
     def migrate(self) -> None:
         """Bring the schema to the newest migration (Alembic); safe to call at every start-up."""
@@ -269,7 +271,11 @@ class JobStore:
     def _transition(self, job_id: str, expected: tuple[str, ...], **values: Any) -> bool:
         with self._session.begin() as s:
             done = s.execute(update(JobRow).where(JobRow.id == job_id, JobRow.status.in_(expected)).values(**values))
-            return done.rowcount == 1
+            if done.rowcount != 1:
+                return False
+            self.announcer.during(s.connection(), job_id)
+        self.announcer.after(job_id)
+        return True
 
     def claim(self, job_id: str, worker: str) -> bool:
         """queued -> running, for exactly one claimant."""
@@ -293,7 +299,9 @@ class JobStore:
             if motion_json is not None:
                 s.merge(ResultRow(job_id=job_id, motion=motion_json, warm_start=warm_start_json))
             s.add(EventRow(job_id=job_id, type="status", data={"status": status}))
-            return True
+            self.announcer.during(s.connection(), job_id)
+        self.announcer.after(job_id)
+        return True
 
     def fail_running(self, job_id: str, code: str, message: str) -> bool:
         return self.finish(job_id, "failed", error={"code": code, "message": message, "details": None})
@@ -315,8 +323,11 @@ class JobStore:
         with self.engine.begin() as connection:
             done = connection.execute(update(JobRow).where(JobRow.id == job_id, JobRow.status == "running")
                                       .values(progress=progress))
-            if done.rowcount == 1:
-                connection.execute(insert(EventRow).values(job_id=job_id, type="progress", data=progress))
+            if done.rowcount != 1:
+                return
+            connection.execute(insert(EventRow).values(job_id=job_id, type="progress", data=progress))
+            self.announcer.during(connection, job_id)
+        self.announcer.after(job_id)
 
     def events_after(self, job_id: str, after_id: int, *, limit: int = 500) -> list[tuple[int, str, dict[str, Any]]]:
         with self._session() as s:

@@ -1,8 +1,11 @@
 """/api/jobs: submit, list, read, follow (server-sent events), cancel, result."""
 
 import asyncio
+import contextlib
 import json
-from collections.abc import AsyncIterator
+import time
+import weakref
+from collections.abc import AsyncIterator, Callable
 
 from fastapi import APIRouter, Body, Header, Query, Request
 from fastapi.concurrency import run_in_threadpool
@@ -15,6 +18,7 @@ from physanim.api import services
 from physanim.api.auth import PrincipalDep
 from physanim.api.deps import EngineDep, StoreDep
 from physanim.api.schemas import ErrorPublic, JobPublic, JobsPublic, ValidationErrorPublic
+from physanim.jobs.signals import SAFETY_POLL_S
 from physanim.tasks import TaskSpec, parse_spec
 
 MAX_OFFSET = 10**9  # beyond any job count; an offset past a database's integers answered 500
@@ -24,7 +28,7 @@ UNAVAILABLE = {503: {"model": ErrorPublic, "description": "the job store or the 
                                                          "says when to try again (s)"}}
 UNAUTHORIZED = {**UNAVAILABLE, 401: {"model": ErrorPublic, "description": "no API key where the server needs one, "
                                                                          "or a key it does not know"}}
-POLL_S = 0.1
+POLL_S = 0.1  # without a listener (a store in memory), a stream reads the store this often
 KEEPALIVE_S = 15.0
 
 
@@ -103,15 +107,22 @@ def cancel_job(store: StoreDep, engine: EngineDep, who: PrincipalDep, job_id: st
     200: {"content": {"text/event-stream": {}}, "description": "a `job` event whenever an unfinished job's status "
                                                                 "changes (queued, running), `progress` events, then "
                                                                 "one `status` event"},
+    429: {"model": ErrorPublic, "description": "the owner holds as many open event streams as it may "
+                                               "(PHYSANIM_MAX_EVENT_STREAMS); Retry-After says when to try again (s)"},
     **NOT_FOUND, **UNAUTHORIZED})
 async def job_events(request: Request, store: StoreDep, who: PrincipalDep, job_id: str,
                      last_event_id: str | None = Header(None)) -> StreamingResponse:
     """Server-sent events: `job` with the job when its status changes while it is unfinished (queued, then
     running: a job builds its solver before its first progress), one `progress` per solver iteration, then
-    `status` with the final job."""
+    `status` with the final job. Pushed as they happen: the stream waits for word of a change
+    (jobs/signals.py), it does not poll."""
     await run_in_threadpool(services.get_job, store, job_id, who)  # the stream is the owner's, checked once
     after = _event_id(last_event_id)
-    return StreamingResponse(_event_stream(request, store, job_id, after), media_type="text/event-stream",
+    quota = getattr(request.app.state, "streams", None)
+    give_back = quota.take(who.owner) if quota is not None else (lambda: None)
+    stream = _event_stream(request, store, job_id, after, give_back)
+    weakref.finalize(stream, give_back)  # a stream never started (its client gone at once) gives its place back
+    return StreamingResponse(stream, media_type="text/event-stream",
                              headers={"Cache-Control": "no-cache", "X-Accel-Buffering": "no"})
 
 
@@ -123,25 +134,48 @@ def _event_id(header: str | None) -> int:
     return int(header)
 
 
-async def _event_stream(request: Request, store: StoreDep, job_id: str, after: int) -> AsyncIterator[str]:
+async def _event_stream(request: Request, store: StoreDep, job_id: str, after: int,
+                        give_back: Callable[[], None]) -> AsyncIterator[str]:
+    signals = getattr(request.app.state, "signals", None)
+    changed = signals.follow(job_id) if signals is not None else None  # before the first read: nothing missed
     quiet, said = 0.0, None
-    while True:
-        job = await run_in_threadpool(services.get_job, store, job_id)  # read before the events: none missed
-        if not job.finished and job.status != said:  # queued -> running: a solver build shows as running
-            said = job.status
-            yield f"event: job\ndata: {JobPublic.of(job).model_dump_json()}\n\n"
-        events = await run_in_threadpool(store.events_after, job_id, after)
-        for event_id, kind, data in events:
-            after = event_id
-            if kind == "progress":
-                yield f"id: {event_id}\nevent: progress\ndata: {json.dumps(data)}\n\n"
-        if job.finished and len(events) < 500:
-            yield f"id: {after}\nevent: status\ndata: {JobPublic.of(job).model_dump_json()}\n\n"
-            return
-        if await request.is_disconnected():
-            return
-        quiet = 0.0 if events else quiet + POLL_S
-        if quiet >= KEEPALIVE_S:
-            quiet = 0.0
-            yield ": keepalive\n\n"
+    try:
+        while True:
+            if changed is not None:
+                changed.clear()  # a change from here on wakes the wait below
+            job = await run_in_threadpool(services.get_job, store, job_id)  # read before the events: none missed
+            if not job.finished and job.status != said:  # queued -> running: a solver build shows as running
+                said = job.status
+                yield f"event: job\ndata: {JobPublic.of(job).model_dump_json()}\n\n"
+            events = await run_in_threadpool(store.events_after, job_id, after)
+            for event_id, kind, data in events:
+                after = event_id
+                if kind == "progress":
+                    yield f"id: {event_id}\nevent: progress\ndata: {json.dumps(data)}\n\n"
+            if job.finished and len(events) < 500:
+                yield f"id: {after}\nevent: status\ndata: {JobPublic.of(job).model_dump_json()}\n\n"
+                return
+            if len(events) >= 500:
+                continue  # more are waiting
+            waited = await _wait(changed)
+            quiet = 0.0 if events else quiet + waited
+            if quiet >= KEEPALIVE_S:
+                quiet = 0.0
+                yield ": keepalive\n\n"
+            if await request.is_disconnected():
+                return
+    finally:
+        if changed is not None:
+            signals.unfollow(job_id, changed)
+        give_back()
+
+
+async def _wait(changed: asyncio.Event | None) -> float:
+    """Until word of a change, or SAFETY_POLL_S (without a listener: POLL_S); how long it waited (s)."""
+    started = time.monotonic()
+    if changed is None:
         await asyncio.sleep(POLL_S)
+    else:
+        with contextlib.suppress(TimeoutError):
+            await asyncio.wait_for(changed.wait(), SAFETY_POLL_S)
+    return time.monotonic() - started
