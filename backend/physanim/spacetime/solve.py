@@ -23,10 +23,12 @@ from physanim import cache
 from physanim.motion import ViolatedConstraint
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.spacetime.bounds import variable_bounds
+from physanim.spacetime.fatrop import FatropSolver
 from physanim.spacetime.ipopt import IpoptSolver
 from physanim.spacetime.nlp import SolveResult, violated_constraints
 from physanim.spacetime.problem import Problem
 from physanim.spacetime.sqp import SeedSQP, SeedSQPError
+from physanim.spacetime.stages import Staged, stage
 from physanim.spacetime.structured import structured_derivatives
 from physanim.spacetime.transcription import (
     Guess,
@@ -39,7 +41,7 @@ from physanim.spacetime.transcription import (
 )
 from physanim.spacetime.transcription.base import inside_window
 
-SolverName = Literal["ipopt", "seed-sqp"]
+SolverName = Literal["ipopt", "seed-sqp", "fatrop"]
 COLD_OPTIONS = {"tol": 1e-8, "acceptable_tol": 1e-6, "constr_viol_tol": 1e-9, "mu_strategy": "adaptive",
          "mumps_pivot_order": 0}  # AMD: fewer iterations and faster factorizations than the default here
 WARM_OPTIONS = COLD_OPTIONS | {"warm_start_init_point": "yes"}
@@ -67,6 +69,8 @@ class Prepared:
         self.transcribed = tr
         self._ipopt: dict[tuple[bool, int, bool], IpoptSolver] = {}
         self._sqp: SeedSQP | None = None
+        self._fatrop: dict[tuple[bool, int], FatropSolver] = {}
+        self._staged: Staged | None = None
         self._derivatives: dict | None = None
         self._sparsity: sparse.csc_matrix | None = None
 
@@ -79,6 +83,19 @@ class Prepared:
                 self._derivatives = structured_derivatives(self.transcribed.nlp, self.transcribed.groups)
             self._ipopt[key] = IpoptSolver(self.transcribed.nlp, options, self._derivatives)
         return self._ipopt[key]
+
+    def fatrop(self, warm: bool, max_iterations: int = 500) -> FatropSolver:
+        """Fatrop on the staged layout (spacetime/stages.py), built on first use."""
+        tr = self.transcribed
+        if tr.variable_nodes is None:
+            raise ValueError(f"solver fatrop: the {tr.method} transcription cannot be laid out in stages (its "
+                             "variables do not belong to nodes); use ipopt")
+        if self._staged is None:
+            self._staged = stage(tr.nlp, tr.groups, tr.variable_nodes)
+        key = (warm, max_iterations)
+        if key not in self._fatrop:
+            self._fatrop[key] = FatropSolver(self._staged, tr.nlp, warm=warm, max_iterations=max_iterations)
+        return self._fatrop[key]
 
     def rows_of_columns(self) -> sparse.csc_matrix:
         """The constraint Jacobian's sparsity (rows x variables), built once per structure."""
@@ -99,10 +116,13 @@ def prepare(problem: Problem, transcription: TranscriptionName = "hermite_simpso
     """The built transcription and solver(s) of this problem's structure, kept in this process."""
     prepared = cache.memo("spacetime.prepared", structure_key(problem, transcription, layout),
                           lambda: Prepared(transcribe(problem, transcription, layout)), size=PREPARED)
-    if solver == "ipopt":  # both: the first solve is cold, re-solves after an edit are warm
-        prepared.ipopt(False, max_iterations)
+    if solver in ("ipopt", "fatrop"):  # both: the first solve is cold, re-solves after an edit are warm
+        prepared.ipopt(False, max_iterations)  # (for fatrop, IPOPT is the fallback)
         prepared.ipopt(True, max_iterations)
-    else:
+    if solver == "fatrop":
+        prepared.fatrop(False, max_iterations)
+        prepared.fatrop(True, max_iterations)
+    elif solver == "seed-sqp":
         prepared.sqp()
     return prepared
 
@@ -127,12 +147,14 @@ class Solution:
     violated: list[ViolatedConstraint]
     warm_started: bool
     started_from_earlier: bool = False  # primal values of an earlier solution of another structure
+    fallback: str | None = None  # why the fast path (fatrop) handed the solve to IPOPT, when it did
 
     def solver_state(self) -> dict[str, Any]:
         """What the Motion says of the solve: its structure, transcription, and whether it was warm-started
         (or started from an earlier motion's variables, after a constraint was added)."""
         return {"structure": self.transcribed.key, "transcription": self.transcribed.method,
-                "warm_started": self.warm_started, "started_from_earlier": self.started_from_earlier}
+                "warm_started": self.warm_started, "started_from_earlier": self.started_from_earlier} | (
+            {"fallback": self.fallback} if self.fallback else {})
 
     def warm_start(self) -> WarmStart:
         """What a later solve of the same structure starts from."""
@@ -191,14 +213,25 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
         if refusal:
             raise SeedSQPError(refusal)
         result = prepared.sqp().solve(x0=x0, p=p, report=report, should_stop=should_stop)
-    else:
+    fallback, fast_s = None, 0.0
+    if solver == "fatrop" and window is None:
+        result = prepared.fatrop(warm, max_iterations).solve(x0=x0, p=p, lbx=lbx, ubx=ubx, report=report,
+                                                             should_stop=should_stop)
+        fast_s = result.wall_time_s
+        if result.status not in ("succeeded", "cancelled"):  # IPOPT solves it, from the same start
+            fallback = (f"fatrop ended {result.status} ({result.return_status}) after {result.iterations} "
+                        f"iterations in {result.wall_time_s:.3f} s; solved by ipopt")
+    if solver == "ipopt" or fallback is not None or (solver == "fatrop" and window is not None):
         ipopt = prepared.ipopt(warm, max_iterations, window is not None)
         x0 = np.clip(x0, lbx, ubx)
         result = ipopt.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, report=report, should_stop=should_stop,
                              lam_x0=np.asarray(warm_start.lam_x, float) if warm else None,
                              lam_g0=np.asarray(warm_start.lam_g, float) if warm else None)
+    if fallback is not None:  # the time spent in both solvers
+        result = replace(result, solver="ipopt (fatrop fallback)", return_status=f"{result.return_status}; {fallback}",
+                         wall_time_s=result.wall_time_s + fast_s)
     return replace(_solution(problem, tr, replace(result, setup_s=setup), p, lbx, ubx, warm),
-                   started_from_earlier=primal)
+                   started_from_earlier=primal, fallback=fallback)
 
 
 def _solution(problem: Problem, tr: Transcribed, result: SolveResult, p: np.ndarray, lbx: np.ndarray,

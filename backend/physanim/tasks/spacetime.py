@@ -91,7 +91,10 @@ class SpacetimeSpec(SpecBase):
     refine: RefineSpec | None = Field(default=None, description="bspline: hierarchical refinement, starting "
                                       "from `control_points` (default a span per four collocation intervals)")
     window: WindowSpec | None = Field(default=None, description="re-solve only this window of the warm_start job")
-    solver: Literal["ipopt", "seed-sqp"] = Field(default="ipopt")
+    solver: Literal["ipopt", "seed-sqp", "fatrop"] = Field(
+        default="ipopt", description="ipopt (MUMPS); seed-sqp (equality constraints only); fatrop: the problem laid "
+        "out in stages and solved by a Riccati-based interior point, IPOPT solving it when fatrop fails (the result "
+        "says so); hermite_simpson and finite_differences only")
     max_iterations: int = Field(default=500, ge=1, le=5000)
     guess: GuessSpec | None = None
     warm_start: str | None = Field(default=None, max_length=64, description="id of an earlier job of this structure")
@@ -124,6 +127,10 @@ class SpacetimeSpec(SpecBase):
             raise ValueError("; ".join(e["msg"].removeprefix("Value error, ") for e in err.errors())) from err
         if self.solver == "seed-sqp" and (why := engine.sqp_refusal(problem)):
             raise ValueError(why)
+        if self.solver == "fatrop" and self.transcription == "bspline":
+            raise ValueError("solver fatrop needs the variables laid out by node (stages): a control point acts on "
+                             "several nodes, so the bspline transcription cannot be staged; use ipopt, or "
+                             "hermite_simpson or finite_differences with fatrop")
         errors = FieldErrors()
         self._check_control_points(errors)
         if self.window is not None:

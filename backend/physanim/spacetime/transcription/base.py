@@ -278,6 +278,20 @@ def reach_of_variables(size: int, node_reach: np.ndarray, at_nodes: list[tuple[n
     return out
 
 
+def nodes_of_variables(size: int, at_nodes: list[tuple[np.ndarray, np.ndarray]],
+                       elastic: list[ElasticRow]) -> np.ndarray:
+    """(size,): the node of each variable of x (at_nodes pairs positions in x with their nodes; an elastic
+    row's slacks belong to its node); -1 for the others (durations, rows over the whole motion)."""
+    out = np.full(size, -1, dtype=int)
+    for index, node in at_nodes:
+        index, node = np.broadcast_arrays(np.asarray(index, dtype=int), np.asarray(node, dtype=int))
+        out[index.ravel()] = node.ravel()
+    for row in elastic:
+        if row.node is not None:
+            out[row.index] = row.node
+    return out
+
+
 def inside_window(reach: np.ndarray, t0: float, t1: float, eps: float = 1e-9) -> np.ndarray:
     """Which variables a window [t0, t1] may change: those whose reach lies within it (an instant on
     the window's edge stays fixed, so q and v there are the earlier motion's)."""
@@ -312,6 +326,8 @@ class Transcribed:
     layout: SplineLayout | None = None  # the spline spaces of a control-point transcription
     reach: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None  # (x, p) -> (n_variables, 2): the
     # time interval (s) each variable moves the motion on; a spacetime window frees those inside it
+    variable_nodes: np.ndarray | None = None  # (n_variables,) the node each variable belongs to, in time order
+    # (-1: the whole motion's, a free duration); what a staged layout orders x by (spacetime/stages.py)
 
     def parameter_vector(self, problem: Problem) -> np.ndarray:
         """The NLP's parameter vector for this problem's values."""

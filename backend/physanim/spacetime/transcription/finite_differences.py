@@ -34,6 +34,7 @@ from physanim.spacetime.transcription.base import (
     Variables,
     contact_forces,
     edges_per_point,
+    nodes_of_variables,
     tangential_axes,
     tangential_groups,
 )
@@ -108,6 +109,10 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
         duration_index=var.index("duration").ravel(),
         groups=rows.groups, elastic=elastic.rows,
         pack=lambda guess: pack_finite_differences(var, figure, problem, refs, in_contact, guess),
+        variable_nodes=nodes_of_variables(var.size, [  # Q's column j is node j, knot j's u and forces node j + 1
+            (var.index("q"), np.arange(K + 2)[None, :]), (var.index("u"), np.arange(1, K + 1)[None, :]),
+            (np.arange(var.slices["contact_force"].start, var.slices["contact_force"].stop),
+             np.repeat(np.arange(1, K + 1), [k_edges * len(c) for c in in_contact]))], elastic.rows),
     )
 
 

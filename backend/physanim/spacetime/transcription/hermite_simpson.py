@@ -38,6 +38,7 @@ from physanim.spacetime.transcription.base import (
     contact_forces,
     edges_per_point,
     force_layout,
+    nodes_of_variables,
     reach_of_variables,
     tangential_axes,
     tangential_groups,
@@ -120,14 +121,15 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     column = np.arange(N)
     knot = (column - first) % 2 == 0
 
+    per_node = [(var.index(b), column[None, :]) for b in ("q", "v", "a", "u")]
+    per_node += [(np.arange(var.slices["contact_force"].start, var.slices["contact_force"].stop), force_nodes),
+                 (np.arange(var.slices["impulse"].start, var.slices["impulse"].stop), impulse_nodes)]
+
     def reach(xv: np.ndarray, pv: np.ndarray) -> np.ndarray:
         """A knot's values shape the cubics on both its intervals, a midpoint's its own interval."""
         t = np.asarray(node_times(xv, pv)).ravel()
         lo = t[np.maximum(column - np.where(knot, 2, 1), first)]
         hi = t[np.minimum(column + np.where(knot, 2, 1), last)]
-        per_node = [(var.index(b), column[None, :]) for b in ("q", "v", "a", "u")]
-        per_node += [(np.arange(var.slices["contact_force"].start, var.slices["contact_force"].stop), force_nodes),
-                     (np.arange(var.slices["impulse"].start, var.slices["impulse"].stop), impulse_nodes)]
         return reach_of_variables(var.size, np.stack([lo, hi], axis=-1), per_node, elastic.rows)
 
     return Transcribed(
@@ -140,6 +142,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
         duration_index=var.index("duration").ravel(),
         groups=rows.groups, elastic=elastic.rows,
         pack=lambda guess: pack_hermite_simpson(var, figure, problem, pushing, guess), reach=reach,
+        variable_nodes=nodes_of_variables(var.size, per_node, elastic.rows),
     )
 
 
