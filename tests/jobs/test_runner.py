@@ -98,3 +98,40 @@ def test_a_crash_tells_the_client_why_without_traceback_or_paths_and_the_log_has
     assert "Traceback" not in message and "File " not in message and job_id in message
     [record] = [r for r in caplog.records if job_id in r.getMessage()]
     assert record.exc_info is not None and source in str(record.exc_info[1])  # the operator sees it all
+
+
+def test_progress_is_written_beside_the_solver_in_order_before_the_status(store: JobStore, monkeypatch) -> None:  # noqa: ANN001
+    """A solver's report hands its progress to a writer thread: a slow store does not hold the solver back
+    (40 reports into a store taking 20 ms a write cost the solver well under one write each), and every
+    report is stored, in order, before the job's final status."""
+    import time
+
+    from physanim.progress import Progress
+
+    real_add = store.add_progress
+    writes: list[int] = []
+
+    def slow_add(job_id: str, progress) -> None:  # noqa: ANN001
+        time.sleep(0.02)
+        writes.append(len(progress) if isinstance(progress, list) else 1)
+        real_add(job_id, progress)
+
+    monkeypatch.setattr(store, "add_progress", slow_add)
+    spent: list[float] = []
+    real_solve = tasks.solve
+
+    def reporting_solve(spec, *, report, **kw):  # noqa: ANN001, ANN202
+        started = time.perf_counter()
+        for k in range(40):
+            report(Progress(iteration=k, objective=float(k)))
+        spent.append(time.perf_counter() - started)
+        return real_solve(spec, report=lambda p: None, **kw)
+
+    monkeypatch.setattr(runner.tasks, "solve", reporting_solve)
+    job_id = claimed(store, {"kind": "particle", "steps": 60, "end": 1.0})
+    assert runner.run_job(store, job_id, lambda: False) == "succeeded"
+    assert spent[0] < 40 * 0.02 / 4, spent  # the solver did not wait for the writes
+    assert sum(writes) == 40 and len(writes) < 40  # all written, in batches
+    events = store.events_after(job_id, 0)
+    assert [data["iteration"] for _, kind, data in events if kind == "progress"] == list(range(40))
+    assert events[-1][1] == "status"

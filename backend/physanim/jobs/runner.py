@@ -13,8 +13,9 @@ from pydantic import BaseModel
 
 from physanim import tasks
 from physanim.jobs.outcome import job_outcome
+from physanim.jobs.reporting import ProgressWriter
 from physanim.jobs.store import JobStore
-from physanim.progress import Progress, StopFn
+from physanim.progress import StopFn
 
 log = logging.getLogger(__name__)
 PATH = re.compile(r"(?:[A-Za-z]:)?(?:[/\\][^/\\\s:'\"()]+)+[/\\]([^/\\\s:'\"()]+)")
@@ -34,21 +35,20 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
     def timed_out() -> bool:
         return deadline is not None and time.monotonic() > deadline
 
+    writer = ProgressWriter(store, job_id)
     try:
         spec = tasks.parse_spec(job.spec)
-
-        def report(progress: Progress) -> None:
-            store.add_progress(job_id, progress.as_dict())
-
-        solved = tasks.solve(spec, report=report, should_stop=lambda: should_stop() or timed_out(),
+        solved = tasks.solve(spec, report=writer.report, should_stop=lambda: should_stop() or timed_out(),
                              warm_start=warm_start_state(store, spec))
     except Exception as err:  # a crash is a result too: the job says why, the server goes on
+        writer.close()
         if timed_out():  # e.g. RQ's own time limit, raised in the middle of a solver build
             store.fail_running(job_id, "timeout", f"the job ran past its time limit of {timeout_s:g} s ({err})")
         else:
             log.exception("job %s failed", job_id)  # the traceback, for operators
             store.fail_running(job_id, "exception", public_reason(err, job_id))
         return "failed"
+    writer.close()  # every progress event before the status event
     motion = solved.motion
     status, error = job_outcome(motion)
     if status not in ("succeeded", "infeasible") and timed_out() and not should_stop():

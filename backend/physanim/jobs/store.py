@@ -315,17 +315,21 @@ class JobStore:
                                 cancel_requested=False)
 
     # -- progress and results
-    def add_progress(self, job_id: str, progress: dict[str, Any]) -> None:
+    def add_progress(self, job_id: str, progress: dict[str, Any] | list[dict[str, Any]]) -> None:
+        """One progress report, or several in order (one transaction: a batch costs about what one does)."""
+        reports = progress if isinstance(progress, list) else [progress]
+        if not reports:
+            return
         # Core statements in one transaction: a solver reports every iteration, and the ORM's unit of
         # work cost more than the two statements themselves
         # only while it runs: a job process orphaned by a killed server must not write into a job that was
         # since marked interrupted
         with self.engine.begin() as connection:
             done = connection.execute(update(JobRow).where(JobRow.id == job_id, JobRow.status == "running")
-                                      .values(progress=progress))
+                                      .values(progress=reports[-1]))
             if done.rowcount != 1:
                 return
-            connection.execute(insert(EventRow).values(job_id=job_id, type="progress", data=progress))
+            connection.execute(insert(EventRow), [{"job_id": job_id, "type": "progress", "data": r} for r in reports])
             self.announcer.during(connection, job_id)
         self.announcer.after(job_id)
 
