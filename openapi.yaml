@@ -5729,7 +5729,11 @@ components:
           enum:
           - ipopt
           - seed-sqp
+          - fatrop
           title: Solver
+          description: 'ipopt (MUMPS); seed-sqp (equality constraints only); fatrop: the problem laid
+            out in stages and solved by a Riccati-based interior point, IPOPT solving it when fatrop fails
+            (the result says so); hermite_simpson and finite_differences only'
           default: ipopt
         max_iterations:
           type: integer
