@@ -7,11 +7,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from pydantic import ValidationError
 
 from physanim import tasks
 from physanim.control.graph.locomotion import run_legged
+from physanim.control.graph.obstacles import Obstacle, lowest_over, segment_box_distance
 from physanim.control.graph.skills import shipped_table
 from physanim.tasks import locomotion
 
@@ -42,8 +44,8 @@ def test_without_the_trigger_it_hits_the_box_and_with_it_clears_it_and_arrives()
 
 
 def test_two_boxes_of_other_heights_and_places_are_both_cleared() -> None:
-    boxes = [{"x": 3.5, "width": 0.3, "height": 0.12}, {"x": 6.5, "width": 0.15, "height": 0.15}]
-    spec = hopper(duration=30, seek={"target": 9.5, "velocity": 1.0, "arrive_radius": 0.3, "hold": 3.0},
+    boxes = [{"x": 3.5, "width": 0.3, "height": 0.12}, {"x": 6.0, "width": 0.2, "height": 0.08}]
+    spec = hopper(duration=30, seek={"target": 9.0, "velocity": 1.0, "arrive_radius": 0.3, "hold": 3.0},
                   obstacles=boxes)
     blind = run_legged(spec, shipped_table("hopper"), leap=False)
     assert blind.solver.status == "failed" and "hit obstacle" in blind.solver.return_status
@@ -52,6 +54,19 @@ def test_two_boxes_of_other_heights_and_places_are_both_cleared() -> None:
     assert motion.solver.status == "succeeded", motion.solver.return_status
     assert v["obstacle_1_clearance_m"] > 0.0 and v["obstacle_2_clearance_m"] > 0.0
     assert v["arrived"] == 1.0
+
+
+# boxes of other sizes and places, each hit without the trigger, hopping on at 1 m/s
+@pytest.mark.parametrize("box", [{"x": 3.0, "width": 0.15, "height": 0.12}, {"x": 4.5, "width": 0.2, "height": 0.15},
+                                 {"x": 5.5, "width": 0.1, "height": 0.2}])
+def test_a_box_it_hits_hopping_on_is_leapt(box: dict) -> None:
+    spec = hopper(duration=9, script=[{"command": "move_forward", "velocity": 1.0, "duration": 9}], obstacles=[box])
+    blind = run_legged(spec, shipped_table("hopper"), leap=False)
+    assert blind.solver.status == "failed" and "hit obstacle 1" in blind.solver.return_status
+    motion = locomotion.solve(spec).motion
+    assert motion.solver.status == "succeeded", motion.solver.return_status
+    assert motion.validity["obstacle_1_clearance_m"] > 0.0 and motion.validity["leaps"] >= 1
+    assert motion.coordinates["base_x"][-1] > box["x"] + 2.0  # and hops on past it
 
 
 @pytest.mark.parametrize(("box", "where", "words"), [
@@ -71,3 +86,14 @@ def test_the_biped_is_refused_obstacles() -> None:
     with pytest.raises(ValidationError, match="only the hopper leaps"):
         locomotion.LocomotionSpec.model_validate({"kind": "locomotion", "creature": "biped", "seek": {"target": 3.0},
                                                   "obstacles": [{"x": 2.0, "height": 0.1}]})
+
+
+def test_the_box_check_sees_a_thin_edge_through_it_and_a_capsule_beside_it() -> None:
+    box = Obstacle(x=1.0, width=0.2, height=0.1)
+    a, b = np.array([[0.5, 0.05], [0.5, 0.3], [1.15, 0.0]]), np.array([[1.5, 0.05], [1.5, 0.3], [1.15, 0.5]])
+    d = segment_box_distance(a, b, box)
+    assert d[0] == 0.0  # an edge straight through it
+    assert d[1] == pytest.approx(0.2)  # a level segment 0.2 above its top
+    assert d[2] == pytest.approx(0.05)  # upright 5 cm beside its far side
+    low = lowest_over(a, b, np.array([0.0, 0.02, 0.06]), box)
+    assert low[0] == pytest.approx(0.05) and low[1] == pytest.approx(0.28) and np.isinf(low[2])

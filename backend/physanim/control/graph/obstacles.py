@@ -34,15 +34,18 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from physanim.control.graph.scenario import GraphScenario, parameter_vector
+from physanim.control.graph.skills import Leap
 from physanim.dynamics.figure import Figure
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 GAP = 0.04  # m: what the leap plans to clear a box by, foot to top (the lower leg's radius is 0.02)
-PLAN_HOPS = 3  # hops the leap looks ahead
-SPEED_DOUBT = 0.15  # a leap must clear going this share slower than the last flight too (a seek slows it)
+PLAN_HOPS = 4  # hops the leap looks ahead
+SPEED_DOUBT = 0.15  # a leap must clear with its foot going this share slower or faster than in the last flight
+LANDING_DOUBT = 0.04  # m: an approach hop lands within this of where it is aimed (measured: 1-5 cm)
 ENOUGH = 0.03  # m: a plan's clearance beyond GAP counts up to this much (more thrust for more is not sought)
 SENSE_RANGE = 3.0  # m: a box nearer than this (from the foot to its near edge) is seen; the plan starts then
 THRUST_GRID = 16  # thrusts tried per hop, from 0 to the actuator's limit
+REACH_SLACK = 0.5  # m: beyond a neutral pose's extent, what joints can stretch a figure by
 CHUNK_S = 0.01  # s: near a box the run is stepped in pieces this long, so a touchdown is seen at once
 
 
@@ -146,13 +149,14 @@ def segment_box_distance(a: np.ndarray, b: np.ndarray, box: Obstacle, samples: i
 
 def lowest_over(a: np.ndarray, b: np.ndarray, radius: np.ndarray, box: Obstacle) -> np.ndarray:
     """The lowest height (m) of each segment's part within the box's x extent, less its radius; +inf where
-    no part of it is over the box."""
+    no part of it is over the box. (A part over the box lower than its top by less than its radius is inside:
+    a negative clearance is a collision.)"""
     x0, x1 = a[..., 0], b[..., 0]
     dx = np.where(np.abs(x1 - x0) < 1e-12, 1e-12, x1 - x0)
-    lo = np.clip((box.near - radius - x0) / dx, 0.0, 1.0)
-    hi = np.clip((box.far + radius - x0) / dx, 0.0, 1.0)
+    lo = np.clip((box.near - x0) / dx, 0.0, 1.0)
+    hi = np.clip((box.far - x0) / dx, 0.0, 1.0)
     t0, t1 = np.minimum(lo, hi), np.maximum(lo, hi)
-    inside = (np.maximum(x0, x1) >= box.near - radius) & (np.minimum(x0, x1) <= box.far + radius)
+    inside = (np.maximum(x0, x1) >= box.near) & (np.minimum(x0, x1) <= box.far)
     y = np.minimum(a[..., 1] + (b[..., 1] - a[..., 1]) * t0, a[..., 1] + (b[..., 1] - a[..., 1]) * t1) - radius
     return np.where(inside, y, np.inf)
 
@@ -164,14 +168,23 @@ class BoxCheck:
         self.figure, self.obstacles = figure, list(obstacles)
         self.shapes = figure_shapes(figure)
         self.radius = np.array([s.radius for s in self.shapes])
+        # how far from its root any shape can be (m): a figure whose root is further from every box is not
+        # tested (the neutral pose's farthest point, with every joint's range of play as slack)
+        a, b = shape_ends(figure, self.shapes, figure.neutral_configuration()[None, :])
+        root = np.zeros(2)
+        self.root_x = figure.coordinates.index("base_x") if "base_x" in figure.coordinates else 0
+        self.reach = float(np.hypot(*(np.r_[a[0], b[0]] - root).T).max() + self.radius.max() + REACH_SLACK)
 
     def collision(self, q: np.ndarray, t0: float, dt: float) -> str | None:
         """Words for the first sample of q (rows at t0, t0 + dt, ...) where a shape is inside a box, or None."""
         if not self.obstacles or not len(q):
             return None
+        x = q[:, self.root_x]
+        if all(np.abs(x - box.x).min() > self.reach + box.width / 2 for box in self.obstacles):
+            return None
         a, b = shape_ends(self.figure, self.shapes, q)
         for k, box in enumerate(self.obstacles, start=1):
-            inside = segment_box_distance(a, b, box) < self.radius - 1e-9
+            inside = segment_box_distance(a, b, box) < np.maximum(self.radius, 1e-9)  # an edge touching it too
             if inside.any():
                 n, j = (int(i) for i in np.argwhere(inside)[0])
                 t = np.linspace(0.0, 1.0, 33)[:, None]
@@ -212,7 +225,7 @@ class Hop:
 class Leaper:
     """The hopper's sensor trigger: the thrust of each stance near a box, planned at its touchdown."""
 
-    def __init__(self, scenario: GraphScenario, obstacles: Sequence[Obstacle], share: float, *,
+    def __init__(self, scenario: GraphScenario, obstacles: Sequence[Obstacle], leap: Leap, *,
                  flight: str = "flight",
                  leg: str = "leg", thrust: str = "thrust", actuator: str = "leg_thrust", foot: str = "foot"):
         model = scenario.model
@@ -222,13 +235,15 @@ class Leaper:
         names = model.coordinate_names()
         self.ix, self.iy, self.ileg = names.index("base_x"), names.index("base_y"), names.index(leg)
         self.flight = scenario.graph.state_index(flight)
-        self.thrust_name, self.share = thrust, share
+        self.thrust_name, self.share, self.hardest = thrust, leap.share, leap.hardest
         pnames, values = parameter_vector(scenario)
         self.nominal = float(values[list(pnames).index(thrust)])
         self.limit = float(next(a.upper for a in model.actuators if a.name == actuator))
         self.mass = self.figure.total_mass
         self.g = -float(model.gravity[1])
         self.foot = self.figure.contacts.index(foot)
+        body = self.figure.contact_body[foot]  # how thick the shape at the foot is (the lower leg: 0.02 m)
+        self.foot_radius = max([s.radius for s in figure_shapes(self.figure) if s.name == body], default=0.0)
         self.grid = np.unique(np.r_[np.linspace(0.0, self.limit, THRUST_GRID), self.nominal])
         self.hop = Hop()
         self.planned: float | None = None  # this stance's thrust
@@ -296,50 +311,56 @@ class Leaper:
         return {self.thrust_name: self.planned}
 
     def near(self, x: float) -> bool:
-        """A box within the sensing range of x (either way)."""
-        return any(b.near - SENSE_RANGE <= x <= b.far + SENSE_RANGE for b in self.obstacles)
+        """A box within the sensing range of x (either way), or its hops are still settling after a leap:
+        each touchdown is to be seen."""
+        return self.cruise is not None or any(b.near - SENSE_RANGE <= x <= b.far + SENSE_RANGE for b in self.obstacles)
 
-    def _path(self, f: float, v_td: float, thrust: float, slower: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
-        """The foot's flight from foothold f (forward coordinate) with this thrust, going `slower` (a share)
-        than the last flight: x(s), y(s), and the lift-off vertical speed."""
+    def _paths(self, f: float, v_td: float, slower: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The foot's flight from foothold f (forward coordinate) with each thrust of the grid, going `slower`
+        (a share) than the last flight: x(s) and y(s) (thrusts x samples), and the lift-off vertical speeds."""
         h = self.hop
-        v2 = v_td ** 2 + 2.0 * (thrust - self.nominal) * self.share * h.stroke / self.mass
-        v = float(np.sqrt(max(v2, 0.04)))
-        s = np.linspace(0.0, 2.0 * v / self.g, 48)
+        v2 = v_td ** 2 + 2.0 * (self.grid - self.nominal) * self.share * h.stroke / self.mass
+        v = np.sqrt(np.maximum(v2, 0.04))
+        s = (2.0 * v / self.g)[:, None] * np.linspace(0.0, 1.0, 48)
         x = f + (1.0 - slower) * (h.vx * s + np.interp(s, h.swing_s, h.swing_x))
-        return x, v * s - 0.5 * self.g * s ** 2, v
+        return x, v[:, None] * s - 0.5 * self.g * s ** 2, v
 
-    def _clears(self, f: float, x: np.ndarray, y: np.ndarray, near: float, far: float, height: float) -> float:
-        """By how much (m) this flight from foothold f clears the box beyond GAP; negative: it does not."""
-        if f > near - GAP or x[-1] <= far:
-            return -1.0
-        over = (x >= near - GAP) & (x <= far + GAP)
-        above = float((y[over] - height).min()) - GAP if over.any() else np.inf
+    def _clears(self, f: float, x: np.ndarray, y: np.ndarray, near: float, far: float, height: float) -> np.ndarray:
+        """By how much (m) each flight from foothold f clears the box beyond GAP; negative: it does not."""
+        over = (x >= near - self.foot_radius) & (x <= far + self.foot_radius)
+        above = np.where(over, y - height, np.inf).min(axis=1) - GAP
         lean = max(self.hop.lean, 1e-3)
         takeoff = (near - f) / lean - height - GAP  # the leg slanting up from the foothold over the near edge
-        landing = (x[-1] - far) / lean - height - GAP  # and down to the landing, over the far edge
-        return min(above, takeoff, landing)
-
-    def _short(self, f: float, x: np.ndarray, near: float) -> bool:
-        """This flight lands before the box, with room for the leg."""
-        return x[-1] < near - GAP
+        landing = (x[:, -1] - far) / lean - height - GAP  # and down to the landing, over the far edge
+        margin = np.minimum(np.minimum(above, takeoff), landing)
+        return np.where((f > near - GAP) | (x[:, -1] <= far), -1.0, margin)
 
     def _value(self, f: float, v_td: float, box: tuple[float, float, float], depth: int) -> np.ndarray:
         """For each thrust of the grid, this hop's worth from foothold f: a leap's clearance beyond GAP
-        (capped at ENOUGH), or, for a hop that lands short of the box, the best worth from its landing
-        (depth - 1 hops more); -inf where neither."""
-        out = np.full(len(self.grid), -np.inf)
-        for j, thrust in enumerate(self.grid):
-            x, y, v = self._path(f, v_td, thrust)
-            slow = self._path(f, v_td, thrust, SPEED_DOUBT)  # a stance that slows it more than the last
-            margin = min(self._clears(f, x, y, *box), self._clears(f, *slow[:2], *box))
-            if margin >= 0:
-                out[j] = min(margin, ENOUGH)
-            elif depth > 1 and self._short(f, x, box[0]):
-                if box[0] - x[-1] > (depth - 1) * (x[-1] - f):  # still further than the hops left: later
+        (capped at ENOUGH), or, for a hop that lands short of the box (with room for the leg), the worst over
+        its landing give or take LANDING_DOUBT of the best worth from there (depth - 1 hops more); -inf where
+        neither."""
+        key = (round(f, 2), round(v_td, 1), box, depth)
+        if key in self._memo:
+            return self._memo[key]
+        x, y, v = self._paths(f, v_td)
+        margin = self._clears(f, x, y, *box)
+        for doubt in (SPEED_DOUBT, -SPEED_DOUBT):  # its foot going slower or faster than in the last flight
+            other = self._paths(f, v_td, doubt)
+            margin = np.minimum(margin, self._clears(f, other[0], other[1], *box))
+        margin = np.where(v <= self.hardest, margin, -1.0)  # a landing harder than it takes is a fall
+        out = np.where(margin >= 0, np.minimum(margin, ENOUGH), -np.inf)
+        if depth > 1:
+            # an approach hop stretches (a weaker push lowers the hops that follow, and the leap with them)
+            for j in np.flatnonzero((margin < 0) & (x[:, -1] + LANDING_DOUBT < box[0] - GAP)
+                                    & (self.grid >= self.nominal) & (v <= self.hardest)):
+                land = float(x[j, -1])
+                if box[0] - land > (depth - 1) * (land - f):  # still further than the hops left: later
                     out[j] = ENOUGH
                 else:
-                    out[j] = self._value(x[-1], v, box, depth - 1).max()
+                    out[j] = min(self._value(land + d, float(v[j]), box, depth - 1).max()
+                                 for d in (-LANDING_DOUBT, 0.0, LANDING_DOUBT))
+        self._memo[key] = out
         return out
 
     def _plan(self, foothold: float) -> float:
@@ -352,6 +373,7 @@ class Leaper:
         ahead = [b for b in boxes if b[1] > f and b[0] - f < SENSE_RANGE]
         if not ahead:
             return self._settle()
+        self._memo: dict[tuple, np.ndarray] = {}
         worth = self._value(f, h.v_td, ahead[0], PLAN_HOPS)
         best = worth.max()
         if not np.isfinite(best):  # the box is further than PLAN_HOPS hops, or out of reach
@@ -374,12 +396,10 @@ class Leaper:
         return float(np.clip(thrust, 0.0, self.nominal))
 
 
-def leap_reach(scenario: GraphScenario, leap: tuple[float, float, float], *, thrust: str = "thrust",
-               actuator: str = "leg_thrust") -> float:
-    """The highest the foot rises (m) leaping with the thrust at the leg actuator's limit from a cruise that
-    lifts off at `liftoff` after a `compression` (leap = (share, liftoff, compression)): the ballistic
-    (liftoff^2 + 2 (limit - nominal) share compression / m) / 2g."""
-    share, liftoff, compression = leap
+def leap_reach(scenario: GraphScenario, leap: Leap, *, thrust: str = "thrust", actuator: str = "leg_thrust") -> float:
+    """The highest the foot rises (m) leaping with the thrust at the leg actuator's limit from its cruise at the
+    top speed: the ballistic (liftoff^2 + 2 (limit - nominal) share compression / m) / 2g."""
+    share, liftoff, compression = leap.share, leap.liftoff, leap.compression
     names, values = parameter_vector(scenario)
     nominal = float(values[list(names).index(thrust)])
     limit = float(next(a.upper for a in scenario.model.actuators if a.name == actuator))

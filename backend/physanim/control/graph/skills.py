@@ -49,6 +49,16 @@ _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 @dataclass(frozen=True)
+class Leap:
+    """How a creature that leaps boxes (obstacles.Leaper) pushes, measured."""
+
+    share: float  # of its leg's compression, what extra thrust works over: m d(v^2) / 2 dF / compression
+    liftoff: float  # m/s: its lift-off speed cruising at its table's top speed (its lowest full-thrust leap)
+    compression: float  # m: its leg's compression then
+    hardest: float  # m/s: the fastest lift-off whose landing it was measured to take without falling
+
+
+@dataclass(frozen=True)
 class Legged:
     """A legged creature as data: what its supervisor, its calibration and its checks need to know."""
 
@@ -60,13 +70,7 @@ class Legged:
     mirrored: tuple[str, ...] = ()  # graph numbers negated backwards (left-right symmetric); () forward only
     seek_lead: float = 0.0  # s: a seek aims from where it will be this long on at its speed (its gait's lag)
     goes: str = "hops"  # words: how it moves
-    # it leaps boxes (obstacles.Leaper): (the share of its leg's compression over which extra thrust works,
-    # its lift-off speed (m/s) and leg compression (m) cruising at its table's top speed), measured
-    leap: tuple[float, float, float] | None = None
-
-    @property
-    def leaps(self) -> bool:
-        return self.leap is not None
+    leap: Leap | None = None  # it leaps boxes on the floor
 
     @property
     def table_file(self) -> str:
@@ -77,8 +81,11 @@ LEGGED: dict[str, Legged] = {
     # hopping it pitches < 0.3 rad and stays above 0.39 m
     # the extra lift-off energy per newton of extra thrust in one stance, m d(v^2) / 2 dF, is 0.80-0.87 of the
     # leg's compression in it over thrusts 0-300 N at 0.5-1.5 m/s; at 1.5 m/s it lifts off at 1.69 m/s after
-    # a 0.139 m compression (the least of its speeds: the lowest full-thrust leap)
-    "hopper": Legged("hopper", "raibert_hopper", "flight", 1.0, 0.3, mirrored=("speed",), leap=(0.83, 1.69, 0.139)),
+    # a 0.139 m compression (the least of its speeds: the lowest full-thrust leap); landings from lift-offs of
+    # 2.8-4.2 m/s (full thrust twice running at 1 and 1.5 m/s) sink the body to 0.37-0.28 m, about
+    # 0.50 - 0.053 v: from 3.6 m/s to 0.31 m, just above its fall height of 0.3 m
+    "hopper": Legged("hopper", "raibert_hopper", "flight", 1.0, 0.3, mirrored=("speed",),
+                     leap=Leap(share=0.83, liftoff=1.69, compression=0.139, hardest=3.6)),
     # walking 0-1 m/s its torso pitches < 0.4 rad and its hips stay above 0.88 m; its speed lags its numbers
     # by about 1.5 s (docs/control_graph.md)
     "biped": Legged("biped", "simbicon_walk", "state0", 0.8, 0.75, seek_lead=1.5, goes="walks"),
