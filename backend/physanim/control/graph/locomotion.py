@@ -244,7 +244,7 @@ def run_legged(spec: Legwork, table: GraphSkillTable, *, report: ReportFn = no_r
         for k, clearance in enumerate(check.clearances(whole.x[:, :nq]), start=1):
             if clearance is not None:
                 validity[f"obstacle_{k}_clearance_m"] = clearance
-        validity["obstacles_hit"] = float(status == "failed" and said.endswith("s") and " hit obstacle " in said)
+        validity["obstacles_hit"] = float(status == "failed" and " hit obstacle " in said)
         validity["hops"] = float(hops(scenario, creature, whole.x))
         if leaper is not None:
             validity["leaps"] = float(leaper.leaps)
