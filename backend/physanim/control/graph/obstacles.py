@@ -235,7 +235,7 @@ class Leaper:
         names = model.coordinate_names()
         self.ix, self.iy, self.ileg = names.index("base_x"), names.index("base_y"), names.index(leg)
         self.flight = scenario.graph.state_index(flight)
-        self.thrust_name, self.share, self.hardest = thrust, leap.share, leap.hardest
+        self.thrust_name, self.share, self.hardest, self.sink = thrust, leap.share, leap.hardest, leap.sink
         pnames, values = parameter_vector(scenario)
         self.nominal = float(values[list(pnames).index(thrust)])
         self.limit = float(next(a.upper for a in model.actuators if a.name == actuator))
@@ -243,7 +243,12 @@ class Leaper:
         self.g = -float(model.gravity[1])
         self.foot = self.figure.contacts.index(foot)
         body = self.figure.contact_body[foot]  # how thick the shape at the foot is (the lower leg: 0.02 m)
-        self.foot_radius = max([s.radius for s in figure_shapes(self.figure) if s.name == body], default=0.0)
+        shapes = figure_shapes(self.figure)
+        self.foot_radius = max([s.radius for s in shapes if s.name == body], default=0.0)
+        # the root body's extent in its frame: how far it reaches behind the hip, how far below it
+        root = [p for s in shapes if s.body == 0 for p in (s.a, s.b)]
+        self.body_behind = max(abs(p[0]) for p in root) if root else 0.0
+        self.body_below = max(-p[1] for p in root) if root else 0.0
         self.grid = np.unique(np.r_[np.linspace(0.0, self.limit, THRUST_GRID), self.nominal])
         self.hop = Hop()
         self.planned: float | None = None  # this stance's thrust
@@ -333,6 +338,12 @@ class Leaper:
         takeoff = (near - f) / lean - height - GAP  # the leg slanting up from the foothold over the near edge
         landing = (x[:, -1] - far) / lean - height - GAP  # and down to the landing, over the far edge
         margin = np.minimum(np.minimum(above, takeoff), landing)
+        # the body sinks as it lands (to sink[0] - sink[1] v', measured): if that is below the box's top, the
+        # body's rear end must be past the far edge by then (the hip is over the foot at the bottom)
+        v = np.sqrt(2.0 * self.g * np.maximum(y.max(axis=1), 0.0))  # the lift-off speed, from the apex
+        low = self.sink[0] - self.sink[1] * v - self.body_below
+        behind = x[:, -1] - self.body_behind - far - GAP
+        margin = np.where(low < height + GAP, np.minimum(margin, behind), margin)
         return np.where((f > near - GAP) | (x[:, -1] <= far), -1.0, margin)
 
     def _value(self, f: float, v_td: float, box: tuple[float, float, float], depth: int) -> np.ndarray:

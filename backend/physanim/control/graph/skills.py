@@ -56,6 +56,7 @@ class Leap:
     liftoff: float  # m/s: its lift-off speed cruising at its table's top speed (its lowest full-thrust leap)
     compression: float  # m: its leg's compression then
     hardest: float  # m/s: the fastest lift-off whose landing it was measured to take without falling
+    sink: tuple[float, float]  # (a, b): landing from a lift-off at v m/s its body sinks to a - b v (m)
 
 
 @dataclass(frozen=True)
@@ -85,7 +86,7 @@ LEGGED: dict[str, Legged] = {
     # 2.8-4.2 m/s (full thrust twice running at 1 and 1.5 m/s) sink the body to 0.37-0.28 m, about
     # 0.50 - 0.053 v: from 3.6 m/s to 0.31 m, just above its fall height of 0.3 m
     "hopper": Legged("hopper", "raibert_hopper", "flight", 1.0, 0.3, mirrored=("speed",),
-                     leap=Leap(share=0.83, liftoff=1.69, compression=0.139, hardest=3.6)),
+                     leap=Leap(share=0.83, liftoff=1.69, compression=0.139, hardest=3.6, sink=(0.50, 0.053))),
     # walking 0-1 m/s its torso pitches < 0.4 rad and its hips stay above 0.88 m; its speed lags its numbers
     # by about 1.5 s (docs/control_graph.md)
     "biped": Legged("biped", "simbicon_walk", "state0", 0.8, 0.75, seek_lead=1.5, goes="walks"),
