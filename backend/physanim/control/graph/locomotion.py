@@ -20,6 +20,10 @@ target it steps in place).
 
 A creature whose body pitches or sinks beyond its limits (skills.Legged) has fallen: the run ends there,
 failed, saying when and how (skills.fell), never a succeeded motion.
+
+obstacles (the hopper): boxes on the floor. Every step is checked against them and a collision ends the run
+failed, saying what hit which box where and when; near a box the run goes in 10 ms pieces so that the
+hopper's sensor trigger (obstacles.Leaper) sees each touchdown and sets that stance's thrust to leap it.
 """
 
 from __future__ import annotations
@@ -69,6 +73,7 @@ class Legwork(Protocol):
     dt: float
     integrator: Literal["rk4", "euler"]
     decision_interval: float
+    # and, read with getattr (a spec without them has none): obstacles: list[Obstacle]
 
 
 def start_x(table: GraphSkillTable) -> float:
