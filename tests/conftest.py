@@ -36,6 +36,15 @@ def live_server(server_factory: Callable[..., LiveServer]) -> LiveServer:
     return server_factory()
 
 
+@pytest.fixture(scope="module")
+def shared_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
+    """One server for the tests of a module that need no empty store of their own (bad input, a job's own
+    reads, counts taken before and after): a start costs seconds, and a module had one per test."""
+    server = start_server(tmp_path_factory.mktemp("shared-server"))
+    yield server
+    server.stop()
+
+
 # -- services for the rq engine: a throwaway Redis, a fresh PostgreSQL database per test
 
 

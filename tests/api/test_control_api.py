@@ -15,8 +15,8 @@ SKILL = {"kind": "tune", "duration": 3.0, "processes": 2, "skill": {"velocities"
          "cma": {"generations": 3, "population": 6, "seed": 1}}
 
 
-def test_a_tracking_job_reports_its_error_over_time(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_a_tracking_job_reports_its_error_over_time(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         job = client.post("/api/jobs", json=TRACK).json()
         assert wait_for(client, job["id"], ("succeeded", "failed"), timeout=120)["status"] == "succeeded"
         motion = client.get(f"/api/jobs/{job['id']}/result").json()
@@ -25,13 +25,13 @@ def test_a_tracking_job_reports_its_error_over_time(live_server) -> None:
         assert [h["name"] for h in motion["handles"]] == ["p.target.0", "p.target.1"]
 
 
-def test_a_tune_job_reports_each_generation_and_its_skills_drive_a_locomotion_job(live_server) -> None:
+def test_a_tune_job_reports_each_generation_and_its_skills_drive_a_locomotion_job(shared_server) -> None:
     """The tune job (a process pool inside the job's process) reports best and mean per generation; a
     locomotion job takes its skill table by warm_start, copied in when it is submitted (so a table that
     does not cover the script, or a job without one, is a 422 at once)."""
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         job = client.post("/api/jobs", json=SKILL).json()
-        events = read_events(f"{live_server.url}/api/jobs/{job['id']}/events", timeout=180)
+        events = read_events(f"{shared_server.url}/api/jobs/{job['id']}/events", timeout=180)
         progress = [d for k, d in events if k == "progress"]
         assert [p["iteration"] for p in progress] == [1, 2, 3]
         assert all("best" in p["message"] and "mean" in p["message"] for p in progress)
@@ -55,11 +55,11 @@ def test_a_tune_job_reports_each_generation_and_its_skills_drive_a_locomotion_jo
         assert "has no skill table" in no_table.json()["message"]
 
 
-def test_the_tune_examples_run_as_they_are(live_server) -> None:
+def test_the_tune_examples_run_as_they_are(shared_server) -> None:
     """examples/tune_biped_gains.json and tune_tracking_gains.json through the API: the tuned numbers and the
     tuned task's spec come back; the tuned tracking spec runs again as a tracking job."""
     examples = Path(__file__).resolve().parents[2] / "examples"
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         for name, kind in (("tune_biped_gains", "control_graph"), ("tune_tracking_gains", "tracking")):
             spec = json.loads((examples / f"{name}.json").read_text())
             job = client.post("/api/jobs", json=spec).json()
@@ -103,10 +103,10 @@ BAD = [
 ]
 
 
-def test_bad_specs_are_422s_naming_the_field(live_server) -> None:
+def test_bad_specs_are_422s_naming_the_field(shared_server) -> None:
     """One server for all the cases (a server takes seconds to start)."""
     wrong = []
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         for spec, field, words in BAD:
             response = client.post("/api/jobs", content=json.dumps(spec),  # json.dumps writes NaN as NaN
                                    headers={"content-type": "application/json"})

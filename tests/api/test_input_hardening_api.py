@@ -12,15 +12,15 @@ def _error(response: httpx.Response, status: int = 422) -> str:
     return response.json()["message"]
 
 
-def test_an_offset_past_any_integer_is_a_422_at_offset(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_an_offset_past_any_integer_is_a_422_at_offset(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         message = _error(client.get("/api/jobs", params={"limit": 22, "offset": 870949070671660711936}))
         assert "offset" in message
         assert client.get("/api/jobs", params={"offset": 10**9}).status_code == 200  # the largest allowed
 
 
-def test_a_step_of_5e_324_s_is_a_422_at_dt_not_an_overflow(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_a_step_of_5e_324_s_is_a_422_at_dt_not_an_overflow(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         hybrid = {"kind": "hybrid", "model": "double_pendulum", "times": [0, 1, 2], "motion": {"shoulder": [0, 0.5, 0]},
                   "dt": 5e-324}
         assert "dt: 2 s in steps of" in _error(client.post("/api/jobs", json=hybrid))
@@ -30,8 +30,8 @@ def test_a_step_of_5e_324_s_is_a_422_at_dt_not_an_overflow(live_server) -> None:
         assert client.get("/api/health").status_code == 200
 
 
-def test_a_condition_nested_past_the_stack_is_a_422_naming_it(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_a_condition_nested_past_the_stack_is_a_422_naming_it(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         graph = client.get("/api/graphs/simbicon_walk").json()["graph"]
         state = graph["states"][0]
         deep = {**state, "transitions": [{**state["transitions"][0], "condition": "-" * 495 + "1 > 0"}]}
@@ -41,9 +41,9 @@ def test_a_condition_nested_past_the_stack_is_a_422_naming_it(live_server) -> No
         assert "graph.states.0.transitions.0.condition" in message and "nests too deeply" in message
 
 
-def test_a_last_event_id_that_is_no_ascii_number_streams_from_the_start(live_server) -> None:
+def test_a_last_event_id_that_is_no_ascii_number_streams_from_the_start(shared_server) -> None:
     """'²' is a digit to str.isdigit but not to int(): it answered 500."""
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         job = client.post("/api/jobs", json={"kind": "particle", "steps": 40}).json()
         wait_for_job(client, job["id"], ("succeeded",))
         for header in ("²".encode(), b"99999999999999999999999999", b"-3"):
@@ -53,8 +53,8 @@ def test_a_last_event_id_that_is_no_ascii_number_streams_from_the_start(live_ser
             assert json.loads(lines[-1].removeprefix("data: "))["status"] == "succeeded"
 
 
-def test_a_job_id_holding_a_nul_is_a_404_and_a_warm_start_holding_one_a_422(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_a_job_id_holding_a_nul_is_a_404_and_a_warm_start_holding_one_a_422(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         for path in ("/api/jobs/ab%00cd", "/api/jobs/ab%00cd/result", "/api/jobs/ab%00cd/events"):
             assert client.get(path).status_code == 404, path
         assert client.post("/api/jobs/ab%00cd/cancel").status_code == 404
@@ -63,9 +63,9 @@ def test_a_job_id_holding_a_nul_is_a_404_and_a_warm_start_holding_one_a_422(live
         assert message.startswith("warm_start:") and "is not a job id" in message
 
 
-def test_a_huge_bad_value_is_not_echoed_back_whole(live_server) -> None:
+def test_a_huge_bad_value_is_not_echoed_back_whole(shared_server) -> None:
     """A 1 MB string in a bad field came back twice (message and detail): now its first 80 characters."""
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         response = client.post("/api/jobs", json={"kind": "particle", "mass": "a" * 1_000_000})
         message = _error(response)
         assert message.startswith("mass: must be a valid number") and "(1000000 characters)" in message
@@ -97,9 +97,9 @@ def test_a_body_over_the_size_limit_is_a_413_before_it_is_read(server_factory, t
     assert len(big) > 65536
 
 
-def test_a_result_too_large_to_send_is_a_422_at_output_every_before_it_runs(live_server) -> None:
+def test_a_result_too_large_to_send_is_a_422_at_output_every_before_it_runs(shared_server) -> None:
     """20 s of the humanoid at 0.1 ms with every step kept made a 445 MB result (3.9 GB in the job's process)."""
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         before = client.get("/api/jobs").json()["count"]
         spec = {"kind": "simulate", "model": "humanoid", "duration": 20.0, "dt": 1e-4, "output_every": 1,
                 "q0": {"root_y": 1.5}}

@@ -18,13 +18,13 @@ SLOW = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_f
 
 
 
-def test_submit_follow_and_fetch(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_submit_follow_and_fetch(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         response = client.post("/api/jobs", json=PARTICLE)
         assert response.status_code == 202
         job = response.json()
         assert job["status"] in ("queued", "running") and job["kind"] == "particle"
-        events = read_events(f"{live_server.url}/api/jobs/{job['id']}/events")
+        events = read_events(f"{shared_server.url}/api/jobs/{job['id']}/events")
         kinds = [k for k, _ in events]
         assert kinds[-1] == "status" and kinds.count("status") == 1 and "progress" in kinds
         iterations = [d["iteration"] for k, d in events if k == "progress"]
@@ -48,8 +48,8 @@ def test_jobs_are_listed_newest_first_and_paginated(live_server) -> None:
         assert [j["id"] for j in page1["data"] + page2["data"]] == ids[::-1]
 
 
-def test_infeasible_job_is_reported_with_violated_constraints(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_infeasible_job_is_reported_with_violated_constraints(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         job = client.post("/api/jobs", json={**PARTICLE, "max_force": 1.0}).json()
         job = wait_for(client, job["id"], ("succeeded", "infeasible", "failed"))
         assert job["status"] == "infeasible"
@@ -59,8 +59,8 @@ def test_infeasible_job_is_reported_with_violated_constraints(live_server) -> No
         assert motion["solver"]["status"] == "infeasible" and len(motion["times"]) == 80
 
 
-def test_cancel_a_running_job(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_cancel_a_running_job(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         job = client.post("/api/jobs", json=SLOW).json()
         wait_for(client, job["id"], ("running",))
         deadline = time.monotonic() + 120
@@ -77,8 +77,8 @@ def test_cancel_a_running_job(live_server) -> None:
         assert wait_for(client, again["id"], ("succeeded",))["status"] == "succeeded"
 
 
-def test_cancel_a_queued_job(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_cancel_a_queued_job(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         first = client.post("/api/jobs", json=SLOW).json()  # occupies the one job slot of a 2-core machine
         queued = [client.post("/api/jobs", json=PARTICLE).json() for _ in range(3)]
         response = client.post(f"/api/jobs/{queued[-1]['id']}/cancel")
@@ -89,8 +89,8 @@ def test_cancel_a_queued_job(live_server) -> None:
         assert client.get(f"/api/jobs/{job['id']}/result").status_code == 404
 
 
-def test_unknown_and_unfinished(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_unknown_and_unfinished(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         for path in ("/api/jobs/nope", "/api/jobs/nope/result", "/api/jobs/nope/events"):
             response = client.get(path)
             assert response.status_code == 404 and "nope" in response.json()["detail"]
@@ -113,10 +113,10 @@ def test_unknown_and_unfinished(live_server) -> None:
     ({**PARTICLE, "colour": "red"}, "colour", "not a field"),
     ({**PARTICLE, "solver": "seed-sqp", "max_force": 3}, "max_force", "ipopt"),
 ])
-def test_bad_specs_get_422_naming_the_field(live_server, body: dict, field: str, words: str) -> None:
+def test_bad_specs_get_422_naming_the_field(shared_server, body: dict, field: str, words: str) -> None:
     import re
 
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         before = client.get("/api/jobs").json()["count"]
         response = client.post("/api/jobs", json=body)
         assert response.status_code == 422
@@ -132,10 +132,10 @@ def test_bad_specs_get_422_naming_the_field(live_server, body: dict, field: str,
     ('{"kind": "particle", "mass": ', "", "not valid JSON"),
     ("[1, 2]", "", "dictionary|object|kind"),
 ])
-def test_malformed_json_and_nan(live_server, raw: str, field: str, words: str) -> None:
+def test_malformed_json_and_nan(shared_server, raw: str, field: str, words: str) -> None:
     import re
 
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         response = client.post("/api/jobs", content=raw, headers={"content-type": "application/json"})
         assert response.status_code == 422
         payload = response.json()
@@ -159,8 +159,8 @@ def test_a_restart_keeps_finished_jobs_and_results(server_factory, tmp_path: Pat
     np.testing.assert_array_equal(before["coordinates"]["x"], after["coordinates"]["x"])
 
 
-def test_health_docs_and_page(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_health_docs_and_page(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         assert client.get("/api/health").json()["engine"] == "embedded"
         assert client.get("/docs").status_code == 200
         assert client.get("/openapi.json").json()["info"]["title"] == "physanim"
@@ -169,12 +169,12 @@ def test_health_docs_and_page(live_server) -> None:
         assert client.get("/node_modules/three/build/three.module.js").status_code == 200
 
 
-def test_the_event_stream_says_when_a_job_starts_running(live_server) -> None:
+def test_the_event_stream_says_when_a_job_starts_running(shared_server) -> None:
     """A `job` event carries each status an unfinished job passes through, so a solver build shows as running
     (not as waiting in the queue) before the first progress; then progress, then one `status`."""
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         job = client.post("/api/jobs", json={"kind": "fish", "learn": {"generations": 3}, "duration": 3.0}).json()
-        events = read_events(f"{live_server.url}/api/jobs/{job['id']}/events", timeout=180)
+        events = read_events(f"{shared_server.url}/api/jobs/{job['id']}/events", timeout=180)
     kinds = [k for k, _ in events]
     running = [i for i, (k, d) in enumerate(events) if k == "job" and d["status"] == "running"]
     assert running and running[0] < kinds.index("progress"), kinds[:5]
