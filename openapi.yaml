@@ -5733,7 +5733,7 @@ components:
           title: Solver
           description: 'ipopt (MUMPS); seed-sqp (equality constraints only); fatrop: the problem laid
             out in stages and solved by a Riccati-based interior point, IPOPT solving it when fatrop fails
-            (the result says so); hermite_simpson and finite_differences only'
+            (the result says so); hermite_simpson and finite_differences, no contact phases'
           default: ipopt
         max_iterations:
           type: integer

@@ -3,8 +3,9 @@
 Run: .venv/bin/python bench/fast_spacetime_bench.py [--fast-iterations 100] [--quick]
 For each problem, cold (from the default guess) and warm (from IPOPT's cold optimum, after an edit: the
 jump's target moved +0.1 m, the acrobot's torque weight 10 -> 12), one solve each of built solvers: time,
-iterations, status and ms per iteration, IPOPT beside Fatrop. Fatrop runs alone here (no fallback) with
-its own iteration limit, so a failure shows as a failure. The load average is printed beside the figures
+iterations, status and ms per iteration, IPOPT beside Fatrop. Fatrop runs alone here (no fallback, no
+refusal of contact problems), with its own iteration limit, in a forked child killed after LIMIT_S (on the
+jump it can loop inside an iteration), so a failure shows as a failure. The load average is printed beside the figures
 (the machine is shared); compare the ratios. Not a test: nothing here passes or fails.
 """
 
@@ -13,6 +14,8 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import select
+import signal
 import time
 from pathlib import Path
 
@@ -24,6 +27,7 @@ from physanim.spacetime.transcription import default_guess
 from physanim.tasks.spacetime import SpacetimeSpec
 
 EXAMPLES = Path(__file__).parents[1] / "examples"
+LIMIT_S = 120.0  # a Fatrop solve that has not returned by then is killed and reported so
 
 
 def load() -> str:
@@ -36,6 +40,30 @@ def _run(label: str, fn) -> dict:
     wall = time.perf_counter() - started
     return {f"{label}_ms": 1e3 * wall, f"{label}_iterations": r.iterations, f"{label}_status": r.status,
             f"{label}_objective": r.objective, f"{label}_ms_per_iteration": 1e3 * wall / max(1, r.iterations)}
+
+
+def _run_forked(label: str, fn, limit_s: float) -> dict:
+    """_run in a forked child, killed after limit_s: Fatrop can loop inside an iteration on the jump."""
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child inherits the built solvers
+        os.close(read)
+        os.write(write, json.dumps(_run(label, fn)).encode())
+        os._exit(0)
+    os.close(write)
+    ready, _, _ = select.select([read], [], [], limit_s)
+    if ready:
+        data = b""
+        while chunk := os.read(read, 65536):
+            data += chunk
+        os.waitpid(pid, 0)
+        os.close(read)
+        return json.loads(data)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    os.close(read)
+    return {f"{label}_ms": 1e3 * limit_s, f"{label}_iterations": 0, f"{label}_status": f"no return in {limit_s:.0f} s",
+            f"{label}_objective": float("nan"), f"{label}_ms_per_iteration": float("nan")}
 
 
 def compare(name: str, problem: Problem, moved: Problem, method: str, guess, fast_iterations: int) -> dict:
@@ -54,10 +82,11 @@ def compare(name: str, problem: Problem, moved: Problem, method: str, guess, fas
            "ipopt_build_s": ipopt_build, "fatrop_build_s": fatrop_build, "load_before": load()}
     cold = engine.solve(problem, transcription=method, guess=guess)
     row |= _run("ipopt_cold", lambda: engine.solve(problem, transcription=method, guess=guess).result)
-    row |= _run("fatrop_cold", lambda: cold_fast.solve(x0=x0, p=p, lbx=lbx, ubx=ubx))
+    row |= _run_forked("fatrop_cold", lambda: cold_fast.solve(x0=x0, p=p, lbx=lbx, ubx=ubx), LIMIT_S)
     state = cold.warm_start()
     row |= _run("ipopt_warm", lambda: engine.solve(moved, transcription=method, warm_start=state).result)
-    row |= _run("fatrop_warm", lambda: warm_fast.solve(x0=cold.result.x, p=p_moved, lbx=lbx, ubx=ubx))
+    row |= _run_forked("fatrop_warm", lambda: warm_fast.solve(x0=cold.result.x, p=p_moved, lbx=lbx, ubx=ubx),
+                       LIMIT_S)
     row["load_after"] = load()
     print(json.dumps(row), flush=True)
     return row
@@ -79,6 +108,8 @@ def example(name: str, fast_iterations: int, **edit: object) -> dict:
 
 
 def _cell(r: dict, k: str) -> str:
+    if r[f"{k}_status"].startswith("no return"):
+        return r[f"{k}_status"]
     status = "" if r[f"{k}_status"] == "succeeded" else f", {r[k + '_status']}"
     return f"{r[k + '_ms']:.0f} ms ({r[k + '_iterations']} it{status})"
 

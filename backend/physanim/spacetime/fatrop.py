@@ -22,11 +22,22 @@ import numpy as np
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.spacetime.ipopt import _IterationCallback
 from physanim.spacetime.nlp import NLP, SolveResult, bound_violation
+from physanim.spacetime.problem import Problem
 from physanim.spacetime.stages import Staged
 
 COLD = {"tol": 1e-8, "mu_init": 1e-1}
 WARM = {"tol": 1e-8, "mu_init": 1e-8, "bound_push": 1e-8, "bound_frac": 1e-8}
 _FLAGS = {0: "Solve_Succeeded", 1: "Maximum_Iterations_Exceeded"}  # Fatrop's return_flag; others: failures
+
+
+def fatrop_refusal(problem: Problem) -> str | None:
+    """Why the fast path does not take this problem, or None. Measured: on problems with contact (the Luxo
+    jump) Fatrop does not converge even from IPOPT's optimum, and from a cold start it may loop inside
+    an iteration without returning (no stop flag is read there), so they go to IPOPT at once."""
+    if any(p.contacts for p in problem.phases):
+        return ("solver fatrop does not take problems with contact phases: measured, it does not converge on "
+                "them and can hang inside an iteration; use ipopt")
+    return None
 
 
 class FatropSolver:

@@ -23,7 +23,7 @@ from physanim import cache
 from physanim.motion import ViolatedConstraint
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.spacetime.bounds import variable_bounds
-from physanim.spacetime.fatrop import FatropSolver
+from physanim.spacetime.fatrop import FatropSolver, fatrop_refusal
 from physanim.spacetime.ipopt import IpoptSolver
 from physanim.spacetime.nlp import SolveResult, violated_constraints
 from physanim.spacetime.problem import Problem
@@ -214,6 +214,8 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
             raise SeedSQPError(refusal)
         result = prepared.sqp().solve(x0=x0, p=p, report=report, should_stop=should_stop)
     fallback, fast_s = None, 0.0
+    if solver == "fatrop" and (refusal := fatrop_refusal(problem)):
+        raise ValueError(refusal)
     if solver == "fatrop" and window is None:
         result = prepared.fatrop(warm, max_iterations).solve(x0=x0, p=p, lbx=lbx, ubx=ubx, report=report,
                                                              should_stop=should_stop)

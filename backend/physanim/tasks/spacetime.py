@@ -22,6 +22,7 @@ from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.settings import get_settings
 from physanim.spacetime import solve as engine
 from physanim.spacetime.constraints import AXES, Constraint
+from physanim.spacetime.fatrop import fatrop_refusal
 from physanim.spacetime.motion import solution_motion
 from physanim.spacetime.problem import Objective, Phase, Problem
 from physanim.spacetime.refine import solve_refined
@@ -94,7 +95,7 @@ class SpacetimeSpec(SpecBase):
     solver: Literal["ipopt", "seed-sqp", "fatrop"] = Field(
         default="ipopt", description="ipopt (MUMPS); seed-sqp (equality constraints only); fatrop: the problem laid "
         "out in stages and solved by a Riccati-based interior point, IPOPT solving it when fatrop fails (the result "
-        "says so); hermite_simpson and finite_differences only")
+        "says so); hermite_simpson and finite_differences, no contact phases")
     max_iterations: int = Field(default=500, ge=1, le=5000)
     guess: GuessSpec | None = None
     warm_start: str | None = Field(default=None, max_length=64, description="id of an earlier job of this structure")
@@ -126,6 +127,8 @@ class SpacetimeSpec(SpecBase):
         except ValidationError as err:
             raise ValueError("; ".join(e["msg"].removeprefix("Value error, ") for e in err.errors())) from err
         if self.solver == "seed-sqp" and (why := engine.sqp_refusal(problem)):
+            raise ValueError(why)
+        if self.solver == "fatrop" and (why := fatrop_refusal(problem)):
             raise ValueError(why)
         if self.solver == "fatrop" and self.transcription == "bspline":
             raise ValueError("solver fatrop needs the variables laid out by node (stages): a control point acts on "

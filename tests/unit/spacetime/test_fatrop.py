@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from physanim.spacetime import solve as engine
-from physanim.spacetime.luxo import LuxoJump, Target, initial_guess, problem_of
+from physanim.spacetime.luxo import LuxoJump, Target, problem_of
 from physanim.spacetime.problem import Problem
 from physanim.spacetime.stages import stage
 from physanim.tasks.spacetime import SpacetimeSpec
@@ -67,17 +67,18 @@ def test_the_acrobot_re_solved_warm_by_fatrop_reaches_ipopt_s_optimum() -> None:
     assert fast.durations == pytest.approx(ipopt.durations, rel=1e-5)
 
 
-def test_the_luxo_jump_with_fatrop_lands_where_ipopt_s_does() -> None:
-    """Fatrop does not converge on the jump (see docs/spacetime.md); the result is IPOPT's and says so."""
-    spec = LuxoJump(target=Target(x=0.4), steps=12, max_iterations=80)
-    problem = problem_of(spec)
-    fast = engine.solve(problem, solver="fatrop", guess=initial_guess(spec, problem), max_iterations=80)
-    ipopt = engine.solve(problem, solver="ipopt", guess=initial_guess(spec, problem), max_iterations=80)
-    _same_optimum(fast, ipopt)
-    landing = [int(np.flatnonzero(s.phase == 2)[0]) for s in (fast, ipopt)]
-    assert fast.q[landing[0], 0] == pytest.approx(ipopt.q[landing[1], 0], abs=1e-6)
-    if fast.fallback is not None:
-        assert fast.result.solver == "ipopt (fatrop fallback)" and "fatrop ended" in fast.result.return_status
+def test_the_luxo_jump_is_refused_in_words() -> None:
+    """Measured: fatrop does not converge on the jump even from IPOPT's optimum, and cold it can loop inside
+    an iteration (bench/fast_spacetime_bench.py); problems with contact go to IPOPT, with the reason."""
+    problem = problem_of(LuxoJump(target=Target(x=0.4), steps=12))
+    with pytest.raises(ValueError, match="contact phases"):
+        engine.solve(problem, solver="fatrop")
+    data = json.loads((EXAMPLES / "spacetime_acrobot.json").read_text()) | {"solver": "fatrop"}
+    data["model"], data["phases"] = "luxo", [{"name": "stand", "contacts": ["heel", "toe"], "steps": 10,
+                                             "duration": 0.5}]
+    data["constraints"] = []
+    with pytest.raises(ValueError, match="contact phases"):
+        SpacetimeSpec.model_validate(data)
 
 
 def test_a_failed_fast_solve_falls_back_to_ipopt_and_says_so() -> None:
