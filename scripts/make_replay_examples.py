@@ -1,7 +1,8 @@
 """Write the closed-loop replay examples with their reference inline, made by the project's own tasks:
 
 - examples/tracking_luxo_replay.json: the Luxo jump to 0.4 m (`jump`, Hermite-Simpson, 40 steps) replayed
-  on the simulated floor by the time-varying LQR (`controller: lqr`), held 1 s after it lands;
+  on the simulated floor by the time-varying LQR (`controller: lqr`, its pose and end weighed up), held 1 s
+  after it lands;
 - examples/tracking_biped_squat_replay.json: the squat of examples/inverse_biped_squat.json (inverse
   dynamics with contact) replayed by the planar biped standing on its own feet, its torso 10 % heavier
   in the simulation than in the design and pushed from behind.
@@ -25,6 +26,9 @@ from physanim import tasks  # noqa: E402
 from physanim.models.library import load_model  # noqa: E402
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+# the jump's replay weighs its pose 3x and its end state 10x the defaults: landing where it was planned, standing
+# (with the defaults its nominal lands 2.2 cm off and the base 10 % heavier 5.1 cm; see docs/control.md)
+LUXO_WEIGHTS = {"position": 300.0, "final": 100.0}
 
 
 def reference(motion: dict, model: str) -> dict:
@@ -48,7 +52,7 @@ def luxo() -> None:
     jump = solved({"kind": "jump", "model": "luxo", "target": {"x": 0.4}})
     write("tracking_luxo_replay.json", {"kind": "tracking", "duration": round(jump["times"][-1] + 1.0, 6), "objects": [
         {"type": "figure", "name": "lamp", "model": "luxo", "controller": "lqr",
-         "reference": reference(jump, "luxo")}]})
+         "reference": reference(jump, "luxo"), "lqr": LUXO_WEIGHTS}]})
 
 
 def squat() -> None:

@@ -68,22 +68,43 @@ def test_the_biped_squat_is_replayed_on_its_own_feet_heavier_and_pushed() -> Non
     assert moved.max() > 0.01
 
 
-def test_the_luxo_jump_replayed_in_closed_loop_lands_where_it_was_planned() -> None:
-    spec = example("tracking_luxo_replay.json")
-    reference = spec["objects"][0]["reference"]
-    assert reference["coordinates"]["base_x"][-1] == pytest.approx(0.4, abs=1e-6)  # the jump to 0.4 m
-    motion = replay(spec)
+@pytest.fixture(scope="module")
+def luxo() -> dict:
+    """The example's spec; its design is made by the first replay and kept in the process for the others."""
+    return example("tracking_luxo_replay.json")
+
+
+def heavier(spec: dict, scale: float) -> dict:
+    return {**spec, "objects": [{**spec["objects"][0], "mismatch": {"masses": {"base": scale}}}]}
+
+
+def landed_standing(motion, error: float) -> None:  # noqa: ANN001
     v = motion.validity
-    assert v["lamp.final_base_error_m"] < 0.02 and v["lamp.final_body_error_m"] < 0.02  # landed, standing
+    assert v["lamp.final_base_error_m"] < error and v["lamp.final_body_error_m"] < error  # landed, standing
     # ... by the way it was planned, not by some other path to the same end: no somersault, nothing under the
     # floor (only heel and toe meet it), every body within 10 cm of the reference's on average
     assert v["lamp.rms_body_error_m"] < 0.1 and v["lamp.lowest_body_origin_m"] > -0.01
     assert max(abs(x) for x in motion.coordinates["base_theta"]) < 1.0
-    assert v["lamp.open_loop.final_body_error_m"] > 0.5  # its torques alone: it falls over
+
+
+def test_the_luxo_jump_replayed_in_closed_loop_lands_where_it_was_planned(luxo: dict) -> None:
+    reference = luxo["objects"][0]["reference"]
+    assert reference["coordinates"]["base_x"][-1] == pytest.approx(0.4, abs=1e-6)  # the jump to 0.4 m
+    motion = replay(luxo)
+    landed_standing(motion, 0.02)
+    assert motion.validity["lamp.open_loop.final_body_error_m"] > 0.5  # its torques alone: it falls over
     # the ghosts are the reference and the open-loop replay over the same samples
     ref, opened = motion.ghosts
     assert len(ref.coordinates["base_x"]) == len(motion.times) == len(opened.coordinates["base_x"])
     assert ref.coordinates["base_x"][-1] == pytest.approx(0.4, abs=1e-6)
+
+
+@pytest.mark.parametrize("scale", [1.1, 1.05])
+def test_the_luxo_jump_lands_with_its_base_heavier_than_designed(luxo: dict, scale: float) -> None:
+    """Designed on the lamp as declared, replayed with the base 10 % (and 5 %) heavier: within 5 cm, standing."""
+    motion = replay(heavier(luxo, scale))
+    landed_standing(motion, 0.05)
+    assert "lamp.open_loop.final_base_error_m" in motion.validity  # the open-loop replay beside it
 
 
 def lamp(**figure: object) -> dict:

@@ -29,9 +29,10 @@ import casadi as ca
 import numpy as np
 
 from physanim import cache
-from physanim.control.lqr import Design, ilqr, riccati
+from physanim.control.lqr import Design, riccati
 from physanim.control.paths import sample_curve
 from physanim.control.tracking.declaration import TrackingScenario
+from physanim.control.tracking.stages import contact_events, horizons, staged_ilqr
 from physanim.dynamics.api import body_poses
 from physanim.dynamics.compile import compile_function
 from physanim.dynamics.figure import Figure
@@ -217,8 +218,10 @@ def _design(fig: Any, replay: ReplayPlant, x0: np.ndarray, X_ref: np.ndarray, U_
         X, U = replay.run(x0, X_ref, U_ref, K0)
         return Design(X_ref, U_ref, about_reference, _cost(X, U, X_ref, U_ref, Q, R, Qf), 0, [])
     limits = (np.array([d.lower for d in figure.drives]), np.array([d.upper for d in figure.drives]))
-    return ilqr(replay.run, replay.jacobians, x0, X_ref, U_ref, Q, R, Qf, K0=K0, iterations=iterations,
-                limits=limits, tol=ILQR_TOLERANCE, should_stop=should_stop, on_iteration=progress)
+    ends = horizons(contact_events(figure, X_ref, replay.dt), len(U_ref), replay.dt)
+    return staged_ilqr(replay.run, replay.jacobians, x0, X_ref, U_ref, Q, R, Qf, K0=K0, ends=ends, fill=K0,
+                       iterations=iterations, limits=limits, tol=ILQR_TOLERANCE, should_stop=should_stop,
+                       on_iteration=progress)
 
 
 def _cost(X: np.ndarray, U: np.ndarray, X_ref: np.ndarray, U_ref: np.ndarray, Q: np.ndarray, R: np.ndarray,
