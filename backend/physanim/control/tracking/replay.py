@@ -264,8 +264,9 @@ class Played:
 
 
 def play(replay: ReplayPlant, x0: np.ndarray, X: np.ndarray, U: np.ndarray, K: np.ndarray, P: np.ndarray, *,
-         report: ReportFn, should_stop: StopFn) -> Played:
-    run = drive(replay.rollout, x0, replay.inputs(X, U, K, P, fallback=True), dt=replay.dt, report=report,
+         report: ReportFn, should_stop: StopFn, fallback: bool = True) -> Played:
+    """u = U + K (X - x) from x0 in the simulated world; `fallback`: the joint servo where contacts differ."""
+    run = drive(replay.rollout, x0, replay.inputs(X, U, K, P, fallback=fallback), dt=replay.dt, report=report,
                 should_stop=should_stop, segment=max(1, int(round(1.0 / replay.dt))))
     nu, plant = replay.plant.nu, replay.plant
     steps, names = run.steps, plant.contacts
@@ -299,7 +300,10 @@ def replay_figure(spec: TrackingScenario, *, report: ReportFn, should_stop: Stop
     world = replay_plant(simulated_model(fig.model, fig), dt)
     P = push_inputs(fig, figure, t[:-1])
     closed = play(world, x0, plan.X, plan.U, plan.K, P, report=report, should_stop=should_stop)
-    opened = play(world, x0, X_ref, U_ref, np.zeros_like(plan.K), P, report=lambda p: None, should_stop=should_stop)
+    # the reference's torques alone: no gains, and no servo where the contacts differ (with it, the "open
+    # loop" replay was servoed whenever it took off or landed off the reference's schedule)
+    opened = play(world, x0, X_ref, U_ref, np.zeros_like(plan.K), P, report=lambda p: None, should_stop=should_stop,
+                  fallback=False)
     return _motion(fig, figure, spec, t, X_ref, plan, closed, opened, started)
 
 
