@@ -30,7 +30,7 @@ from physanim.settings import get_settings
 
 log = logging.getLogger("physanim.worker")
 STOP_POLL_S = 0.05
-PREPARE_GRACE_S = 60  # s a worker may spend preparing a solver without sending heartbeats
+PREPARE_MARGIN_S = 5.0  # s more a job's liveness lasts while its worker builds a solver beside it
 _store: JobStore | None = None  # made in the worker before it forks, so a work-horse starts connected
 
 
@@ -88,10 +88,11 @@ class PhysanimWorker(Worker):
         self._finish_preparing()
         super().fork_work_horse(job, queue)
         # After the fork, beside the horse: the next work-horse of this structure inherits the solver. Off the
-        # main thread, which watches the horse meanwhile: built there, a cancel or a crash of the horse was seen
-        # only once the build (6-30 s) was done. A build holds up heartbeats (CasADi keeps the GIL), so the
-        # job's liveness lasts as long as a build may.
-        self.connection.set(alive_key(job.id), self.name, ex=PREPARE_GRACE_S)
+        # main thread, which watches the horse and beats meanwhile: built there, a cancel or a crash of the
+        # horse was seen only once the build (6-30 s) was done, and a lost worker's job lasted a 60 s grace.
+        # CasADi takes the GIL in stretches (at most 0.66 s measured in a 45 s build of a 600-step jump), so
+        # the job's liveness lasts a few seconds more while a build runs.
+        self.connection.set(alive_key(job.id), self.name, ex=self._expiry(preparing=True))
         if _store is not None and job.args:
             record = _store.get(job.args[0])
             if record is not None:
@@ -120,8 +121,12 @@ class PhysanimWorker(Worker):
     def maintain_heartbeats(self, job: Any) -> None:
         super().maintain_heartbeats(job)
         preparing = self._preparing is not None and self._preparing.is_alive()
-        expiry = PREPARE_GRACE_S if preparing else max(1, round(3 * get_settings().heartbeat_s))
-        self.connection.set(alive_key(job.id), self.name, ex=expiry)
+        self.connection.set(alive_key(job.id), self.name, ex=self._expiry(preparing=preparing))
+
+    @staticmethod
+    def _expiry(*, preparing: bool) -> int:
+        """Seconds a job's liveness key lasts from a beat: three heartbeats, and a margin during a build."""
+        return max(1, round(3 * get_settings().heartbeat_s + (PREPARE_MARGIN_S if preparing else 0.0)))
 
     def handle_job_failure(self, job: Any, queue: Any, started_job_registry: Any = None, exc_string: str = "") -> None:
         super().handle_job_failure(job, queue, started_job_registry=started_job_registry, exc_string=exc_string)
