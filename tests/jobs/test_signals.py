@@ -5,6 +5,7 @@ of SAFETY_POLL_S: the event streams are pushed, not polled."""
 import asyncio
 import multiprocessing as mp
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -58,15 +59,18 @@ def test_a_change_written_by_another_process_wakes_its_follower_at_once(store_ur
         writer.join(10)
         return woken, unrelated.is_set()
 
-    try:
-        woken, unrelated_woken = asyncio.run(follow())
+    try:  # a loop of its own, on a thread of its own: an earlier test (playwright's sync API) may have left one
+        # running on this thread, and asyncio.run refuses to start inside it
+        with ThreadPoolExecutor(1) as pool:
+            woken, unrelated_woken = pool.submit(asyncio.run, follow()).result()
     finally:
         listener.stop()
         store.close()
-    # each of the 5 writes 0.3 s apart woke the follower (the first wait may span the writer's start-up); none
-    # of the waits ran into the safety poll
+    # each of the 5 writes 0.3 s apart woke the follower: a wait that is not woken times out at the safety poll
+    # and is not counted (the first may span the writer's start-up); woken soon after each write (the bound
+    # leaves a loaded machine's write time, well under the 1 s a poll would take)
     assert len(woken) >= 5, woken
-    assert max(woken[1:]) < 0.3 + 0.15, woken
+    assert max(woken[1:]) < 0.3 + 0.4, woken
     assert not unrelated_woken  # word of one job wakes that job's followers only
 
 
