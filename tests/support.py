@@ -124,3 +124,12 @@ def synthetic_motion(n: int = 50) -> dict:
         "validity": {}, "handles": [{"name": "h", "label": "", "position": [1.0, 2.0, 3.0], "bind": {"x": "end"}}],
         "violated_constraints": [], "solver_state": {"x": list(range(1000))},
     }
+
+
+def alive(pid: int) -> bool:
+    """A process that exists and is not a zombie (a killed child its parent has not reaped yet)."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False

@@ -8,6 +8,7 @@ import subprocess
 import time
 
 import httpx
+from support import alive
 from support import wait_for_job as wait_for
 
 from physanim.jobs.store import JobStore
@@ -19,18 +20,6 @@ TUNE = {"kind": "tune", "duration": 5.0, "processes": 2, "cma": {"generations": 
 def children(pid: int) -> list[int]:
     done = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True)
     return [int(p) for p in done.stdout.split()]
-
-
-def alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except FileNotFoundError:
-        return False
 
 
 def test_a_killed_server_takes_its_job_processes_with_it(server_factory, tmp_path) -> None:  # noqa: ANN001

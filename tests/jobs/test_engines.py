@@ -8,7 +8,7 @@ import time
 
 import httpx
 import pytest
-from support import read_events, start_worker, stop_process
+from support import alive, read_events, start_worker, stop_process
 from support import wait_for_job as wait_for
 
 from physanim.jobs.store import JobStore
@@ -187,15 +187,6 @@ def test_a_job_cancelled_while_its_solver_builds_stops_within_a_second(deploymen
         waited = time.monotonic() - asked
     assert ended["status"] == "cancelled", ended
     assert waited < 1.5 + (1.0 if d.engine == "rq" else 0.0), waited  # rq: the monitor looks every second
-
-
-def alive(pid: int) -> bool:
-    """A process that exists and is not a zombie."""
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except FileNotFoundError:
-        return False
 
 
 def test_a_job_cancelled_while_it_compiles_takes_its_compiler_with_it(deployment_factory, tmp_path) -> None:  # noqa: ANN001
