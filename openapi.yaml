@@ -5985,7 +5985,7 @@ components:
           additionalProperties: true
           type: object
           title: Spec
-          description: a control_graph or tracking spec; its `kind` says which (default control_graph)
+          description: a control_graph, tracking or san spec; its `kind` says which (default control_graph)
         parameters:
           items:
             $ref: '#/components/schemas/TunedNumber'
@@ -6008,8 +6008,8 @@ components:
       - parameters
       - objective
       title: TaskTuning
-      description: 'A task to tune: its spec (as a job of that kind takes it; `kind` control_graph or
-        tracking, default
+      description: 'A task to tune: its spec (as a job of that kind takes it; `kind` control_graph, tracking
+        or san, default
 
         control_graph), the numbers to search and the objective over one run of the spec.'
     Thrust:
@@ -6456,7 +6456,7 @@ components:
       description: 'A number of the task to tune, by its name (a graph''s ''thrust'' or ''flight.hip.kp'';
         a tracking object''s
 
-        ''arm.kp''), searched within [lower, upper].'
+        ''arm.kp''; a network''s ''weight.hip_f.foot_b''), searched within [lower, upper].'
     TunedParameter:
       properties:
         name:

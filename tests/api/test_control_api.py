@@ -56,11 +56,12 @@ def test_a_tune_job_reports_each_generation_and_its_skills_drive_a_locomotion_jo
 
 
 def test_the_tune_examples_run_as_they_are(shared_server) -> None:
-    """examples/tune_biped_gains.json and tune_tracking_gains.json through the API: the tuned numbers and the
-    tuned task's spec come back; the tuned tracking spec runs again as a tracking job."""
+    """examples/tune_biped_gains.json, tune_san_quadruped.json and tune_tracking_gains.json through the API: the
+    tuned numbers and the tuned task's spec come back; the tuned tracking spec runs again as a tracking job."""
     examples = Path(__file__).resolve().parents[2] / "examples"
     with httpx.Client(base_url=shared_server.url, timeout=60) as client:
-        for name, kind in (("tune_biped_gains", "control_graph"), ("tune_tracking_gains", "tracking")):
+        for name, kind in (("tune_biped_gains", "control_graph"), ("tune_san_quadruped", "san"),
+                           ("tune_tracking_gains", "tracking")):
             spec = json.loads((examples / f"{name}.json").read_text())
             job = client.post("/api/jobs", json=spec).json()
             assert wait_for(client, job["id"], ("succeeded", "failed"), timeout=300)["status"] == "succeeded", name

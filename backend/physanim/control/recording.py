@@ -9,10 +9,33 @@ import numpy as np
 
 from physanim.control.closed_loop import ClosedLoop
 from physanim.control.creatures import Fluid, GaitLoop, OscillatorSpec
-from physanim.control.objectives import ObjectiveTerm, evaluate_terms, term_values
+from physanim.control.objectives import Layout, ObjectiveTerm, evaluate_terms, term_values
 from physanim.control.skills import SETTLE_S
+from physanim.dynamics.figure import Figure
 from physanim.motion.build import articulated_motion, frames
 from physanim.motion.document import Handle, Motion, SolverReport
+from physanim.simulation import Run
+
+RECORDED = ["torque", "com", "heading"]  # what an articulated run offers the objectives
+
+
+def articulated_recording(figure: Figure, dt: float, run: Run, controls: slice,
+                          com: bool) -> tuple[Layout, np.ndarray, np.ndarray]:
+    """A planar figure's run (a control graph's, a network's) as the objectives read it: (layout, Y, Z), Y with
+    the applied torques (the run's `controls` outputs times each drive's gear), the centre of mass (only when
+    a term needs it: zeros otherwise) and the heading (0: a planar figure faces +x)."""
+    nq, nv, nu, n = figure.nq, figure.nv, figure.nu, run.steps
+    Z = run.x[1:n + 1]
+    torque = run.y[:n, controls] * np.array([d.gear for d in figure.drives])
+    if com:
+        X = run.x[:n]
+        position = np.array(figure.com_function().map(n)(X[:, :nq].T, X[:, nq:nq + nv].T)[0]).T
+    else:
+        position = np.zeros((n, 3))
+    Y = np.hstack([torque, position, np.zeros((n, 1))])
+    layout = Layout(dt=dt, y={"torque": (0, nu), "com": (nu, nu + 3), "heading": (nu + 3, nu + 4)},
+                    coordinates={name: k for k, name in enumerate(figure.coordinates)})
+    return layout, Y, Z
 
 
 def full_trajectory(loop: ClosedLoop, z0: np.ndarray, W: np.ndarray, Z: np.ndarray, Y: np.ndarray,

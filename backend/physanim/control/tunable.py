@@ -1,10 +1,12 @@
 """Tuning any controller by naming its numbers: a task's spec, the numbers to search, an objective.
 
-A kind that can be tuned (a control graph, a tracking scene) offers a `Tunable`: the numbers of its
-compiled step by name (graph numbers, gains, spring constants: inputs of the step, so a candidate
-is a rollout with other values, never a new build), what its rollout records (so the objective's
-terms are checked before anything runs), a problem that travels to the pool's worker processes,
-and, for the best candidate, the spec to run again and its Motion. The objective is the house's one
+A kind that can be tuned (a control graph, a tracking scene, a sensor-actuator network) offers a
+`Tunable`: the numbers of its compiled step by name (graph numbers, gains, spring constants, network
+weights: inputs of the step, so a candidate is a rollout with other values, never a new build), what
+its rollout records (so the objective's terms are checked before anything runs), a problem that
+travels to the pool's worker processes, and, for the best candidate, the spec to run again and its
+Motion. A kind whose numbers have ranges (a network's) also says them (`limits`), and a tuned number's
+bounds must lie inside. The objective is the house's one
 vocabulary (control/objectives.py). The swimmer's gait is tuned by the `tune` task's own fields.
 """
 
@@ -57,13 +59,19 @@ def _tracking(spec: dict[str, Any]) -> Tunable:
     return TrackingTunable.of(spec)
 
 
+def _san(spec: dict[str, Any]) -> Tunable:
+    from physanim.control.san.tuning import SanTunable
+    return SanTunable.of(spec)
+
+
 # kind -> the Tunable of a spec of that kind (imported when asked: each pulls its whole subpackage)
-TUNABLE_KINDS: dict[str, Callable[[dict[str, Any]], Tunable]] = {"control_graph": _graph, "tracking": _tracking}
+TUNABLE_KINDS: dict[str, Callable[[dict[str, Any]], Tunable]] = {"control_graph": _graph, "tracking": _tracking,
+                                                                  "san": _san}
 
 
 class TunedNumber(BaseModel):
     """A number of the task to tune, by its name (a graph's 'thrust' or 'flight.hip.kp'; a tracking object's
-    'arm.kp'), searched within [lower, upper]."""
+    'arm.kp'; a network's 'weight.hip_f.foot_b'), searched within [lower, upper]."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
@@ -79,7 +87,7 @@ class TunedNumber(BaseModel):
 
 
 def tunable_of(spec: dict[str, Any]) -> Tunable:
-    """The spec (its `kind` control_graph or tracking, default control_graph) as its kind's Tunable, declared
+    """The spec (its `kind` control_graph, tracking or san, default control_graph) as its kind's Tunable, declared
     once per process (a spec is validated several times on its way to a job)."""
     kind = str(spec.get("kind", "control_graph"))
     if kind not in TUNABLE_KINDS:
@@ -96,12 +104,12 @@ def tunable_of(spec: dict[str, Any]) -> Tunable:
 
 
 class TaskTuning(BaseModel):
-    """A task to tune: its spec (as a job of that kind takes it; `kind` control_graph or tracking, default
+    """A task to tune: its spec (as a job of that kind takes it; `kind` control_graph, tracking or san, default
     control_graph), the numbers to search and the objective over one run of the spec."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
-    spec: dict[str, Any] = Field(description="a control_graph or tracking spec; its `kind` says which "
+    spec: dict[str, Any] = Field(description="a control_graph, tracking or san spec; its `kind` says which "
                                              "(default control_graph)")
     parameters: list[TunedNumber] = Field(min_length=1, max_length=32)
     objective: list[ObjectiveTerm] = Field(min_length=1, max_length=16, description="weighted terms, summed, minimized")
@@ -129,6 +137,12 @@ class TaskTuning(BaseModel):
         for k, p in enumerate(parameters):
             if p.name not in names:
                 raise ValueError(f"item {k}: {p.name!r} is not a number of {tunable.what}; known: {', '.join(names)}")
+        ranges = getattr(tunable, "limits", dict)()  # a kind whose numbers have ranges (a network's) says them
+        for k, p in enumerate(parameters):
+            lo, hi = ranges.get(p.name, (-np.inf, np.inf))
+            if p.lower < lo or p.upper > hi:
+                raise ValueError(f"item {k}: {p.name} lies in [{lo:g}, {hi:g}]; bounds [{p.lower:g}, {p.upper:g}] "
+                                 "reach outside it")
         tuned = [p.name for p in parameters]
         if len(set(tuned)) != len(tuned):
             raise ValueError(f"each number may be tuned once; got {tuned}")

@@ -20,13 +20,11 @@ from pydantic import Field, model_validator
 
 from physanim.control.pool import available_cores
 from physanim.control.san.network import Network
-from physanim.control.san.run import Outcome, SanTrial, gait, named, outcome, rollout_of, san_motion, trial_run
+from physanim.control.san.run import SanTrial, outcome, rollout_of, said, san_motion, trial_record, trial_run
 from physanim.control.san.search import SearchSettings, search
-from physanim.dynamics.figure import Figure
 from physanim.models.checks import FieldErrors
 from physanim.motion.build import step_report
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
-from physanim.simulation.validity import max_penetration
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
 
 
@@ -64,16 +62,6 @@ class SanSpec(SanTrial, SpecBase):
         return self.creature.hidden if settings.hidden is None else settings.hidden
 
 
-def what_it_did(result: Outcome, duration: float) -> str:
-    """The trial in words, for the solver's return status."""
-    lengths = f"{result.body_lengths:.2f} body lengths"
-    if not result.fell:
-        return f"travelled {result.distance_m:.3f} m ({lengths}) in {duration:g} s"
-    if result.fall_time_s is None:
-        return "the simulation blew up"
-    return f"fell at {result.fall_time_s:.2f} s, after {result.distance_m:.3f} m ({lengths})"
-
-
 def prepare(spec: SanSpec) -> None:
     rollout_of(spec, spec.hidden)
 
@@ -96,22 +84,13 @@ def solve(spec: SanSpec, *, report: ReportFn = no_report, should_stop: StopFn = 
     given = spec.network is not None  # a run of it (progress per segment) or a search's best, run once more
     run = trial_run(spec, network, report=report if given else no_report,
                     should_stop=should_stop if given else never_stop)
-    result = outcome(spec, run)
-    said = what_it_did(result, spec.duration)
+    state, validity = trial_record(spec, network, run)
+    status_said = said(outcome(spec, run), spec.duration)
     if run.status != "succeeded":
-        status, said = run.status, f"{run.message}; {said}"
-    state: dict[str, Any] = {
-        "network": named(spec, network).model_dump(mode="json"),
-        "outcome": {"distance_m": result.distance_m, "body_lengths": result.body_lengths, "fell": result.fell,
-                    "fall_time_s": result.fall_time_s, "score": result.score,
-                    "body_length_m": spec.creature.body_length},
-        "gait": gait(spec, run, network.hidden)}
+        status, status_said = run.status, f"{run.message}; {status_said}"
     if searched:
         state["search"] = searched
-    figure = Figure.of(spec.creature.model)
-    validity = {"distance_m": result.distance_m, "body_lengths": result.body_lengths, "fell": float(result.fell),
-                "max_penetration_m": max_penetration(figure, run.x[:, :figure.nq])}
-    solver = step_report(name, status, run.steps, time.perf_counter() - started, said)
+    solver = step_report(name, status, run.steps, time.perf_counter() - started, status_said)
     solver.setup_s = setup
     if searched:
         solver.iterations, solver.objective = searched["evaluations"], searched["score"]

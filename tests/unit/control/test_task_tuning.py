@@ -1,5 +1,6 @@
-"""Tuning any task's controller by naming its numbers (`tune` with `task`): a tracking scene's gains and a
-planar biped's walking numbers, each measured by running the tuned spec again as a job of its own kind;
+"""Tuning any task's controller by naming its numbers (`tune` with `task`): a tracking scene's gains, a
+planar biped's walking numbers and a sensor-actuator network's delays and thresholds, each measured by
+running the tuned spec again as a job of its own kind;
 the shared objective vocabulary refuses what a task cannot measure, and an unknown number is named."""
 
 from __future__ import annotations
@@ -62,6 +63,37 @@ def test_tuning_a_bipeds_walking_numbers_raises_its_speed_to_the_command() -> No
     assert walking_speed({**tuned_spec, "duration": 20.0}, start=6.0) == pytest.approx(command, rel=0.1)
 
 
+def network_speed(spec: dict, start: float = 2.0) -> tuple[float, dict]:
+    """The mean speed of a san spec's creature from `start` on, and the trial's Motion (as JSON)."""
+    motion = tasks.solve(tasks.parse_spec(spec)).motion
+    t, x = np.asarray(motion.times), np.asarray(motion.coordinates["base_x"])
+    k = int(np.searchsorted(t, start))
+    return float((x[-1] - x[k]) / (t[-1] - t[k])), motion.model_dump(mode="json")
+
+
+def test_tuning_a_networks_delays_and_thresholds_brings_its_walk_to_the_commanded_speed() -> None:
+    """examples/tune_san_quadruped.json as it is: the quadruped's found network (examples/san_run.json) walks
+    about 0.8 m/s; its actuator nodes' delays and thresholds are tuned for 0.5 m/s."""
+    spec = example("tune_san_quadruped")
+    command = spec["task"]["objective"][0]["value"]
+    untuned, _ = network_speed(spec["task"]["spec"])
+    assert abs(untuned - command) > 0.25
+    motion = tasks.solve(tasks.parse_spec(spec)).motion
+    assert motion.kind == "tune" and motion.solver.status == "succeeded" and motion.network is not None
+    tuned_spec, tuned = motion.solver_state["san"], motion.solver_state["tuned"]
+    assert set(tuned) == {p["name"] for p in spec["task"]["parameters"]}
+    speed, rerun = network_speed(tuned_spec)  # the tuned spec, run again as a san job
+    assert speed == pytest.approx(command, rel=0.05) and rerun["validity"]["fell"] == 0.0
+    assert rerun["coordinates"] == motion.model_dump(mode="json")["coordinates"]  # the motion is the tuned trial
+    assert "the tuned network travelled" in motion.solver.return_status
+    # only the named numbers moved: every weight, the hidden nodes' delays and thresholds are the found network's
+    found, network = spec["task"]["spec"]["network"], tuned_spec["network"]
+    assert network["weights"] == found["weights"] and network["nodes"] == found["nodes"]
+    assert network["delays"][:4] == found["delays"][:4] and network["thresholds"][:4] == found["thresholds"][:4]
+    assert network["delays"][4:] == [tuned[f"delay.{n}"] for n in ("hip_f", "knee_f", "hip_b", "knee_b")]
+    assert motion.solver.objective < 0.1 * motion.validity["initial_objective"]
+
+
 def refused(spec: dict) -> str:
     with pytest.raises(pydantic.ValidationError) as caught:
         tasks.parse_spec(spec)
@@ -89,5 +121,15 @@ def test_what_cannot_be_tuned_or_measured_is_named() -> None:
     assert "objects.0.controller: an 'lqr' replay's gains are designed" in refused(variant(spec=replay))
     assert "shooting cannot differentiate a height term" in refused(
         {"kind": "tune", "method": "shooting", "objective": [{"type": "height", "value": 0.1}]})
+    san = example("tune_san_quadruped")
+
+    def san_variant(**change: object) -> dict:
+        return {**san, "task": {**san["task"], **change}}
+    assert "item 0: delay.hip_f lies in [0.05, 1]; bounds [0, 1] reach outside it" in refused(
+        san_variant(parameters=[{"name": "delay.hip_f", "lower": 0.0, "upper": 1.0}]))
+    assert "'weight.hip_f.tail' is not a number of this network; known: weight.h1.foot_f" in refused(
+        san_variant(parameters=[{"name": "weight.hip_f.tail", "lower": -1, "upper": 1}]))
+    searching = {"kind": "san", "creature": "quadruped", "search": {"seed": 1}}
+    assert "network: a tune takes the network to tune" in refused(san_variant(spec=searching))
     graph = example("tune_biped_gains")
     assert "tracks nothing" in refused({**graph, "task": {**graph["task"], "objective": [{"type": "tracking"}]}})

@@ -17,29 +17,10 @@ import numpy as np
 
 from physanim.control.graph import scenario as graphs
 from physanim.control.graph.scenario import GraphScenario
-from physanim.control.objectives import DIVERGED, Layout, ObjectiveTerm, evaluate_terms, needs
+from physanim.control.objectives import DIVERGED, ObjectiveTerm, evaluate_terms, needs
+from physanim.control.recording import RECORDED, articulated_recording
 from physanim.dynamics.figure import Figure
 from physanim.motion import Motion, SolverReport
-from physanim.simulation import Run
-
-RECORDED = ["torque", "com", "heading"]
-
-
-def recording(scenario: GraphScenario, run: Run, com: bool) -> tuple[Layout, np.ndarray, np.ndarray]:
-    """A graph run as the objectives read it: (layout, Y, Z). The centre of mass only when a term needs it."""
-    figure = Figure.of(scenario.model)
-    nq, nv, nu, n = figure.nq, figure.nv, figure.nu, run.steps
-    Z = run.x[1:n + 1]
-    torque = run.y[:n, :nu] * np.array([d.gear for d in figure.drives])
-    if com:
-        X = run.x[:n]
-        position = np.array(figure.com_function().map(n)(X[:, :nq].T, X[:, nq:nq + nv].T)[0]).T
-    else:
-        position = np.zeros((n, 3))
-    Y = np.hstack([torque, position, np.zeros((n, 1))])
-    layout = Layout(dt=scenario.dt, y={"torque": (0, nu), "com": (nu, nu + 3), "heading": (nu + 3, nu + 4)},
-                    coordinates={name: k for k, name in enumerate(figure.coordinates)})
-    return layout, Y, Z
 
 
 @dataclass
@@ -73,7 +54,9 @@ class GraphEvaluator:
         run = graphs.run(self.spec, parameters=self.parameters(x))
         if run.status != "succeeded" or run.steps < 2:
             return DIVERGED
-        return evaluate_terms(self.problem.terms, *recording(self.spec, run, self.com))
+        figure = Figure.of(self.spec.model)
+        return evaluate_terms(self.problem.terms, *articulated_recording(figure, self.spec.dt, run, slice(0, figure.nu),
+                                                                          self.com))
 
     def map(self, xs: list[np.ndarray]) -> list[float]:
         return [self.objective(x) for x in xs]

@@ -25,6 +25,7 @@ from physanim.motion import Motion, NetworkEdge, NetworkNode, NetworkTrace, Solv
 from physanim.motion.build import articulated_motion, contact_series, recorded
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation import ArticulatedPlant, Rollout, Run, cached_rollout, drive
+from physanim.simulation.validity import max_penetration
 
 FALL_PENALTY = 1.0  # body lengths taken off the distance of a creature that fell
 BLOWN_UP = -1e9  # the score of a trial whose simulation blew up (finite, so that it stays JSON)
@@ -146,6 +147,32 @@ def gait(trial: SanTrial, run: Run, hidden: int) -> dict[str, dict[str, float]]:
             airborne = [r for r in rises if len(falls[falls < r]) and r - falls[falls < r][-1] >= gap]
             out[s.name] = {"touchdowns_per_s": len(airborne) / span, "duty_factor": float(np.mean(on))}
     return out
+
+
+def said(result: Outcome, duration: float) -> str:
+    """A trial's outcome in words (a solver's return status says it)."""
+    lengths = f"{result.body_lengths:.2f} body lengths"
+    if not result.fell:
+        return f"travelled {result.distance_m:.3f} m ({lengths}) in {duration:g} s"
+    if result.fall_time_s is None:
+        return "the simulation blew up"
+    return f"fell at {result.fall_time_s:.2f} s, after {result.distance_m:.3f} m ({lengths})"
+
+
+def trial_record(trial: SanTrial, network: Network, run: Run) -> tuple[dict[str, Any], dict[str, float]]:
+    """What a Motion of a trial reports: its solver_state (the network, named; the outcome; the gait) and its
+    validity (distance, body lengths, fall, deepest penetration of the floor)."""
+    result = outcome(trial, run)
+    state: dict[str, Any] = {
+        "network": named(trial, network).model_dump(mode="json"),
+        "outcome": {"distance_m": result.distance_m, "body_lengths": result.body_lengths, "fell": result.fell,
+                    "fall_time_s": result.fall_time_s, "score": result.score,
+                    "body_length_m": trial.creature.body_length},
+        "gait": gait(trial, run, network.hidden)}
+    figure = Figure.of(trial.creature.model)
+    validity = {"distance_m": result.distance_m, "body_lengths": result.body_lengths, "fell": float(result.fell),
+                "max_penetration_m": max_penetration(figure, run.x[:, :figure.nq])}
+    return state, validity
 
 
 def named(trial: SanTrial, network: Network) -> Network:
