@@ -107,6 +107,9 @@ class Listener:
 
     def stop(self) -> None:
         self._stop.set()
+        if self._socket_path is not None:  # wake the receiver now rather than at its next timeout
+            with contextlib.suppress(OSError), socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM) as waker:
+                waker.sendto(b"", str(self._socket_path))
         if self._thread is not None:
             self._thread.join(timeout=3)
         if self._socket_path is not None:
@@ -159,7 +162,8 @@ class Listener:
                         continue
                     except OSError:
                         return
-                    self._wake(data.decode(errors="replace"))
+                    if data:  # an empty datagram is stop()'s knock
+                        self._wake(data.decode(errors="replace"))
 
         return run
 

@@ -79,8 +79,10 @@ def zygote_main(conn: Any, preload: list[str], server_pid: int | None = None) ->
             message = conn.recv()
         except EOFError:
             message = ("quit",)
-        if message[0] == "quit":
-            return
+        if message[0] == "quit":  # nothing of its own to flush: skip tearing down CasADi and the other imports
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(0)
         _, job_id, spec, database_url, timeout_s = message
         zygote = os.getpid()
         pid = os.fork()
