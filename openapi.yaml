@@ -3824,6 +3824,13 @@ components:
           type: object
           title: Validity
           description: physical-consistency figures
+        checks:
+          items:
+            $ref: '#/components/schemas/ValidityCheck'
+          type: array
+          title: Checks
+          description: each validity figure with its unit and, where the house has one, its limit and
+            verdict (a succeeded job keeps its status when a check fails; the check says so)
         handles:
           items:
             $ref: '#/components/schemas/Handle'
@@ -6585,6 +6592,60 @@ components:
       - message
       - detail
       title: ValidationErrorPublic
+    ValidityCheck:
+      properties:
+        figure:
+          type: string
+          title: Figure
+          description: the key in `validity`
+        label:
+          type: string
+          title: Label
+          description: the figure's name in words, its unit suffix dropped
+        value:
+          type: number
+          title: Value
+        unit:
+          type: string
+          title: Unit
+          description: the value's unit in words ('' for a count or a pure number)
+          default: ''
+        limit:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Limit
+          description: 'None: the house has no limit for this figure'
+        bad:
+          anyOf:
+          - type: string
+            enum:
+            - above
+            - below
+          - type: 'null'
+          title: Bad
+          description: which side of `limit` fails
+        passed:
+          anyOf:
+          - type: boolean
+          - type: 'null'
+          title: Passed
+          description: None when there is no limit to judge by
+        meaning:
+          type: string
+          title: Meaning
+          description: what failing means, in a sentence
+          default: ''
+      type: object
+      required:
+      - figure
+      - label
+      - value
+      title: ValidityCheck
+      description: 'One validity figure judged by the house''s declared table (motion/checks.py): its
+        unit and, for a
+
+        figure the house knows how to judge, its limit, which side of it is bad, and whether it passed.'
     VelocityLimits:
       properties:
         name:

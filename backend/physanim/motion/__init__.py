@@ -1,6 +1,6 @@
 """The Motion every task returns (document), its one builder for articulated figures (build), the
-builder for mass-spring bodies (mass_spring), and its
-packed binary form (packing)."""
+builder for mass-spring bodies (mass_spring), its
+packed binary form (packing), and the house's judgement of its validity figures (checks)."""
 
 from physanim.motion.document import (
     BodyTrack,
@@ -18,6 +18,7 @@ from physanim.motion.document import (
     SolverReport,
     SolverStatus,
     SurfaceTrace,
+    ValidityCheck,
     ViolatedConstraint,
 )
 
@@ -37,5 +38,6 @@ __all__ = [
     "SolverReport",
     "SolverStatus",
     "SurfaceTrace",
+    "ValidityCheck",
     "ViolatedConstraint",
 ]

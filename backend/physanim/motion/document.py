@@ -55,6 +55,20 @@ class ViolatedConstraint(BaseModel):
     size: float = Field(description="amount of violation, in the constraint's units")
 
 
+class ValidityCheck(BaseModel):
+    """One validity figure judged by the house's declared table (motion/checks.py): its unit and, for a
+    figure the house knows how to judge, its limit, which side of it is bad, and whether it passed."""
+
+    figure: str = Field(description="the key in `validity`")
+    label: str = Field(description="the figure's name in words, its unit suffix dropped")
+    value: float
+    unit: str = Field(default="", description="the value's unit in words ('' for a count or a pure number)")
+    limit: float | None = Field(default=None, description="None: the house has no limit for this figure")
+    bad: Literal["above", "below"] | None = Field(default=None, description="which side of `limit` fails")
+    passed: bool | None = Field(default=None, description="None when there is no limit to judge by")
+    meaning: str = Field(default="", description="what failing means, in a sentence")
+
+
 class GraphEdge(BaseModel):
     """A transition of a control graph: from a state to another when its condition holds."""
 
@@ -159,6 +173,9 @@ class Motion(BaseModel):
     model: DisplayModel
     solver: SolverReport
     validity: dict[str, float] = Field(default_factory=dict, description="physical-consistency figures")
+    checks: list[ValidityCheck] = Field(default_factory=list, description="each validity figure with its unit and, "
+                                        "where the house has one, its limit and verdict (a succeeded job keeps "
+                                        "its status when a check fails; the check says so)")
     handles: list[Handle] = Field(default_factory=list)
     violated_constraints: list[ViolatedConstraint] = Field(default_factory=list)
     graph: GraphTrace | None = Field(default=None, description="the control graph and its active state over "

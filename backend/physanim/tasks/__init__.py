@@ -12,6 +12,7 @@ from pydantic import BaseModel, Field, TypeAdapter
 from physanim.control.creatures import CREATURES
 from physanim.models.library import list_models, load_model, stored_model
 from physanim.models.schema import Model
+from physanim.motion.checks import judge
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.tasks import (
     control_graph,
@@ -93,5 +94,9 @@ def warm_start_of(spec: Any, kind: str, text: str | None) -> BaseModel | None:
 
 def solve(spec: Any, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,
           warm_start: BaseModel | None = None) -> Solved:
-    """Solve a spec: its Motion, and the warm-start state a later job of the same structure may start from."""
-    return KINDS[spec.kind].solve(spec, report=report, should_stop=should_stop, warm_start=warm_start)
+    """Solve a spec: its Motion, and the warm-start state a later job of the same structure may start from.
+
+    Every kind's Motion passes here (jobs and the CLI alike), so its validity figures are judged here once."""
+    solved = KINDS[spec.kind].solve(spec, report=report, should_stop=should_stop, warm_start=warm_start)
+    solved.motion.checks = judge(solved.motion.validity)
+    return solved
