@@ -7,12 +7,12 @@ from support import read_events, wait_for_job
 from physanim.control.graph.presets import preset
 
 
-def test_bad_graphs_are_422s_that_name_the_field(live_server) -> None:
+def test_bad_graphs_are_422s_that_name_the_field(shared_server) -> None:
     unknown = preset("raibert_hopper")
     unknown["states"][1]["transitions"][0]["to"] = "nowhere"
     malformed = preset("raibert_hopper")
     malformed["states"][2]["transitions"][0]["condition"] = "rate(leg) >= 0 and )"
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         response = client.post("/api/jobs", json={"kind": "control_graph", "graph": unknown})
         assert response.status_code == 422
         [detail] = response.json()["detail"]
@@ -28,10 +28,10 @@ def test_bad_graphs_are_422s_that_name_the_field(live_server) -> None:
         assert response.status_code == 422 and "'sped' not a parameter" in response.json()["message"]
 
 
-def test_a_hopper_job_returns_its_motion_and_state_sequence(live_server) -> None:
+def test_a_hopper_job_returns_its_motion_and_state_sequence(shared_server) -> None:
     spec = {"kind": "control_graph", "graph": "raibert_hopper", "duration": 3.0, "q0": {"base_y": 0.8},
             "parameters": {"speed": 0.5}}
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         job = client.post("/api/jobs", json=spec).json()
         assert wait_for_job(client, job["id"], timeout=180)["status"] == "succeeded"
         motion = client.get(f"/api/jobs/{job['id']}/result").json()
@@ -41,15 +41,15 @@ def test_a_hopper_job_returns_its_motion_and_state_sequence(live_server) -> None
     assert motion["coordinates"]["base_x"][-1] > 0.5  # it hopped forward
 
 
-def test_a_graph_is_tuned_by_a_tune_job(live_server) -> None:
+def test_a_graph_is_tuned_by_a_tune_job(shared_server) -> None:
     spec = {"kind": "tune", "processes": 2, "cma": {"generations": 3, "population": 4},
             "graph": {"spec": {"graph": "raibert_hopper", "q0": {"base_y": 0.8}, "duration": 4.0,
                                "parameters": {"speed": 0.5, "placement_gain": 0.0}},
                       "parameters": [{"name": "placement_gain", "lower": 0.0, "upper": 0.3}],
                       "objective": [{"type": "speed", "coordinate": "base_x", "value": 0.5, "after": 1.5}]}}
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         job = client.post("/api/jobs", json=spec).json()
-        events = read_events(f"{live_server.url}/api/jobs/{job['id']}/events")
+        events = read_events(f"{shared_server.url}/api/jobs/{job['id']}/events")
         assert wait_for_job(client, job["id"], timeout=180)["status"] == "succeeded"
         motion = client.get(f"/api/jobs/{job['id']}/result").json()
         bad = client.post("/api/jobs", json={**spec, "graph": {**spec["graph"], "parameters": [

@@ -35,8 +35,8 @@ def run(client: httpx.Client, spec: dict) -> dict:
     return motion
 
 
-def test_simulate_inverse_and_hybrid_jobs_return_motions(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_simulate_inverse_and_hybrid_jobs_return_motions(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         sim = run(client, {"kind": "simulate", "model": "double_pendulum", "q0": {"shoulder": 1.0}, "duration": 1.0,
                            "dt": 0.001, "output_every": 1,
                            "controls": {"times": [0, 1], "values": {"elbow_motor": [0.0, 1.0]}}})
@@ -72,12 +72,12 @@ def _message(client: httpx.Client, spec: dict) -> tuple[list[str], str]:
     return [d["field"] for d in body["detail"]], body["message"]
 
 
-def test_bad_models_and_specs_are_422s_naming_the_field(live_server) -> None:
+def test_bad_models_and_specs_are_422s_naming_the_field(shared_server) -> None:
     bad_model = load_model("double_pendulum").model_dump(mode="json")
     bad_model["bodies"][1]["inertia"] = [1.0, -1.0, 1.0]
     orphan = load_model("acrobot").model_dump(mode="json")
     orphan["bodies"][1]["parent"] = "nobody"
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         fields, message = _message(client, {"kind": "simulate", "model": bad_model})
         assert fields == ["model.bodies.1.inertia"] and "model.bodies.1.inertia: the inertia is not positive" in message
         fields, message = _message(client, {"kind": "inverse", "model": orphan, "trajectory": {"times": [0, 1, 2]}})

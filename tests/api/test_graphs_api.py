@@ -7,8 +7,8 @@ from physanim.control.graph.scenario import parameter_vector
 from physanim.tasks.control_graph import ControlGraphSpec
 
 
-def test_presets_are_listed_and_served_inline(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_presets_are_listed_and_served_inline(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         listed = client.get("/api/graphs")
         assert listed.status_code == 200
         summaries = {g["name"]: g for g in listed.json()}
@@ -25,9 +25,9 @@ def test_presets_are_listed_and_served_inline(live_server) -> None:
             assert summaries[name]["states"] == len(body["graph"]["states"])
 
 
-def test_a_served_graph_sent_back_inline_is_the_preset(live_server) -> None:
+def test_a_served_graph_sent_back_inline_is_the_preset(shared_server) -> None:
     """What the studio does before an edit: `"graph": name` becomes the served data, with its model."""
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         body = client.get("/api/graphs/simbicon_walk").json()
     by_name = ControlGraphSpec.model_validate({"kind": "control_graph", "graph": "simbicon_walk"})
     inline = ControlGraphSpec.model_validate({"kind": "control_graph", "graph": body["graph"], "model": body["model"],
@@ -37,8 +37,8 @@ def test_a_served_graph_sent_back_inline_is_the_preset(live_server) -> None:
     assert parameter_vector(inline)[0] == parameter_vector(by_name)[0]
 
 
-def test_an_unknown_preset_is_a_404_naming_it_and_the_known_ones(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_an_unknown_preset_is_a_404_naming_it_and_the_known_ones(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         response = client.get("/api/graphs/moonwalk")
     assert response.status_code == 404
     detail = response.json()["detail"]

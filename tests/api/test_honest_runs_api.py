@@ -8,16 +8,16 @@ import httpx
 from support import wait_for_job
 
 
-def test_a_biped_inside_the_floor_is_a_422_at_q0(live_server) -> None:
-    response = httpx.post(f"{live_server.url}/api/jobs", json={"kind": "simulate", "model": "biped"}, timeout=30)
+def test_a_biped_inside_the_floor_is_a_422_at_q0(shared_server) -> None:
+    response = httpx.post(f"{shared_server.url}/api/jobs", json={"kind": "simulate", "model": "biped"}, timeout=30)
     assert response.status_code == 422, response.text
     [entry] = response.json()["detail"]
     assert entry["field"] == "q0" and "starts inside the floor" in entry["msg"] and "base_y = 0.981" in entry["msg"]
 
 
-def test_a_blown_up_simulation_is_a_failed_job_that_says_why(live_server) -> None:
+def test_a_blown_up_simulation_is_a_failed_job_that_says_why(shared_server) -> None:
     spec = {"kind": "simulate", "model": "biped", "q0": {"base_y": 0.975}, "v0": {"base_y": -30.0}, "duration": 0.3}
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         job = client.post("/api/jobs", json=spec).json()
         done = wait_for_job(client, job["id"], ("succeeded", "failed"), timeout=120)
         assert done["status"] == "failed"
@@ -26,8 +26,8 @@ def test_a_blown_up_simulation_is_a_failed_job_that_says_why(live_server) -> Non
         assert client.get("/api/health").status_code == 200
 
 
-def test_the_walk_preset_runs_without_a_q0(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_the_walk_preset_runs_without_a_q0(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         job = client.post("/api/jobs", json={"kind": "control_graph", "graph": "simbicon_walk", "duration": 3.0})
         assert job.status_code == 202, job.text
         assert wait_for_job(client, job.json()["id"], ("succeeded", "failed"), timeout=180)["status"] == "succeeded"

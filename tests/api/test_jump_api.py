@@ -8,12 +8,12 @@ from support import wait_for_job as wait_for
 JUMP = {"kind": "jump", "model": "luxo", "target": {"x": 0.3}}
 
 
-def test_submit_a_jump_follow_it_and_re_solve_warm(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_submit_a_jump_follow_it_and_re_solve_warm(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         response = client.post("/api/jobs", json=JUMP)
         assert response.status_code == 202
         first = response.json()
-        events = read_events(f"{live_server.url}/api/jobs/{first['id']}/events", timeout=300)
+        events = read_events(f"{shared_server.url}/api/jobs/{first['id']}/events", timeout=300)
         progress = [d for k, d in events if k == "progress"]
         assert events[-1][0] == "status" and events[-1][1]["status"] == "succeeded", events[-1]
         assert progress and "dual infeasibility" in progress[-1]["message"]
@@ -39,8 +39,8 @@ def test_submit_a_jump_follow_it_and_re_solve_warm(live_server) -> None:
         assert warm["handles"][0]["position"][0] == 0.4
 
 
-def test_bad_jump_specs_name_the_field(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_bad_jump_specs_name_the_field(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         response = client.post("/api/jobs", json={**JUMP, "target": {"x": 9.0}})
         assert response.status_code == 422
         assert "target.x" in [d["field"] for d in response.json()["detail"]]

@@ -9,8 +9,8 @@ import numpy as np
 from physanim.models import Model, list_models, load_model
 
 
-def test_models_are_listed_served_and_exported(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_models_are_listed_served_and_exported(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         listed = client.get("/api/models")
         assert listed.status_code == 200
         summaries = {m["name"]: m for m in listed.json()}
@@ -36,8 +36,8 @@ def test_models_are_listed_served_and_exported(live_server) -> None:
         assert np.isclose(m.body_mass.sum(), sum(b.mass for b in load_model("double_pendulum").bodies))
 
 
-def test_an_unknown_model_is_a_404_naming_it(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=30) as client:
+def test_an_unknown_model_is_a_404_naming_it(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         for path in ("/api/models/teapot", "/api/models/teapot/mjcf"):
             response = client.get(path)
             assert response.status_code == 404

@@ -68,8 +68,8 @@ def _ur5() -> str:
     return Path(str(found[0].locate())).read_text()
 
 
-def test_a_urdf_is_imported_with_its_meshes_said_to_be_missing(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_a_urdf_is_imported_with_its_meshes_said_to_be_missing(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         response = client.post("/api/models", json={"format": "urdf", "text": _ur5(),
                                                     "contacts": {"wrist_3_link": [[0, 0.1, 0]]}})
         assert response.status_code == 201, response.text
@@ -79,8 +79,8 @@ def test_a_urdf_is_imported_with_its_meshes_said_to_be_missing(live_server) -> N
         assert "ur5" in _names(client)
 
 
-def test_bad_files_name_what_is_wrong_and_store_nothing(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_bad_files_name_what_is_wrong_and_store_nothing(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         before = client.get("/api/models").json()
         truncated = client.post("/api/models", json={"format": "mjcf", "text": ARM[:300]})
         assert truncated.status_code == 422 and "line" in truncated.json()["message"], truncated.text
@@ -100,9 +100,9 @@ def test_bad_files_name_what_is_wrong_and_store_nothing(live_server) -> None:
         assert client.get("/api/models/arm").status_code == 404
 
 
-def test_an_uploaded_file_is_imported_as_its_text_is(live_server) -> None:
+def test_an_uploaded_file_is_imported_as_its_text_is(shared_server) -> None:
     """POST /api/models/file: the same import from a form with the file (format from its suffix)."""
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         before = client.get("/api/models").json()
         bad = client.post("/api/models/file", files={"file": ("arm.xml", ARM[:300].encode(), "application/xml")})
         assert bad.status_code == 422 and "line" in bad.json()["message"], bad.text
@@ -126,12 +126,12 @@ def test_an_uploaded_file_is_imported_as_its_text_is(live_server) -> None:
         assert {**model, "name": "typed_arm"} == by_text
 
 
-def test_a_control_graph_runs_on_a_stored_model_by_name(live_server) -> None:
+def test_a_control_graph_runs_on_a_stored_model_by_name(shared_server) -> None:
     """The biped exported to MJCF and imported under another name walks under the SIMBICON graph as the
     built-in does: the graph's names are checked against the stored model, which the job carries inline."""
     from physanim.models import load_model, to_mjcf
 
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         stored = client.post("/api/models", json={"format": "mjcf", "text": to_mjcf(load_model("biped")),
                                                   "name": "biped_copy"})
         assert stored.status_code == 201, stored.text
@@ -151,7 +151,7 @@ def test_a_control_graph_runs_on_a_stored_model_by_name(live_server) -> None:
         assert typo.status_code == 422
 
 
-def test_a_tracking_figure_takes_a_stored_model_by_name(live_server) -> None:
+def test_a_tracking_figure_takes_a_stored_model_by_name(shared_server) -> None:
     """A figure of a tracking scene may name an imported model; the job carries it inline and tracks as the
     built-in it came from does (no contact: the ground does not matter), while a built-in stays a name."""
     import json
@@ -159,7 +159,7 @@ def test_a_tracking_figure_takes_a_stored_model_by_name(live_server) -> None:
     from physanim.models import load_model, to_mjcf
 
     spec = json.loads((Path(__file__).resolve().parents[2] / "examples" / "tracking_reference.json").read_text())
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         stored = client.post("/api/models", json={"format": "mjcf", "text": to_mjcf(load_model("double_pendulum")),
                                                   "name": "pendulum_copy"})
         assert stored.status_code == 201, stored.text
