@@ -36,8 +36,8 @@ def fields(response: httpx.Response) -> list[str]:
     return [d["field"] for d in response.json()["detail"]]
 
 
-def test_a_window_re_solve_leaves_the_rest_of_the_motion(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_a_window_re_solve_leaves_the_rest_of_the_motion(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         first_id, first = solved(client, PENDULUM)
         points = first["control_points"]
         assert len(points["times"]) == 43 and len(points["coordinates"]["hinge"]) == 43
@@ -59,8 +59,8 @@ def test_a_window_re_solve_leaves_the_rest_of_the_motion(live_server) -> None:
         assert "window" in fields(client.post("/api/jobs", json={**edited, "window": {"t0": 0.5, "t1": 1.5}}))
 
 
-def test_a_transition_between_two_jobs_motions(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_a_transition_between_two_jobs_motions(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         near, _ = solved(client, {"kind": "jump", "model": "luxo", "target": {"x": 0.3}})
         far, _ = solved(client, {"kind": "jump", "model": "luxo", "target": {"x": 0.5}})
         spec = {"kind": "transition", "model": "luxo", "duration": 0.6, "steps": 30,
@@ -80,8 +80,8 @@ def test_a_transition_between_two_jobs_motions(live_server) -> None:
         assert "second.job" in fields(client.post("/api/jobs", json={**spec, "second": {"job": "nope", "enter": 0.2}}))
 
 
-def test_the_examples_run_as_they_are(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_the_examples_run_as_they_are(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         for name in ("spacetime_bspline_luxo.json", "transition_hops.json", "transition_walk_squat.json"):
             _, motion = solved(client, json.loads((EXAMPLES / name).read_text()))
             if name.startswith("transition"):

@@ -30,8 +30,8 @@ def finished_motion(client: httpx.Client, spec: dict) -> tuple[dict, dict]:
     return job, client.get(f"/api/jobs/{job['id']}/result").json()
 
 
-def test_a_figure_tracks_another_jobs_motion(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_a_figure_tracks_another_jobs_motion(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         swing_job, swing = finished_motion(client, SWING)
         by_id_job, by_id = finished_motion(client, tracking({"job": swing_job["id"]}))
         samples = {"times": swing["times"], "coordinates": {n: swing["coordinates"][n] for n in ("shoulder", "elbow")}}
@@ -47,8 +47,8 @@ def test_a_figure_tracks_another_jobs_motion(live_server) -> None:
         assert np.max(np.abs(np.asarray(by_id["coordinates"][f"arm.{name}"]) - followed)) < 1e-3
 
 
-def test_a_reference_to_an_unusable_job_is_a_422_at_the_field(live_server) -> None:
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+def test_a_reference_to_an_unusable_job_is_a_422_at_the_field(shared_server) -> None:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         missing = client.post("/api/jobs", json=tracking({"job": "0" * 32}))
         particle_job, _ = finished_motion(client, {"kind": "particle", "steps": 40, "end": 1.0})
         foreign = client.post("/api/jobs", json=tracking({"job": particle_job["id"]}))
@@ -61,11 +61,11 @@ def test_a_reference_to_an_unusable_job_is_a_422_at_the_field(live_server) -> No
     assert "has none of the coordinates of model 'double_pendulum'" in detail["msg"]
 
 
-def test_a_spacetime_result_is_replayed_in_closed_loop_by_its_job_id(live_server) -> None:
+def test_a_spacetime_result_is_replayed_in_closed_loop_by_its_job_id(shared_server) -> None:
     """The acrobot's swing-up (spacetime) replayed by `controller: lqr`: the server copies the Motion's
     coordinates and its actuator's torques (the feed-forward) into the spec, and the replay ends upright."""
     swing_spec = json.loads((EXAMPLES / "spacetime_acrobot.json").read_text())
-    with httpx.Client(base_url=live_server.url, timeout=60) as client:
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
         swing_job, swing = finished_motion(client, swing_spec)
         end = swing["times"][-1]
         spec = {"kind": "tracking", "duration": end + 1.0, "objects": [
