@@ -8,6 +8,7 @@
 // history of jobs is history.js.)
 
 import { api, ApiError, hasResult, isFinished } from './api.js';
+import { failedChecks, failedSentence, limitText, validityFigure, validityRows } from './checks.js';
 import { createProgressChart } from './progresschart.js';
 import { tunedOf, tunedText } from './tuned.js';
 
@@ -27,19 +28,10 @@ const STATUS_WORDS = {
 };
 const KEPT = 8; // finished motions kept in memory for reopening
 
-// A validity figure's name says its unit at its end (docs/studio.md): "resimulated_end_error_m" is
-// "resimulated end error" in m. Longest suffix first, so "_m_s" is a speed, not a length.
-const UNITS = [
-  ['_rad_s', 'rad/s'], ['_m_s', 'm/s'], ['_per_s', '/s'], ['_m', 'm'], ['_s', 's'], ['_rad', 'rad'],
-  ['_deg', '°'], ['_n', 'N'], ['_j', 'J'], ['_w', 'W'], ['_kg', 'kg'], ['_pct', '%'],
-];
-export function validityFigure(key) {
-  const name = String(key);
-  const [suffix, unit] = UNITS.find(([s]) => name.toLowerCase().endsWith(s)) ?? ['', ''];
-  return { label: name.slice(0, name.length - suffix.length).replace(/_/g, ' '), unit };
-}
+export { validityFigure }; // the unit a figure's name ends in, for figures without a check
 
-// One sentence a person can act on: what the solver says about the motion on screen.
+// One sentence a person can act on: what the solver says about the motion on screen, and, for a
+// motion the solver calls good, the server's checks it fails.
 export function verdict(motion) {
   const s = motion?.solver ?? {};
   const status = s.status ?? 'unknown';
@@ -48,8 +40,9 @@ export function verdict(motion) {
   const violated = motion?.violated_constraints ?? [];
   const viol = Number.isFinite(s.constraint_violation) ? `, largest constraint violation ${num(s.constraint_violation)}` : '';
   // A simulation reports steps, not an optimizer's violation: its own words say what it did.
-  if (status === 'succeeded' && !Number.isFinite(s.constraint_violation) && s.return_status) return `Done: ${s.return_status}${time}.`;
-  if (status === 'succeeded') return `Solved${its}${time}${viol}.`;
+  const failed = status === 'succeeded' ? failedSentence(failedChecks(motion)) : '';
+  if (status === 'succeeded' && !Number.isFinite(s.constraint_violation) && s.return_status) return `Done: ${s.return_status}${time}${failed ? `, but ${failed}` : '.'}`;
+  if (status === 'succeeded') return failed ? `Solved${its}${time}, but ${failed}` : `Solved${its}${time}${viol}.`;
   if (status === 'infeasible') {
     return `Not every constraint could be met${its}${time}: ${violated.length ? `${violated.length} violated (listed below)` : `violation ${num(s.constraint_violation)}`}; the motion shown is the solver's last iterate.`;
   }
@@ -92,7 +85,14 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
     if (kept.size > KEPT) kept.delete(kept.keys().next().value);
   }
 
+  // Said in red where a succeeded motion fails a check (the status stays the solver's).
+  function sayVerdict(box, motion) {
+    box.textContent = verdict(motion);
+    box.classList.toggle('check-fail', motion?.solver?.status === 'succeeded' && failedChecks(motion).length > 0);
+  }
+
   function setStatus(status, words) {
+    $('.status-text').classList.remove('check-fail');
     badge.dataset.status = status;
     badge.textContent = status;
     $('.status-text').textContent = words ?? STATUS_WORDS[status] ?? status;
@@ -131,7 +131,7 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
     $('.results-empty').hidden = Boolean(motion) || !$('.progress').hidden;
     if (!motion) { box.hidden = true; said.hidden = true; showTuned(null); return; }
     const s = motion.solver ?? {};
-    said.textContent = verdict(motion);
+    sayVerdict(said, motion);
     said.dataset.status = s.status ?? '';
     said.hidden = false;
     const rows = [
@@ -141,13 +141,18 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
       ['objective', num(s.objective, 6)],
       ['constraint violation', num(s.constraint_violation)],
       ['wall time', `${num(s.wall_time_s, 3)} s`],
-      ...Object.entries(motion.validity ?? {}).map(([k, v]) => {
-        const { label, unit } = validityFigure(k);
-        return [`<span title="${esc(k)}">validity: ${esc(label)}</span>`, `${num(v)}${unit ? ` ${esc(unit)}` : ''}`];
-      }),
     ];
+    // validity rows: the server's unit, limit and verdict (pass, fail, or none: no limit known)
+    const checks = validityRows(motion).map((r) => {
+      const cls = r.passed === true ? 'check-pass' : r.passed === false ? 'check-fail' : 'check-none';
+      const limit = limitText(r);
+      const why = r.passed === false && r.meaning ? `<div class="check-meaning">${esc(r.meaning)}</div>` : '';
+      return `<tr class="validity-row ${cls}" data-figure="${esc(r.figure)}" title="${esc(r.figure)}${r.meaning ? ` (failing means: ${esc(r.meaning)})` : ''}">`
+        + `<th>validity: ${esc(r.label)}</th><td>${num(r.value)}${r.unit ? ` ${esc(r.unit)}` : ''}`
+        + `${limit ? ` <span class="check-limit">${esc(limit)}</span>` : ''}${why}</td></tr>`;
+    }).join('');
     const violated = (motion.violated_constraints ?? []).map((c) => `<li><code>${esc(c.name)}</code>${c.time == null ? '' : ` at t = ${num(c.time, 3)} s`} by ${num(c.size)}</li>`).join('');
-    box.innerHTML = `<table>${rows.map(([k, v]) => `<tr><th>${k}</th><td>${v}</td></tr>`).join('')}</table>`
+    box.innerHTML = `<table>${rows.map(([k, v]) => `<tr><th>${k}</th><td>${v}</td></tr>`).join('')}${checks}</table>`
       + (violated ? `<div class="violated">Violated constraints:<ul>${violated}</ul></div>` : '');
     box.hidden = false;
     showTuned(motion);
@@ -293,7 +298,7 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
   bus.on('motion', ({ motion, job }) => {
     showReport(motion, job);
     // The status line says what the solver says, not only "succeeded".
-    if (current?.id && current.id === job?.id && hasResult(current.status)) $('.status-text').textContent = verdict(motion);
+    if (current?.id && current.id === job?.id && hasResult(current.status)) sayVerdict($('.status-text'), motion);
   });
 
   // A job opened from the history (its motion at hand) or from a URL (follow: still going, or
@@ -330,7 +335,9 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
   // The current job's own status again, after a word about something else (holding, edited).
   function restate() {
     if (!current) return;
-    setStatus(current.status, hasResult(current.status) && kept.has(current.id) ? verdict(kept.get(current.id)) : undefined);
+    const motion = hasResult(current.status) ? kept.get(current.id) : null;
+    setStatus(current.status);
+    if (motion) sayVerdict($('.status-text'), motion);
   }
 
   return {

@@ -23,6 +23,7 @@ import { switchMarks } from './graphlayout.js';
 import { keyframeEdit, keyframeName } from './controlpoints.js';
 import { hasField } from './schemaform.js';
 import { seamMarks } from './composed.js';
+import { violationMarks } from './checks.js';
 import { createGhostView } from './ghostview.js';
 import { createKeys } from './keys.js';
 import { createSideTabs } from './sidetabs.js';
@@ -109,8 +110,8 @@ bus.on('motion', ({ motion }) => {
   const names = Object.keys(motion.bodies ?? {});
   gui.setTrailBodies(names, viewport.trailBodies);
   gui.setGhosts(motion.ghosts ?? []);
-  // a control graph's transitions and a composed motion's seams; none otherwise
-  timeline.setMarks([...switchMarks(motion.graph), ...seamMarks(motion.seams)]);
+  // a control graph's transitions, a composed motion's seams, the instants of violated constraints
+  timeline.setMarks([...switchMarks(motion.graph), ...seamMarks(motion.seams), ...violationMarks(motion.violated_constraints)]);
 });
 const ghosts = createGhostView({ bus, viewport, settings });
 bus.on('time', (t) => { state.time = t; viewport.seek(t); });

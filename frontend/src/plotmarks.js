@@ -1,5 +1,6 @@
 // What a plot draws over its curves, in one layer inside uPlot's plotting area: the seams of a
-// composed motion (labelled vertical lines), the selected spacetime window (a band, and its
+// composed motion (labelled vertical lines), the instants of violated constraints (red lines; the
+// timeline's ticks under them name them and seek), the selected spacetime window (a band, and its
 // preview while shift+dragging), and, on the coordinate plot of a control-point solution, the
 // chosen coordinate's control points and control polygon. A control point is dragged
 // vertically; its release is one call of onKeyframe (the page turns it into one spec edit).
@@ -12,8 +13,9 @@ const MOVED_PX = 2; // a press that moves less is a click, not a drag
 export function createPlotMarks({ onKeyframe = () => {} } = {}) {
   let chart = null;
   let layer = null;
-  // seams: [{time, label}]; window / preview: {t0, t1} | null; points: {coordinate, list, color, editable} | null
-  const marks = { seams: [], window: null, preview: null, points: null };
+  // seams: [{time, label}]; violations: [{time, title}]; window / preview: {t0, t1} | null;
+  // points: {coordinate, list, color, editable} | null
+  const marks = { seams: [], violations: [], window: null, preview: null, points: null };
   let drag = null; // {index, y0, value}
 
   function attach(u) {
@@ -43,6 +45,10 @@ export function createPlotMarks({ onKeyframe = () => {} } = {}) {
       const px = x(s.time);
       if (px < -1 || px > w + 1) continue;
       html += `<div class="seam-line" style="left:${px}px" data-time="${s.time}"><span class="seam-label">${esc(s.label)}</span></div>`;
+    }
+    for (const v of marks.violations) {
+      const px = x(v.time);
+      if (px >= -1 && px <= w + 1) html += `<div class="violation-line" style="left:${px}px" data-time="${v.time}" title="${esc(v.title)}"></div>`;
     }
     layer.innerHTML = html + pointsSvg(w, h);
   }

@@ -11,6 +11,7 @@ import { sampleSeries } from './playback.js';
 import { createPlotMarks } from './plotmarks.js';
 import { controlPointCoordinates, controlPoints, valueExtent } from './controlpoints.js';
 import { ghostSeries } from './composed.js';
+import { violationMarks } from './checks.js';
 import { clampWindow } from './spacewindow.js';
 
 const PALETTE = ['#ffb454', '#6cb6ff', '#5fd38d', '#f47c7c', '#c79bff', '#4dd4d4', '#e6d36a', '#ff8ad8'];
@@ -194,10 +195,11 @@ export function createPlots(el, { bus, settings = {}, onSeek, onWindow, canWindo
     el.dataset.count = String(Object.keys(mine.contacts).length ? 3 : 2);
     drawPicker();
     const points = pointsOf ? controlPoints(motion, pointsOf) : [];
+    const violations = violationMarks(motion.violated_constraints);
     for (const [k, chart] of Object.entries(charts)) {
       const other = theirs ? resampled(motion.times, compared, Object.fromEntries(Object.keys(mine[k]).map((n) => [n, theirs[k][n]]))) : {};
       const shown = k === 'coordinates' && points.length ? points : null;
-      chart.marks.set({ seams: motion.seams ?? [], points: null });
+      chart.marks.set({ seams: motion.seams ?? [], violations, points: null });
       chart.setSeries(motion.times, mine[k], other, ghosts[k], shown && valueExtent(shown));
       if (shown) chart.marks.set({ points: { coordinate: pointsOf, list: shown, color: chart.colourOf(pointsOf), editable: canKeyframe() } });
     }

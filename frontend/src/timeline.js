@@ -2,8 +2,9 @@
 // it while playing (as a viewport animator, so frames stop when playback stops) and announces
 // every move on the bus as `time`; the viewport and the plots follow. Under the scrubber, the
 // spec's phases (phasestrip.js) on the same time axis, marks at moments of the motion (a control
-// graph's transitions, named on hover; a composed motion's seams, named always) that seek on a
-// click, and the spacetime window a drag selects (windowstrip.js).
+// graph's transitions, named on hover; a composed motion's seams, named always; violated
+// constraints, red, named on hover) that seek on a click, and the spacetime window a drag selects
+// (windowstrip.js).
 
 import { sampleIndex, sampleSeries, timeRange } from './playback.js';
 import { createPhaseStrip } from './phasestrip.js';
@@ -145,14 +146,14 @@ export function createTimeline(el, { bus, viewport, settings, onPhaseEdit = () =
     setTime(motion.times[j]);
   }
 
-  // marks: [{time, label, title, color}]; drawn as ticks in percent of the motion's span.
+  // marks: [{time, label, title, color, kind}]; drawn as ticks in percent of the motion's span.
   let marks = [];
   function drawMarks() {
     const span = range.end - range.start;
     const shown = span > 0 ? marks.filter((m) => m.time >= range.start && m.time <= range.end) : [];
     markTrack.hidden = shown.length === 0;
     markTrack.innerHTML = shown.map((m) => `
-      <div class="time-mark${m.kind === 'seam' ? ' seam' : ''}" style="left:${(100 * (m.time - range.start)) / span}%;--mark-color:${esc(m.color ?? '#ffb454')}"
+      <div class="time-mark${m.kind ? ` ${esc(m.kind)}` : ''}" style="left:${(100 * (m.time - range.start)) / span}%;--mark-color:${esc(m.color ?? '#ffb454')}"
            data-time="${m.time}" title="${esc(m.title ?? m.label)}"><span class="mark-label">${esc(m.label)}</span></div>`).join('');
   }
   markTrack.addEventListener('click', (e) => {

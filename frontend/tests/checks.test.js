@@ -1,0 +1,44 @@
+// The server's validity checks as the page says them: rows with unit, limit and verdict, the verdict's
+// tail for a succeeded motion that fails one, and violated constraints as timeline marks.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { failedSentence, failedChecks, limitText, validityRows, violationMarks } from '../src/checks.js';
+import { verdict } from '../src/jobs.js';
+
+const failing = {
+  figure: 'resimulated_end_error_m', label: 'resimulated end error', value: 0.27, unit: 'm', limit: 0.05,
+  bad: 'above', passed: false, meaning: 'misses the end',
+};
+const motion = (checks) => ({
+  solver: { status: 'succeeded', iterations: 23, wall_time_s: 0.41, constraint_violation: 1e-9 },
+  validity: { resimulated_end_error_m: 0.27, dynamics_residual_N: 1e-12, old_m_s: 2 },
+  checks,
+});
+
+test('rows take the server\'s unit and verdict, and guess the unit only without a check', () => {
+  const rows = validityRows(motion([failing, { figure: 'dynamics_residual_N', label: 'dynamics residual', value: 1e-12, unit: 'N', limit: 1e-6, bad: 'above', passed: true, meaning: '' }]));
+  assert.deepEqual(rows.map((r) => [r.figure, r.unit, r.passed]), [
+    ['resimulated_end_error_m', 'm', false], ['dynamics_residual_N', 'N', true], ['old_m_s', 'm/s', null]]);
+  assert.equal(limitText(rows[0]), '≤ 0.05 m');
+  assert.equal(limitText({ limit: 1, bad: 'below', unit: '' }), '≥ 1');
+  assert.equal(limitText(rows[2]), '');
+});
+
+test('a succeeded motion that fails a check says so in its verdict', () => {
+  assert.equal(verdict(motion([failing])),
+    'Solved in 23 iterations (0.41 s), but 1 check failed: resimulated end error 0.27 m is over its 0.05 m limit.');
+  assert.match(verdict(motion([])), /^Solved in 23 iterations \(0\.41 s\), largest constraint violation 1\.00e-9\.$/);
+  const sim = { ...motion([{ ...failing, figure: 'arrived', label: 'arrived', value: 0, unit: '', limit: 1, bad: 'below' }]), validity: { arrived: 0 }, solver: { status: 'succeeded', return_status: 'completed 10 steps', wall_time_s: 0.25 } };
+  assert.equal(verdict(sim), 'Done: completed 10 steps (0.25 s), but 1 check failed: arrived 0 is under its 1 limit.');
+  const three = [failing, failing, failing];
+  assert.match(failedSentence(three), /^3 checks failed: .*; and 1 more \(Results tab\)\.$/);
+  assert.equal(failedChecks(motion([])).length, 0);
+});
+
+test('violated constraints with a time become red marks, one per instant', () => {
+  const marks = violationMarks([{ name: 'C x', time: 0.5, size: 1.0 }, { name: 'D x', time: 0.5, size: 2e-4 },
+    { name: 'B x', time: 1.0, size: 1.85 }, { name: 'whole', time: null, size: 3 }]);
+  assert.deepEqual(marks.map((m) => [m.time, m.kind]), [[0.5, 'violation'], [1.0, 'violation']]);
+  assert.match(marks[0].title, /C x by 1, D x by 2\.00e-4/);
+  assert.equal(marks[1].label, 'B x by 1.85');
+});
