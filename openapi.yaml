@@ -6636,6 +6636,16 @@ components:
           title: Meaning
           description: what failing means, in a sentence
           default: ''
+        severity:
+          anyOf:
+          - type: string
+            enum:
+            - fail
+            - warn
+          - type: 'null'
+          title: Severity
+          description: 'with a limit: ''fail'' (the motion is not what it claims) or ''warn'' (expected
+            in some settings; `meaning` says what to do)'
       type: object
       required:
       - figure

@@ -35,7 +35,12 @@ export function validityRows(motion) {
 // "≤ 0.01 m": the side of the limit that passes.
 export const limitText = (row) => (row.limit == null ? '' : `${row.bad === 'below' ? '≥' : '≤'} ${withUnit(row.limit, row.unit)}`);
 
-export const failedChecks = (motion) => validityRows(motion).filter((r) => r.passed === false);
+// A row past its limit is a failure, or a warning where the server says its excess is expected in
+// some settings (severity 'warn': its meaning says what to do; amber, not red).
+const isWarning = (r) => r.passed === false && r.severity === 'warn';
+export const failedChecks = (motion) => validityRows(motion).filter((r) => r.passed === false && !isWarning(r));
+export const warnedChecks = (motion) => validityRows(motion).filter(isWarning);
+export const rowClass = (r) => (r.passed === true ? 'check-pass' : isWarning(r) ? 'check-warn' : r.passed === false ? 'check-fail' : 'check-none');
 
 // "resimulated end error 0.27 m is over its 0.05 m limit"
 export function failureWords(row) {
@@ -48,6 +53,12 @@ export function failedSentence(failed) {
   const named = failed.slice(0, 2).map(failureWords).join('; ');
   const more = failed.length > 2 ? `; and ${failed.length - 2} more (Results tab)` : '';
   return `${failed.length} check${failed.length === 1 ? '' : 's'} failed: ${named}${more}.`;
+}
+
+// The tail of a succeeded job's verdict for warnings only: "1 warning: ... limit."
+export function warnedSentence(warned) {
+  if (!warned.length) return '';
+  return `${warned.length} warning${warned.length === 1 ? '' : 's'}: ${warned.slice(0, 2).map(failureWords).join('; ')}${warned.length > 2 ? `; and ${warned.length - 2} more (Results tab)` : ''}.`;
 }
 
 // Violated constraints with a time, as timeline marks (timeline.js): one red tick per instant, the

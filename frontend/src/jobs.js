@@ -8,7 +8,7 @@
 // history of jobs is history.js.)
 
 import { api, ApiError, hasResult, isFinished } from './api.js';
-import { failedChecks, failedSentence, limitText, validityFigure, validityRows } from './checks.js';
+import { failedChecks, failedSentence, limitText, rowClass, validityFigure, validityRows, warnedChecks, warnedSentence } from './checks.js';
 import { createProgressChart } from './progresschart.js';
 import { tunedOf, tunedText } from './tuned.js';
 
@@ -40,9 +40,12 @@ export function verdict(motion) {
   const violated = motion?.violated_constraints ?? [];
   const viol = Number.isFinite(s.constraint_violation) ? `, largest constraint violation ${num(s.constraint_violation)}` : '';
   // A simulation reports steps, not an optimizer's violation: its own words say what it did.
+  // a failure outweighs a warning: the tail names the failures, or else the warnings
   const failed = status === 'succeeded' ? failedSentence(failedChecks(motion)) : '';
-  if (status === 'succeeded' && !Number.isFinite(s.constraint_violation) && s.return_status) return `Done: ${s.return_status}${time}${failed ? `, but ${failed}` : '.'}`;
-  if (status === 'succeeded') return failed ? `Solved${its}${time}, but ${failed}` : `Solved${its}${time}${viol}.`;
+  const warned = status === 'succeeded' && !failed ? warnedSentence(warnedChecks(motion)) : '';
+  const tail = failed ? `, but ${failed}` : warned ? `, with ${warned}` : '';
+  if (status === 'succeeded' && !Number.isFinite(s.constraint_violation) && s.return_status) return `Done: ${s.return_status}${time}${tail || '.'}`;
+  if (status === 'succeeded') return tail ? `Solved${its}${time}${tail}` : `Solved${its}${time}${viol}.`;
   if (status === 'infeasible') {
     return `Not every constraint could be met${its}${time}: ${violated.length ? `${violated.length} violated (listed below)` : `violation ${num(s.constraint_violation)}`}; the motion shown is the solver's last iterate.`;
   }
@@ -88,11 +91,14 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
   // Said in red where a succeeded motion fails a check (the status stays the solver's).
   function sayVerdict(box, motion) {
     box.textContent = verdict(motion);
-    box.classList.toggle('check-fail', motion?.solver?.status === 'succeeded' && failedChecks(motion).length > 0);
+    const succeeded = motion?.solver?.status === 'succeeded';
+    const failing = succeeded && failedChecks(motion).length > 0;
+    box.classList.toggle('check-fail', failing);
+    box.classList.toggle('check-warn', succeeded && !failing && warnedChecks(motion).length > 0);
   }
 
   function setStatus(status, words) {
-    $('.status-text').classList.remove('check-fail');
+    $('.status-text').classList.remove('check-fail', 'check-warn');
     badge.dataset.status = status;
     badge.textContent = status;
     $('.status-text').textContent = words ?? STATUS_WORDS[status] ?? status;
@@ -144,7 +150,7 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
     ];
     // validity rows: the server's unit, limit and verdict (pass, fail, or none: no limit known)
     const checks = validityRows(motion).map((r) => {
-      const cls = r.passed === true ? 'check-pass' : r.passed === false ? 'check-fail' : 'check-none';
+      const cls = rowClass(r);
       const limit = limitText(r);
       const why = r.passed === false && r.meaning ? `<div class="check-meaning">${esc(r.meaning)}</div>` : '';
       return `<tr class="validity-row ${cls}" data-figure="${esc(r.figure)}" title="${esc(r.figure)}${r.meaning ? ` (failing means: ${esc(r.meaning)})` : ''}">`

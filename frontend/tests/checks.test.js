@@ -2,7 +2,7 @@
 // tail for a succeeded motion that fails one, and violated constraints as timeline marks.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { failedSentence, failedChecks, limitText, validityRows, violationMarks } from '../src/checks.js';
+import { failedSentence, failedChecks, limitText, rowClass, validityRows, violationMarks, warnedChecks } from '../src/checks.js';
 import { verdict } from '../src/jobs.js';
 
 const failing = {
@@ -33,6 +33,19 @@ test('a succeeded motion that fails a check says so in its verdict', () => {
   const three = [failing, failing, failing];
   assert.match(failedSentence(three), /^3 checks failed: .*; and 1 more \(Results tab\)\.$/);
   assert.equal(failedChecks(motion([])).length, 0);
+});
+
+test('a check past a warning\'s limit is amber and said as a warning, and a failure outweighs it', () => {
+  const warning = { ...failing, figure: 'resimulated_motion_end_error_m', label: 'resimulated motion end error', severity: 'warn' };
+  const m = { ...motion([warning]), validity: { resimulated_motion_end_error_m: 0.27 } };
+  assert.equal(failedChecks(m).length, 0);
+  assert.equal(warnedChecks(m).length, 1);
+  assert.equal(rowClass(validityRows(m)[0]), 'check-warn');
+  assert.equal(rowClass({ ...failing, severity: 'fail' }), 'check-fail');
+  assert.equal(verdict(m),
+    'Solved in 23 iterations (0.41 s), with 1 warning: resimulated motion end error 0.27 m is over its 0.05 m limit.');
+  const both = { ...motion([failing, warning]), validity: { resimulated_end_error_m: 0.27, resimulated_motion_end_error_m: 0.27 } };
+  assert.match(verdict(both), /, but 1 check failed: resimulated end error/);
 });
 
 test('violated constraints with a time become red marks, one per instant', () => {

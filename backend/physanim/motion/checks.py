@@ -28,6 +28,9 @@ class Limit:
     limit: float
     bad: Literal["above", "below"]
     meaning: str
+    # "warn": a figure whose excess is expected of a correct solve in some settings and tells the user
+    # something to do, not that the solve is wrong (the page says it in amber, not red)
+    severity: Literal["fail", "warn"] = "fail"
 
 
 GENERALIZED = "N m or N"  # a generalized force: torque at a hinge, force along a slide or a free base's axis
@@ -69,10 +72,13 @@ LIMITS: tuple[Limit, ...] = (
           "the flight replayed from its take-off lands more than 1 cm from the target"),
     Limit("resimulated_flight_base_error_m", "m", REPLAY_M, "above",
           "the flight replayed from its take-off ends more than 1 cm from the planned base position"),
-    # the whole jump replayed open loop from the start (a spring-damper ground under the stances), held to
-    # the same 1 cm as its flight: the planned landing is only physical if the replay gets there too
+    # the whole jump replayed open loop from the start on the spring-damper ground: spacetime/luxo.py
+    # says this drifts ("large; reported, not asserted": open-loop torques on a compliant floor, the
+    # default example ends 0.27 m off), so an excess is a warning with the remedy, not a failed solve
     Limit("resimulated_motion_end_error_m", "m", REPLAY_M, "above",
-          "the jump's own torques, replayed from the start, end more than 1 cm from the target"),
+          "the jump's own torques, replayed open loop from the start on the compliant floor, end more than "
+          "1 cm from the target (open-loop replays drift); a tracking job with controller lqr and reference "
+          "{job: this job's id} replays it in closed loop", severity="warn"),
     # the planned landing itself: within 1e-6 in tests/unit/spacetime/test_luxo_jump.py, held to the
     # replayed landing's 1 cm here (a solver's success meets it by far)
     Limit("landing_error_m", "m", REPLAY_M, "above", "the jump lands more than 1 cm from its target"),
@@ -133,7 +139,7 @@ def judge_one(figure: str, value: float) -> ValidityCheck:
     # at the limit passes; NaN compares false both ways, so it is caught apart
     passed = math.isfinite(value) and (value <= c.limit if c.bad == "above" else value >= c.limit)
     return ValidityCheck(figure=figure, label=label, value=value, unit=c.unit, limit=c.limit, bad=c.bad,
-                         passed=passed, meaning=c.meaning)
+                         passed=passed, meaning=c.meaning, severity=c.severity)
 
 
 def judge(validity: dict[str, float]) -> list[ValidityCheck]:

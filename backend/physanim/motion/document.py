@@ -67,6 +67,9 @@ class ValidityCheck(BaseModel):
     bad: Literal["above", "below"] | None = Field(default=None, description="which side of `limit` fails")
     passed: bool | None = Field(default=None, description="None when there is no limit to judge by")
     meaning: str = Field(default="", description="what failing means, in a sentence")
+    severity: Literal["fail", "warn"] | None = Field(
+        default=None, description="with a limit: 'fail' (the motion is not what it claims) or 'warn' (expected "
+                                  "in some settings; `meaning` says what to do)")
 
 
 class GraphEdge(BaseModel):

@@ -48,6 +48,15 @@ def test_an_unknown_figure_gets_its_unit_and_no_verdict() -> None:
         assert (c.unit, c.limit, c.bad, c.passed, c.meaning) == (unit, None, None, None, ""), figure
 
 
+def test_an_open_loop_replays_drift_is_a_warning_that_names_the_closed_loop_replay() -> None:
+    """spacetime/luxo.py: the whole jump replayed open loop drifts on the compliant floor (reported, not
+    asserted), so its excess warns rather than fails; the planned landing itself still fails."""
+    drift, landing = judge_one("resimulated_motion_end_error_m", 0.27), judge_one("landing_error_m", 0.27)
+    assert (drift.passed, drift.severity) == (False, "warn") and "controller lqr" in drift.meaning
+    assert (landing.passed, landing.severity) == (False, "fail")
+    assert judge_one("lamp.rms_error_rad", 1.0).severity is None  # no limit, no severity
+
+
 def test_a_figure_that_is_no_number_fails_its_limit() -> None:
     assert judge_one("equations_of_motion_residual", math.nan).passed is False
 
