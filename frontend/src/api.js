@@ -101,6 +101,7 @@ export const api = {
   tasks: () => request('GET', '/api/tasks'),
   models,
   model: (name) => request('GET', `/api/models/${encodeURIComponent(name)}`),
+  graphs: () => request('GET', '/api/graphs'),
   cancel: (id) => request('POST', `/api/jobs/${encodeURIComponent(id)}/cancel`),
 
   // Follows a job's events: onProgress(progress) per `progress` event, onJob(job) for a

@@ -1,9 +1,14 @@
 // The spec as a form, generated from the kind's JSON schema (schemaform.js). Every committed
 // field change is handed to `onEdit({path: value}, label)`, which makes it one undoable command;
 // the form itself never keeps a spec of its own: setSpec() redraws it from the current one.
-// The server's 422 details appear in words under the field they name.
+// The server's 422 details appear in words under the field they name. Coordinate maps are rows
+// of the spec's model (formcoords.js); lists of objects are collapsible items with a shape picker
+// for a union; a model is picked by name; a control graph's preset is shown by its name.
 
-import { childNode, defaultValue, isNumberList, isNumeric, parseField, placeErrors } from './schemaform.js';
+import { childNode, defaultValue, isNumberList, isNumeric, parseField, placeErrors, variantOf } from './schemaform.js';
+import { coordsHtml, wireCoords } from './formcoords.js';
+import { itemSummary, newItem } from './formitems.js';
+import { modelNameFor } from './coordfields.js';
 
 const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const join = (path, key) => (path === '' ? String(key) : `${path}.${key}`);
@@ -17,13 +22,20 @@ function boundsText(n) {
 
 const show = (v) => (v === null || v === undefined ? '' : String(v));
 
-export function createSpecForm(el, { onEdit }) {
+// resources: {modelDoc(name) -> the full model or undefined (asked for, then refresh()), models()
+// -> names the server lists, presets() -> [{name, model}] of control-graph presets}.
+export function createSpecForm(el, { onEdit, resources = {} }) {
+  const modelDoc = resources.modelDoc ?? (() => undefined);
+  const modelNames = resources.models ?? (() => []);
+  const presets = resources.presets ?? (() => []);
   el.classList.add('spec-form');
   let model = null;
   let skip = new Set(); // top-level fields other controls edit (the model picker's "model", the timeline's "window")
   let spec = {};
   let serverErrors = null;
   const localErrors = new Map(); // path -> message for text that could not be read at all
+  const coordRows = new Map();   // coordinate map path -> the rows drawn for it
+  const collapsed = new Set();   // list item paths folded shut, kept across redraws
 
   function leafInput(node, path, value) {
     const id = fieldId(path);
@@ -63,10 +75,13 @@ export function createSpecForm(el, { onEdit }) {
 
   function group(node, path, value) {
     const off = value === null || value === undefined;
+    if (node.type === 'coords' && !off) return coordsGroup(node, path, value);
+    if (node.type === 'object' && typeof value === 'string') return presetRow(node, path, value);
     const head = node.nullable ? toggle(node, path, value) : `<span class="group-title" title="${esc(node.description)}">${esc(node.label)}</span>`;
     let body = '';
     if (!off) {
       if (node.type === 'object') body = objectFields(node, path, value);
+      else if (node.type === 'variant') body = variantFields(node, path, value);
       else body = arrayItems(node, path, value);
     }
     return `<fieldset class="group" data-field="${esc(path)}" data-type="${node.type}"><legend>${head}</legend>${body}
@@ -91,26 +106,84 @@ export function createSpecForm(el, { onEdit }) {
     const items = Array.isArray(value) ? value : [];
     if (node.prefix) return `<div class="tuple">${node.prefix.map((p, i) => leafOrGroup(p, join(path, i), items[i])).join('')}</div>`;
     const canRemove = items.length > node.minItems;
-    let html = items.map((v, i) => `<div class="item"><div class="item-head"><span>${i + 1}</span>${canRemove ? `<button type="button" class="link" data-remove="${esc(path)}" data-index="${i}" aria-label="remove item ${i + 1} of ${esc(path)}">remove</button>` : ''}</div>
-      ${render(childNode(node, i), join(path, i), v)}</div>`).join('');
-    if (items.length < node.maxItems) html += `<button type="button" data-add-item="${esc(path)}">add ${esc(node.label)}</button>`;
+    const isGroup = (n) => n.type === 'object' || n.type === 'variant';
+    let html = items.map((v, i) => {
+      const p = join(path, i);
+      const child = childNode(node, i, v);
+      const remove = canRemove ? `<button type="button" class="link" data-remove="${esc(path)}" data-index="${i}" aria-label="remove item ${i + 1} of ${esc(path)}">remove</button>` : '';
+      if (!isGroup(child)) return `<div class="item"><div class="item-head"><span>${i + 1}</span>${remove}</div>${render(child, p, v)}</div>`;
+      // An object item folds to one line (what it is and its name), so a long list stays readable.
+      return `<details class="item" data-item="${esc(p)}" ${collapsed.has(p) ? '' : 'open'}><summary class="item-head"><span>${i + 1}</span>
+        <span class="item-summary">${esc(itemSummary(child, v))}</span>${remove}</summary>${render(child, p, v)}</details>`;
+    }).join('');
+    if (items.length < node.maxItems) {
+      const pick = node.items.type === 'variant'
+        ? `<select data-add-type="${esc(path)}" aria-label="type of the new item of ${esc(path)}">${node.items.variants.map((v) => `<option value="${esc(v.value)}">${esc(v.value)}</option>`).join('')}</select>` : '';
+      html += `<div class="row add-row">${pick}<button type="button" data-add-item="${esc(path)}">add ${esc(node.label)}</button></div>`;
+    }
     return html;
   }
 
+  // A union of object shapes: which one (its tag) and that shape's fields.
+  function variantFields(node, path, value) {
+    const v = variantOf(node, value);
+    const options = node.variants.map((x) => `<option value="${esc(JSON.stringify(x.value))}" ${x === v ? 'selected' : ''}>${esc(x.value)}</option>`).join('');
+    const tagPath = join(path, node.tag);
+    const pick = `<div class="field" data-field="${esc(tagPath)}" data-type="variant"><label for="${fieldId(tagPath)}">${esc(node.tag)}</label>
+      <div class="field-input"><select id="${fieldId(tagPath)}" data-variant="${esc(path)}" aria-label="${esc(tagPath)}">${options}</select></div><div class="field-error" role="alert" hidden></div></div>`;
+    const fields = { ...v.node, fields: v.node.fields.filter((f) => f.key !== node.tag) };
+    return pick + objectFields(fields, path, value);
+  }
+
+  function coordsGroup(node, path, value) {
+    const name = modelNameFor(spec, path, presets());
+    const doc = name ? modelDoc(name) ?? null : null;
+    const { rows, html } = coordsHtml(node, path, value, doc, { modelName: name, titled: !node.nullable });
+    coordRows.set(path, rows);
+    const head = node.nullable ? `<legend>${toggle(node, path, value)}</legend>` : '';
+    return `<fieldset class="group coords" data-field="${esc(path)}" data-type="coords">${head}${html}<div class="field-error" role="alert" hidden></div></fieldset>`;
+  }
+
+  // An object given by a name (a control graph's preset): the name, picked among the presets.
+  function presetRow(node, path, value) {
+    const names = presets().map((p) => p.name);
+    const all = names.includes(value) ? names : [value, ...names];
+    const input = `<select id="${fieldId(path)}" data-preset="${esc(path)}" aria-label="${esc(path)} preset">${all.map((n) => `<option value="${esc(n)}" ${n === value ? 'selected' : ''}>${esc(n)}</option>`).join('')}</select>`;
+    return `${row({ ...node, label: `${node.label} (preset)` }, path, value, input)}`;
+  }
+
+  // A model by name (a select of the server's models) or inline (JSON text).
+  function modelRow(node, path, value) {
+    const names = modelNames();
+    if (typeof value === 'object' && value !== null) return row({ ...node, type: 'json', label: `${node.label} (inline)` }, path, value);
+    if (!names.length) return row({ ...node, type: 'string' }, path, value);
+    const all = value && !names.includes(value) ? [value, ...names] : names;
+    const input = `<select id="${fieldId(path)}" data-model-name="${esc(path)}" aria-label="${esc(path)}">${value ? '' : '<option value="" selected>(pick a model)</option>'}${all.map((n) => `<option value="${esc(n)}" ${n === value ? 'selected' : ''}>${esc(n)}</option>`).join('')}</select>`;
+    return row(node, path, value, input);
+  }
+
   function leafOrGroup(node, path, value) {
-    return node.type === 'object' || (node.type === 'array' && !isNumberList(node)) ? group(node, path, value) : row(node, path, value);
+    if (node.type === 'modelref') return modelRow(node, path, value);
+    // A map the spec leaves out is still its model's rows (their defaults as placeholders).
+    if (node.type === 'coords') return value == null && node.nullable ? group(node, path, value) : coordsGroup(node, path, value ?? {});
+    return node.type === 'object' || node.type === 'variant' || (node.type === 'array' && !isNumberList(node)) ? group(node, path, value) : row(node, path, value);
   }
 
   function render(node, path, value, removable = false) {
     const html = leafOrGroup(node, path, value);
-    return removable ? html.replace('</label>', ` <button type="button" class="link" data-remove-key="${esc(path)}">remove</button></label>`) : html;
+    if (!removable) return html;
+    // The remove button goes in the entry's own label (a group's legend), not a field inside it.
+    const button = ` <button type="button" class="link" data-remove-key="${esc(path)}">remove</button>`;
+    return html.startsWith('<fieldset') ? html.replace('</legend>', `${button}</legend>`) : html.replace('</label>', `${button}</label>`);
   }
 
   function draw() {
     if (!model) { el.innerHTML = '<div class="muted">No schema for this kind.</div>'; return; }
-    const focused = document.activeElement?.closest?.('.spec-form') === el ? document.activeElement.dataset.path : null;
+    // Focus survives the redraw an edit causes (every input has a unique aria-label).
+    const focused = document.activeElement?.closest?.('.spec-form') === el ? document.activeElement.getAttribute('aria-label') : null;
+    coordRows.clear();
     el.innerHTML = `<div class="form-errors" role="alert" hidden></div>${objectFields(model, '', spec)}`;
-    if (focused) el.querySelector(`[data-path="${CSS.escape(focused)}"]`)?.focus();
+    if (focused) el.querySelector(`[aria-label="${CSS.escape(focused)}"]`)?.focus();
     applyErrors();
   }
 
@@ -134,20 +207,46 @@ export function createSpecForm(el, { onEdit }) {
     top.textContent = unplaced.join('; ');
   }
 
+  const valueOf = (path) => path.split('.').reduce((v, k) => (v == null ? undefined : v[k]), spec);
   const nodeOf = (path) => {
     let node = model;
-    for (const k of path.split('.')) node = node && childNode(node, k);
+    const parts = path.split('.');
+    parts.forEach((k, i) => { node = node && childNode(node, k, valueOf(parts.slice(0, i).join('.'))); });
     return node;
   };
-  const valueOf = (path) => path.split('.').reduce((v, k) => (v == null ? undefined : v[k]), spec);
 
   function commit(path, value, label = `set ${path}`) {
     localErrors.delete(path);
     onEdit({ [path]: value }, label);
   }
 
+  wireCoords(el, {
+    rowsAt: (path) => coordRows.get(path), valueOf, nodeOf, commit,
+    setError(path, msg) { if (msg) localErrors.set(path, msg); else localErrors.delete(path); applyErrors(); },
+  });
+  el.addEventListener('toggle', (e) => {
+    const p = e.target.dataset?.item;
+    if (p === undefined) return;
+    if (e.target.open) collapsed.delete(p); else collapsed.add(p);
+  }, true);
+
   el.addEventListener('change', (e) => {
     const t = e.target;
+    if (t.dataset.variant !== undefined) { // another shape: its defaults, keeping the item's name
+      const path = t.dataset.variant;
+      const node = nodeOf(path);
+      const old = valueOf(path) ?? {};
+      const v = node.variants.find((x) => JSON.stringify(x.value) === t.value);
+      const next = defaultValue({ ...v.node, required: true });
+      if (old.name && 'name' in next) next.name = old.name;
+      commit(path, next, `${path} as ${v.value}`);
+      return;
+    }
+    if (t.dataset.preset !== undefined || t.dataset.modelName !== undefined) {
+      const path = t.dataset.preset ?? t.dataset.modelName;
+      if (t.value && t.value !== valueOf(path)) commit(path, t.value);
+      return;
+    }
     if (t.dataset.toggle !== undefined) {
       const path = t.dataset.toggle;
       commit(path, t.checked ? defaultValue({ ...nodeOf(path), hasDefault: false, nullable: false }) : null, `${t.checked ? 'set' : 'clear'} ${path}`);
@@ -173,8 +272,9 @@ export function createSpecForm(el, { onEdit }) {
       const path = b.dataset.addItem;
       const node = nodeOf(path);
       const list = valueOf(path) ?? [];
-      const next = list.length ? structuredClone(list.at(-1)) : defaultValue({ ...node.items, hasDefault: node.items.hasDefault });
-      commit(path, [...list, next], `add to ${path}`);
+      const variant = el.querySelector(`[data-add-type="${CSS.escape(path)}"]`)?.value ?? null;
+      const next = newItem(node, list, { variant, models: modelNames() });
+      commit(path, [...list, next], `add ${variant ?? 'item'} to ${path}`);
     } else if (b.dataset.remove !== undefined) {
       const path = b.dataset.remove;
       const list = valueOf(path) ?? [];
@@ -204,6 +304,8 @@ export function createSpecForm(el, { onEdit }) {
     setModel(m, skipKeys = null) { model = m; skip = new Set([skipKeys].flat().filter(Boolean)); localErrors.clear(); serverErrors = null; draw(); },
     get model() { return model; },
     setSpec(s) { spec = s ?? {}; draw(); },
+    // A model or the presets arrived (resources): the rows that wait for them are drawn again.
+    refresh() { draw(); },
     // detail: the server's 422 list ({loc, field, msg}); null clears.
     showErrors(detail) { serverErrors = detail ?? null; if (!detail) localErrors.clear(); applyErrors(); },
     fieldError: (path) => el.querySelector(`[data-field="${CSS.escape(path)}"] > .field-error`)?.textContent ?? null,

@@ -16,6 +16,7 @@ import { createPosePanel } from './posepanel.js';
 import { createGui } from './gui.js';
 import { RESULT_FORMATS, createExporters } from './exporters.js';
 import { createSession } from './session.js';
+import { api } from './api.js';
 import { createGraphView } from './graphview.js';
 import { createNetworkView } from './networkview.js';
 import { createSkin } from './skin.js';
@@ -67,6 +68,8 @@ const task = createTaskPanel($('task'), {
   onEdit: edit,
   onSolve: () => session.solveFromPanel(),
   defaultSpec: () => session.defaultFor(state.spec.kind),
+  loadModel: (name) => api.model(name),
+  loadPresets: () => api.graphs(),
 });
 // A control graph's picture; its edits replace the spec (a preset's name becomes its data).
 const graphView = createGraphView($('graph'), { bus, getSpec: () => state.spec, commit: (spec, label) => commands.execute(replaceSpec(store, spec, label)) });

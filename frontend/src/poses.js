@@ -16,10 +16,12 @@ const TIME_KEYS = ['time', 't', 'at'];
 const join = (path, key) => (path === '' ? String(key) : `${path}.${key}`);
 const QUATERNION = /_q[wxyz]$/; // a ball or free joint's quaternion: not a slider's business
 
-const numbersObject = (n) => n?.type === 'object' && (isNumeric(n.values) || (n.fields.length > 0 && n.fields.every(isNumeric)));
+// A coordinate map (schemaform's 'coords': a dict of numbers by coordinate name) is one too; one
+// that also takes a list (q0) is an initial state, not a keyframe, as before.
+const numbersObject = (n) => (n?.type === 'coords' && !n.acceptsList) || (n?.type === 'object' && (isNumeric(n.values) || (n.fields.length > 0 && n.fields.every(isNumeric))));
 
 function poseOf(node, path, value, label, time = null, timePath = null) {
-  return { label, path, node, time, timePath, keys: Object.keys(value ?? {}), fixed: node.fields.filter(isNumeric).map((f) => f.key), open: isNumeric(node.values) };
+  return { label, path, node, time, timePath, keys: Object.keys(value ?? {}), fixed: (node.fields ?? []).filter(isNumeric).map((f) => f.key), open: isNumeric(node.values) };
 }
 
 // [{label, path, node, time, timePath, keys, fixed, open}] for every pose in the spec.

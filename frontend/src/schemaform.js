@@ -73,6 +73,12 @@ function build(root, raw, key, depth) {
     const branches = union.map((b) => deref(root, b));
     const some = branches.filter((b) => !isNull(b));
     node.nullable = some.length < branches.length;
+    const coords = coordinateMap(root, key, node.description, some);
+    if (coords) return { ...node, ...coords, unit: '' };
+    const variants = some.length > 1 && depth <= MAX_DEPTH ? variantsOf(root, s, some, depth) : null;
+    if (variants) return { ...node, type: 'variant', ...variants };
+    // A model by name or inline: a picker of names, with the inline model as JSON text.
+    if (key === 'model' && some.some((b) => b.type === 'string')) return { ...node, type: 'modelref', first: { key, type: 'string', hasDefault: false } };
     // Several shapes: JSON text, starting (when a default is needed) from the first shape's.
     if (some.length !== 1) return { ...node, type: 'json', first: some.length && depth <= MAX_DEPTH ? build(root, some[0], key, depth + 1) : null };
     const { anyOf, oneOf, discriminator, ...own } = s;
@@ -101,6 +107,8 @@ function build(root, raw, key, depth) {
       const required = new Set(s.required ?? []);
       const fields = Object.entries(s.properties ?? {}).map(([k, v]) => ({ ...build(root, v, k, depth + 1), required: required.has(k) }));
       const extra = s.additionalProperties;
+      const coords = fields.length === 0 && coordinateMap(root, key, node.description, [s]);
+      if (coords) return { ...node, ...coords, unit: '' };
       const values = extra && typeof extra === 'object' ? build(root, extra, '*', depth + 1) : null;
       if (fields.length === 0 && !values) return { ...node, type: 'json' };
       return { ...node, type: 'object', fields, values };
@@ -118,6 +126,40 @@ function build(root, raw, key, depth) {
   }
 }
 
+// A map of numbers by coordinate name (q0, v0, a pose's q and v), perhaps also accepted as a
+// list of numbers: the form shows one row per coordinate of the spec's model. Known by its key
+// (or a description that says coordinates / velocities) and its shape.
+const COORDINATE_KEYS = new Set(['q0', 'v0', 'q', 'v', 'qd0', 'pose']);
+const isNumberSchema = (b) => b?.type === 'number' || b?.type === 'integer';
+function coordinateMap(root, key, description, branches) {
+  const named = COORDINATE_KEYS.has(key) || /\b(coordinates?|velocit(y|ies))\b/i.test(description);
+  if (!named) return null;
+  const dict = branches.find((b) => b.type === 'object' && !b.properties && isNumberSchema(deref(root, b.additionalProperties)));
+  const others = branches.filter((b) => b !== dict);
+  if (!dict || !others.every((b) => b.type === 'array' && isNumberSchema(deref(root, b.items)))) return null;
+  const values = deref(root, dict.additionalProperties);
+  return {
+    type: 'coords', rate: /^(v|qd)/.test(key) || /^\s*(initial )?velocit/i.test(description),
+    acceptsList: others.length > 0, values: { key: '*', label: '*', description: '', nullable: false, hasDefault: false, type: values.type, ...bounds(values) },
+  };
+}
+
+// A union of object shapes told apart by one constant field (pydantic's discriminated union: a
+// constraint's `type`, a script command's `command`): a picker of the shapes, then its fields.
+function variantsOf(root, s, branches, depth) {
+  if (!branches.every((b) => b.type === 'object' && b.properties)) return null;
+  const tag = s.discriminator?.propertyName ?? Object.keys(branches[0].properties).find((k) => branches.every((b) => 'const' in (deref(root, b.properties[k]) ?? {})));
+  if (!tag) return null;
+  const variants = branches.map((b) => ({ value: deref(root, b.properties[tag])?.const, node: build(root, b, '', depth + 1) }));
+  if (variants.some((v) => v.value === undefined)) return null;
+  return { tag, variants };
+}
+
+// The variant an object value of a 'variant' node is (by its tag), else the first.
+export function variantOf(node, value) {
+  return node.variants.find((v) => v.value === value?.[node.tag]) ?? node.variants[0];
+}
+
 // The form model of a whole spec schema (its root is an object node with key '').
 export function formModel(schema) {
   const root = build(schema, schema, '', 0);
@@ -126,17 +168,25 @@ export function formModel(schema) {
 }
 
 // The node an array item or a dict value uses at index/key `k` (a tuple has one per place).
-export function childNode(node, k) {
+export function childNode(node, k, value) {
+  if (node.type === 'variant') {
+    const v = value && typeof value === 'object' ? variantOf(node, value) : node.variants.find((x) => x.node.fields.some((f) => f.key === String(k))) ?? node.variants[0];
+    return childNode(v.node, k);
+  }
+  if (node.type === 'coords') return { ...node.values, key: String(k), label: String(k) };
   if (node.type === 'object') return node.fields.find((f) => f.key === String(k)) ?? (node.values && { ...node.values, key: String(k), label: humanize(k) });
   if (node.type === 'array') return node.prefix ? node.prefix[Number(k)] : node.items && { ...node.items, key: String(k), label: `${node.label} ${Number(k) + 1}` };
   return undefined;
 }
 
-// The node at a dotted path, following array indices and dict keys.
-export function nodeAt(model, path) {
+// The node at a dotted path, following array indices and dict keys (and, given the spec, the
+// shape each union value has; without it the first shape with that field).
+export function nodeAt(model, path, spec) {
   let node = model;
+  let value = spec;
   for (const k of path === '' ? [] : String(path).split('.')) {
-    node = node && childNode(node, k);
+    node = node && childNode(node, k, value);
+    value = value == null ? undefined : value[k];
     if (!node) return undefined;
   }
   return node;
@@ -161,6 +211,9 @@ export function defaultValue(node) {
     case 'array':
       if (node.prefix) return node.prefix.map(defaultValue);
       return Array.from({ length: node.minItems }, () => defaultValue(node.items));
+    case 'coords': return node.nullable ? null : {};
+    case 'variant': return defaultValue({ ...node.variants[0].node, required: true });
+    case 'modelref':
     case 'json': return node.first ? defaultValue({ ...node.first, required: true }) : null;
     default: return null;
   }
@@ -204,6 +257,7 @@ export function parseField(node, text) {
       if (bad !== undefined) return { error: `"${bad}" is not a number` };
       return { value: values };
     }
+    case 'modelref': // an inline model is typed as JSON text (a name is picked from a list)
     case 'json': {
       try { return { value: JSON.parse(t) }; } catch (err) { return { error: `not valid JSON: ${err.message}` }; }
     }

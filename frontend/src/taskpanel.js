@@ -4,6 +4,7 @@
 
 import { createSpecForm } from './form.js';
 import { createSpecEditor } from './spec.js';
+import { presetModel } from './coordfields.js';
 
 const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 
@@ -16,7 +17,9 @@ export function modelField(schema) {
   return branches.some((b) => b.type === 'string' || Array.isArray(b.enum)) ? 'model' : null;
 }
 
-export function createTaskPanel(el, { onKind, onModel, onEdit, onSolve, defaultSpec }) {
+// loadModel(name) -> Promise of GET /api/models/{name}; loadPresets() -> Promise of GET /api/graphs
+// (the form's coordinate rows and a control graph's preset need them; both optional).
+export function createTaskPanel(el, { onKind, onModel, onEdit, onSolve, defaultSpec, loadModel = null, loadPresets = null }) {
   el.innerHTML = `
     <div class="panel-title">Task</div>
     <div class="picker-row">
@@ -35,7 +38,24 @@ export function createTaskPanel(el, { onKind, onModel, onEdit, onSolve, defaultS
   const $ = (s) => el.querySelector(s);
   const kindSelect = $('.kind-select');
   const modelSelect = $('.model-select');
-  const form = createSpecForm($('.tab-form'), { onEdit });
+  const modelDocs = new Map(); // name -> the full model, null while it loads or when it cannot be had
+  let presets = [];
+  const form = createSpecForm($('.tab-form'), {
+    onEdit,
+    resources: {
+      modelDoc(name) {
+        // Only models the server lists are asked for (an inline or mistyped name provokes no 404).
+        if (!modelDocs.has(name) && loadModel && models?.some((m) => m.name === name)) {
+          modelDocs.set(name, null);
+          loadModel(name).then((doc) => { modelDocs.set(name, doc); form.refresh(); }, () => {});
+        }
+        return modelDocs.get(name) ?? undefined;
+      },
+      models: () => (models ?? []).map((m) => m.name),
+      presets: () => presets,
+    },
+  });
+  if (loadPresets) loadPresets().then((list) => { presets = Array.isArray(list) ? list : []; form.refresh(); drawModels(); }, () => {});
   const editor = createSpecEditor($('.tab-json'), { onSolve, defaultSpec });
   let tasks = [];
   let models = null;    // null: this server lists no models
@@ -50,12 +70,15 @@ export function createTaskPanel(el, { onKind, onModel, onEdit, onSolve, defaultS
     const note = $('.model-note');
     if (!field) { note.hidden = true; return; }
     const value = typeof spec[field] === 'string' ? spec[field] : null;
+    // No model of its own: a control graph's preset brings its model, which is the one it runs.
+    const fromPreset = value === null && !spec[field] ? presetModel(spec, presets) : null;
     const schema = schemaOf(spec.kind).properties[field];
     const fromSchema = [schema, ...(schema.anyOf ?? [])].find((b) => Array.isArray(b.enum))?.enum ?? [];
     const names = models ? models.map((m) => m.name) : fromSchema;
     const all = value && !names.includes(value) ? [...names, value] : names;
     modelSelect.innerHTML = all.map((n) => `<option value="${esc(n)}" ${n === value ? 'selected' : ''}>${esc(n)}</option>`).join('')
-      + (value === null ? '<option value="" selected>(inline model)</option>' : '');
+      + (fromPreset ? `<option value="" selected>${esc(fromPreset)} (the preset's)</option>`
+        : value === null ? `<option value="" selected>${spec[field] ? '(inline model)' : '(default)'}</option>` : '');
     note.hidden = models !== null;
     note.textContent = models === null ? 'This server lists no models (GET /api/models); type a model name in the JSON if it is not here.' : '';
   }

@@ -48,11 +48,11 @@ test('$ref, enums by $ref, nullable objects, lists, tuples and unions become the
   assert.deepEqual(f('phases').items.fields.map((x) => x.key), ['name', 'duration']);
   assert.equal(f('phases').items.fields[1].nullable, true);
   assert.equal(f('phases').items.fields[1].max, 2);
-  assert.equal(f('keyframes').items.fields[1].type, 'object');
-  assert.equal(f('keyframes').items.fields[1].values.type, 'number'); // dict[str, float]
+  assert.equal(f('keyframes').items.fields[1].type, 'coords'); // dict[str, float] by coordinate: rows of the model
+  assert.equal(f('keyframes').items.fields[1].values.type, 'number');
   assert.equal(f('weights').items.type, 'number');
   assert.equal(f('origin').prefix.length, 3);
-  assert.equal(f('model').type, 'json'); // str | object: left to JSON text
+  assert.equal(f('model').type, 'modelref'); // str | object: a name picked, an inline model as JSON text
   assert.equal(f('n').type, 'integer');
   assert.ok(hasField(HOP_SCHEMA, 'warm_start'));
   assert.ok(!hasField(PARTICLE_SCHEMA, 'warm_start'));
