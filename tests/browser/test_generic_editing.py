@@ -185,7 +185,7 @@ def test_a_new_kind_gets_form_phases_poses_handles_and_warm_started_resolves(pag
     assert state(page, "spec")["phases"][0]["duration"] == 0.4
 
     # Pose the keyframe with a slider: the pose shows while sliding, one solve on release.
-    knee = page.get_by_role("slider", name="knee")
+    knee = page.get_by_role("slider", name="knee", exact=True)  # the pose panel's (the form has its own)
     expect(knee).to_have_value("0.3")
     knee.scroll_into_view_if_needed()
     box = knee.bounding_box()
