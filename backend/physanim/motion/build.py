@@ -17,7 +17,7 @@ import numpy as np
 from physanim.dynamics.api import body_poses
 from physanim.dynamics.figure import Figure
 from physanim.models.geometry import BodyDisplay
-from physanim.motion.document import BodyTrack, GraphTrace, Handle, Motion, SolverReport, ViolatedConstraint
+from physanim.motion.document import BodyTrack, Ghost, GraphTrace, Handle, Motion, SolverReport, ViolatedConstraint
 
 MAX_RECORDED_SAMPLES = 2001  # what a Motion carries by default: enough to play and plot, small enough to send
 FRAME_RATE_HZ = 100.0  # display samples per second of a closed loop; its simulation step is much finer
@@ -84,3 +84,10 @@ def articulated_motion(kind: str, figure: Figure, times: np.ndarray, q: np.ndarr
         graph=graph,
         solver_state=solver_state,
     )
+
+
+def figure_ghost(name: str, label: str, figure: Figure, q: np.ndarray) -> Ghost:
+    """The figure at configurations q (one row per sample of the Motion), as a ghost drawn beside it."""
+    poses = body_poses(figure, q)
+    return Ghost(name=name, label=label, coordinates={c: q[:, k].tolist() for k, c in enumerate(figure.coordinates)},
+                 bodies={b: BodyTrack(position=p.tolist(), quaternion=r.tolist()) for b, (p, r) in poses.items()})

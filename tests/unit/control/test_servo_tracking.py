@@ -147,3 +147,44 @@ def test_a_formation_follows_its_leader_at_its_offsets() -> None:
     assert motion.handles[1].bind == {"x": "objects.0.target.keyframes.1.value.0",
                                       "y": "objects.0.target.keyframes.1.value.1",
                                       "z": "objects.0.target.keyframes.1.value.2"}
+
+
+def test_the_targets_are_a_ghost_beside_what_tracked_them() -> None:
+    """The formation's particles: the ghost puts each at its target (the leader on its keyframed path, each
+    member at the leader's target plus its offset) at the Motion's samples, posed through the scene; a
+    joint servo's arm: its target pose is its keyframes' curve; a cartesian arm's target is a point, not a
+    pose, and no ghost (its keyframes are handles)."""
+    spec = json.loads((EXAMPLES / "tracking_formation.json").read_text())
+    motion = track(spec)
+    (ghost,) = motion.ghosts
+    assert ghost.name == "targets" and len(ghost.coordinates["leader.x"]) == len(motion.times)
+    keyframes, on_samples = spec["objects"][0]["target"]["keyframes"], 0
+    for key in keyframes:  # the ghost passes through the leader's keyframes, where a sample falls on them
+        k = int(np.argmin(np.abs(np.asarray(motion.times) - key["time"])))
+        if abs(motion.times[k] - key["time"]) < 1e-9:
+            leader = [ghost.coordinates[f"leader.{a}"][k] for a in "xyz"]
+            np.testing.assert_allclose(leader, key["value"], atol=1e-9)
+            for member, offset in spec["coordination"][0]["offsets"].items():
+                at = [ghost.coordinates[f"{member}.{a}"][k] for a in "xyz"]
+                np.testing.assert_allclose(at, np.add(key["value"], offset), atol=1e-9)
+                np.testing.assert_allclose(ghost.bodies[f"{member}.mass"].position[k], at, atol=1e-9)
+            on_samples += 1
+    assert on_samples >= 3  # the keyframes fall on samples: the checks above ran
+    lag = max(abs(a - b) for a, b in zip(ghost.coordinates["leader.x"], motion.coordinates["leader.x"], strict=True))
+    assert lag > 0.01  # the servo lags its target: the ghost is not the motion
+    arm = reference_spec("pd", kp=5.0, kd=1.0)  # a weak servo, far from its targets
+    slack = track(arm)
+    (pose,) = slack.ghosts
+    t = np.asarray(slack.times)
+    hits = 0
+    for joint, path in arm["objects"][0]["joints"].items():
+        for key in path["keyframes"]:
+            k = int(np.argmin(np.abs(t - key["time"])))
+            if abs(t[k] - key["time"]) < 1e-9:
+                assert pose.coordinates[f"arm.{joint}"][k] == pytest.approx(key["value"][0], abs=1e-9)
+                hits += 1
+    assert hits >= 6  # the keyframes fall on samples: the check above ran
+    assert max(abs(a - b) for a, b in zip(pose.coordinates["arm.shoulder"], slack.coordinates["arm.shoulder"],
+                                          strict=True)) > 0.3
+    carry = json.loads((EXAMPLES / "tracking_carry.json").read_text())
+    assert track(carry).ghosts == []

@@ -38,8 +38,8 @@ from physanim.dynamics.compile import compile_function
 from physanim.dynamics.figure import Figure
 from physanim.dynamics.integrators import INTEGRATORS
 from physanim.models.schema import Model
-from physanim.motion import BodyTrack, Ghost, Motion
-from physanim.motion.build import articulated_motion, contact_series, frames, step_report
+from physanim.motion import Motion
+from physanim.motion.build import articulated_motion, contact_series, figure_ghost, frames, step_report
 from physanim.progress import Progress, ReportFn, StopFn
 from physanim.simulation import ArticulatedPlant, Rollout, drive
 from physanim.simulation.plant import wrench
@@ -345,14 +345,10 @@ def _motion(fig: Any, figure: Figure, spec: TrackingScenario, t: np.ndarray, X_r
                          time.perf_counter() - started, closed.message if closed.status != "succeeded" else
                          f"designed in {plan.iterations} iLQR iterations; replayed {steps} steps")
     motion = articulated_motion("tracking", figure, t[idx], q[idx], forces, solver, validity)
-    motion.ghosts.append(_ghost("reference", "the reference", figure, X_ref[idx, :nq]))
+    motion.ghosts.append(figure_ghost("reference", "the reference", figure, X_ref[idx, :nq]))
     kept = idx[idx <= n_open]
     held = np.vstack([opened.X[kept, :nq], np.repeat(opened.X[-1:, :nq], len(idx) - len(kept), axis=0)])
-    motion.ghosts.append(_ghost("open_loop", "its torques open loop", figure, held))
+    motion.ghosts.append(figure_ghost("open_loop", "its torques open loop", figure, held))
     return motion
 
 
-def _ghost(name: str, label: str, figure: Figure, q: np.ndarray) -> Ghost:
-    poses = body_poses(figure, q)
-    return Ghost(name=name, label=label, coordinates={c: q[:, k].tolist() for k, c in enumerate(figure.coordinates)},
-                 bodies={b: BodyTrack(position=p.tolist(), quaternion=r.tolist()) for b, (p, r) in poses.items()})

@@ -11,7 +11,8 @@ from physanim.control.paths import sample_curve
 from physanim.control.recording import full_trajectory, motion_from_rollout
 from physanim.control.tracking.declaration import TrackingScenario
 from physanim.control.tracking.scene import Scene
-from physanim.motion import Handle, Motion, SolverReport
+from physanim.motion import Ghost, Handle, Motion, SolverReport
+from physanim.motion.build import figure_ghost
 from physanim.progress import ReportFn, StopFn
 from physanim.simulation import drive
 
@@ -127,5 +128,30 @@ def run_scene(scene: Scene, spec: TrackingScenario, *, report: ReportFn, should_
     solver = SolverReport(name="closed-loop simulation", status=run.status, iterations=run.steps,
                           return_status="done" if run.status == "succeeded" else run.message,
                           wall_time_s=time.perf_counter() - started)
-    return motion_from_rollout(kind="tracking", loop=loop, times=times, states=states, outputs=outputs,
-                               solver=solver, series=series, validity=validity, handles=_handles(spec))
+    motion = motion_from_rollout(kind="tracking", loop=loop, times=times, states=states, outputs=outputs,
+                                 solver=solver, series=series, validity=validity, handles=_handles(spec))
+    motion.ghosts += targets_ghost(scene, spec, refs, motion)
+    return motion
+
+
+def targets_ghost(scene: Scene, spec: TrackingScenario, refs: dict[str, Any], motion: Motion) -> list[Ghost]:
+    """The invisible targets made visible: the scene with every particle at its target point and every
+    joint-tracked figure in its target pose (the rest as it moved), one ghost over the Motion's samples.
+    An end effector's target is a point of the figure, not a pose of it: its keyframes are the handles."""
+    figure = scene.loop.plant.figure
+    names = list(figure.coordinates)
+    t = np.asarray(motion.times)
+    q = np.stack([np.asarray(motion.coordinates[c], dtype=float) for c in names], axis=1)
+    objects = {o.name: o for o in spec.objects}
+    placed = False
+    for name, reference in refs.items():
+        o = objects[name]
+        if o.type == "particle":
+            columns = [names.index(f"{name}.{axis}") for axis in "xyz"]
+        elif o.controller == "cartesian":
+            continue
+        else:
+            columns = [names.index(f"{name}.{c}") for c in o.model.coordinate_names()]
+        q[:, columns] = np.asarray(reference(t)[0], dtype=float)
+        placed = True
+    return [figure_ghost("targets", "the targets", figure, q)] if placed else []
