@@ -5,13 +5,25 @@ preset and its model shown by name. Nothing is solved: picking a kind solves not
 of a kind not yet live waits for Solve, so each test is a few seconds."""
 
 import json
+from collections.abc import Iterator
 
+import pytest
 from playwright.sync_api import Page, expect
 from studio_page import commit_field, state, unexpected
+from support import LiveServer, start_server
 
 
-def open_kind(page: Page, kind: str) -> None:
-    page.goto("/?autosolve=0")
+@pytest.fixture(scope="module")
+def empty_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[LiveServer]:
+    """A server with no jobs, so that picking a kind opens its default as it does for a newcomer (the
+    session's server holds earlier tests' results of these kinds, and picking a kind shows the newest)."""
+    server = start_server(tmp_path_factory.mktemp("form-widgets"))
+    yield server
+    server.stop()
+
+
+def open_kind(page: Page, kind: str, server: LiveServer) -> None:
+    page.goto(f"{server.url}/?autosolve=0")
     page.wait_for_function("window.physanim?.state?.ready === true")
     page.get_by_label("task kind").select_option(kind)
     page.wait_for_function(f"physanim.state.spec.kind === '{kind}'")
@@ -30,8 +42,8 @@ def undo(page: Page) -> None:
     page.keyboard.press("Control+z")
 
 
-def test_q0_by_slider_and_by_number_field_then_undo(page: Page, console_errors, artifacts):
-    open_kind(page, "simulate")
+def test_q0_by_slider_and_by_number_field_then_undo(page: Page, empty_server, console_errors, artifacts):
+    open_kind(page, "simulate", empty_server)
     assert state(page, "spec.q0") == [1.2, -0.6]  # the kind's example: a list, one per coordinate
     slider = page.get_by_label("q0.shoulder slider")
     expect(slider).to_be_visible()  # rows appear once GET /api/models/double_pendulum answered
@@ -69,8 +81,8 @@ def test_q0_by_slider_and_by_number_field_then_undo(page: Page, console_errors, 
     assert not unexpected(console_errors)
 
 
-def test_a_tracking_object_added_and_removed(page: Page, console_errors, artifacts):
-    open_kind(page, "tracking")
+def test_a_tracking_object_added_and_removed(page: Page, empty_server, console_errors, artifacts):
+    open_kind(page, "tracking", empty_server)
     assert len(state(page, "spec.objects")) == 1
     page.get_by_label("type of the new item of objects").select_option("particle")
     page.get_by_role("button", name="add objects").click()
@@ -87,8 +99,8 @@ def test_a_tracking_object_added_and_removed(page: Page, console_errors, artifac
     assert not unexpected(console_errors)
 
 
-def test_a_spacetime_constraint_added_and_removed(page: Page, console_errors, artifacts):
-    open_kind(page, "spacetime")
+def test_a_spacetime_constraint_added_and_removed(page: Page, empty_server, console_errors, artifacts):
+    open_kind(page, "spacetime", empty_server)
     before = state(page, "spec.constraints")
     page.get_by_label("type of the new item of constraints").select_option("point")
     page.get_by_role("button", name="add constraints").click()
@@ -105,8 +117,8 @@ def test_a_spacetime_constraint_added_and_removed(page: Page, console_errors, ar
     assert not unexpected(console_errors)
 
 
-def test_the_control_graph_form_names_its_preset_and_model(page: Page, console_errors, artifacts):
-    open_kind(page, "control_graph")
+def test_the_control_graph_form_names_its_preset_and_model(page: Page, empty_server, console_errors, artifacts):
+    open_kind(page, "control_graph", empty_server)
     preset = page.get_by_label("graph preset")
     expect(preset).to_have_value("raibert_hopper")
     expect(page.get_by_label("model", exact=True)).to_contain_text("raibert_hopper (the preset's)")
