@@ -20,7 +20,7 @@ from pydantic import Field, model_validator
 
 from physanim.control.pool import available_cores
 from physanim.control.san.network import Network
-from physanim.control.san.run import SanTrial, outcome, rollout_of, said, san_motion, trial_record, trial_run
+from physanim.control.san.run import SanTrial, rollout_of, san_motion, trial_record, trial_run
 from physanim.control.san.search import SearchSettings, search
 from physanim.models.checks import FieldErrors
 from physanim.motion.build import step_report
@@ -84,8 +84,7 @@ def solve(spec: SanSpec, *, report: ReportFn = no_report, should_stop: StopFn = 
     given = spec.network is not None  # a run of it (progress per segment) or a search's best, run once more
     run = trial_run(spec, network, report=report if given else no_report,
                     should_stop=should_stop if given else never_stop)
-    state, validity = trial_record(spec, network, run)
-    status_said = said(outcome(spec, run), spec.duration)
+    state, validity, status_said = trial_record(spec, network, run)
     if run.status != "succeeded":
         status, status_said = run.status, f"{run.message}; {status_said}"
     if searched:

@@ -29,6 +29,7 @@ from physanim.models.checks import FieldErrors
 WEIGHT_RANGE = (-2.0, 2.0)  # the paper's
 THRESHOLD_RANGE = (-2.0, 2.0)
 DELAY_RANGE = (0.05, 1.0)  # s: at most a 10 Hz oscillation through one node, not a buzz
+HYSTERESIS_RANGE = (0.0, 2.0)  # the half-width of a threshold's band
 MAX_SAID = 5  # entries out of range named per field (a document with dozens says the first few, and how many)
 
 
@@ -42,7 +43,8 @@ class Network(BaseModel):
                                        "nodes; columns: sensors, hidden, actuator nodes; each in [-2, 2]")
     thresholds: list[float] = Field(min_length=1, max_length=48, description="per row (node)")
     delays: list[float] = Field(min_length=1, max_length=48, description="per row (node), s")
-    hysteresis: float = Field(default=0.1, ge=0.0, le=2.0, description="half-width of each threshold's band")
+    hysteresis: float = Field(default=0.1, ge=HYSTERESIS_RANGE[0], le=HYSTERESIS_RANGE[1],
+                              description="half-width of each threshold's band")
     nodes: list[str] | None = Field(default=None, max_length=64, description="the nodes' names (sensors, hidden "
                                     "h1.., servoed joints), as a found network states them; checked if given")
 

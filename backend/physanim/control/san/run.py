@@ -159,9 +159,9 @@ def said(result: Outcome, duration: float) -> str:
     return f"fell at {result.fall_time_s:.2f} s, after {result.distance_m:.3f} m ({lengths})"
 
 
-def trial_record(trial: SanTrial, network: Network, run: Run) -> tuple[dict[str, Any], dict[str, float]]:
-    """What a Motion of a trial reports: its solver_state (the network, named; the outcome; the gait) and its
-    validity (distance, body lengths, fall, deepest penetration of the floor)."""
+def trial_record(trial: SanTrial, network: Network, run: Run) -> tuple[dict[str, Any], dict[str, float], str]:
+    """What a Motion of a trial reports: its solver_state (the network, named; the outcome; the gait), its
+    validity (distance, body lengths, fall, deepest penetration of the floor) and its outcome in words."""
     result = outcome(trial, run)
     state: dict[str, Any] = {
         "network": named(trial, network).model_dump(mode="json"),
@@ -172,7 +172,7 @@ def trial_record(trial: SanTrial, network: Network, run: Run) -> tuple[dict[str,
     figure = Figure.of(trial.creature.model)
     validity = {"distance_m": result.distance_m, "body_lengths": result.body_lengths, "fell": float(result.fell),
                 "max_penetration_m": max_penetration(figure, run.x[:, :figure.nq])}
-    return state, validity
+    return state, validity, said(result, trial.duration)
 
 
 def named(trial: SanTrial, network: Network) -> Network:

@@ -21,8 +21,17 @@ import numpy as np
 from physanim.control.objectives import DIVERGED, ObjectiveTerm, evaluate_terms, needs
 from physanim.control.recording import RECORDED, articulated_recording
 from physanim.control.san import run as trials
-from physanim.control.san.network import DELAY_RANGE, THRESHOLD_RANGE, WEIGHT_RANGE, Layout, Network, node_names
+from physanim.control.san.network import (
+    DELAY_RANGE,
+    HYSTERESIS_RANGE,
+    THRESHOLD_RANGE,
+    WEIGHT_RANGE,
+    Layout,
+    Network,
+    node_names,
+)
 from physanim.control.san.run import SanTrial
+from physanim.control.san.search import SanEvaluator
 from physanim.dynamics.figure import Figure
 from physanim.motion import Motion, SolverReport
 from physanim.simulation import drive
@@ -37,9 +46,12 @@ def number_names(trial: SanTrial, layout: Layout) -> list[str]:
             + [f"threshold.{n}" for n in acting] + [f"delay.{n}" for n in acting] + ["hysteresis"])
 
 
+RANGES = {"weight": WEIGHT_RANGE, "threshold": THRESHOLD_RANGE, "delay": DELAY_RANGE,
+          "hysteresis": HYSTERESIS_RANGE}
+
+
 def number_range(name: str) -> tuple[float, float]:
-    kind = name.split(".", 1)[0]
-    return {"weight": WEIGHT_RANGE, "threshold": THRESHOLD_RANGE, "delay": DELAY_RANGE}.get(kind, (0.0, 2.0))
+    return RANGES[name.split(".", 1)[0]]
 
 
 @dataclass
@@ -56,14 +68,13 @@ class SanTuneProblem:
         return SanTuneEvaluator(self)
 
 
-class SanTuneEvaluator:
-    """Trials of one creature's candidates in this process (its step compiled here once)."""
+class SanTuneEvaluator(SanEvaluator):
+    """Trials of one creature's candidates in this process: the search's evaluator (its step compiled here
+    once), scored by the objective instead of the distance."""
 
     def __init__(self, problem: SanTuneProblem):
+        super().__init__(problem)
         self.problem = problem
-        self.trial = SanTrial.model_validate(problem.trial)
-        self.rollout = trials.rollout_of(self.trial, problem.hidden)
-        self.z0 = trials.initial_state(self.trial, problem.hidden)
         self.figure = Figure.of(self.trial.creature.model)
         self.com = any("com" in needs(t) for t in problem.terms)
 
@@ -138,8 +149,7 @@ class SanTunable:
         """The tuned network's trial; the solver's return status says what it did (travelled, or fell)."""
         network = self.tuned_network(tuned)
         run = trials.trial_run(self.trial, network)
-        state, validity = trials.trial_record(self.trial, network, run)
-        did = trials.said(trials.outcome(self.trial, run), self.trial.duration)
+        state, validity, did = trials.trial_record(self.trial, network, run)
         solver = solver.model_copy(update={"return_status": f"{solver.return_status}; the tuned network {did}"})
         return trials.san_motion(self.trial, network, run, kind="tune", solver=solver,
                                  every=self.spec.get("output_every"), validity=validity, solver_state=state)
