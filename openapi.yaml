@@ -588,6 +588,42 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /api/models/{name}/coordinates:
+    get:
+      tags:
+      - models
+      summary: Get Model Coordinates
+      description: 'Each coordinate and velocity by name, in order: its joint, kind, unit, range and neutral
+        value (what a
+
+        state''s fields and sliders show).'
+      operationId: models-coordinates
+      parameters:
+      - name: name
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Name
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelCoordinates'
+        '404':
+          description: no built-in or stored model of that name
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
   /api/models/{name}/mjcf:
     get:
       tags:
@@ -1462,6 +1498,54 @@ components:
         `pose`
 
         constraint, a keyframe), and re-solves.'
+    Coordinate:
+      properties:
+        name:
+          type: string
+          title: Name
+        joint:
+          type: string
+          title: Joint
+          description: the joint it belongs to
+        kind:
+          type: string
+          enum:
+          - angle
+          - length
+          - quaternion
+          title: Kind
+          description: angle, length, or a component of a unit quaternion [w, x, y, z]
+        unit:
+          type: string
+          title: Unit
+          description: rad, m, rad/s, m/s; '' for a quaternion component
+        lower:
+          type: number
+          title: Lower
+          description: the low end of its range
+        upper:
+          type: number
+          title: Upper
+          description: the high end of its range
+        limited:
+          type: boolean
+          title: Limited
+          description: 'the range is the joint''s own limits (false: a conventional range)'
+        neutral:
+          type: number
+          title: Neutral
+          description: 'its value in the neutral configuration (a quaternion''s w: 1)'
+      type: object
+      required:
+      - name
+      - joint
+      - kind
+      - unit
+      - lower
+      - upper
+      - limited
+      - neutral
+      title: Coordinate
     DisplayModel:
       properties:
         name:
@@ -3676,6 +3760,29 @@ components:
       - bodies
       title: Model
       description: 'An articulated figure: bodies, their joints, actuators, gravity and ground contact.'
+    ModelCoordinates:
+      properties:
+        model:
+          type: string
+          title: Model
+        coordinates:
+          items:
+            $ref: '#/components/schemas/Coordinate'
+          type: array
+          title: Coordinates
+          description: q, in order
+        velocities:
+          items:
+            $ref: '#/components/schemas/Coordinate'
+          type: array
+          title: Velocities
+          description: v (and the generalized forces), in order
+      type: object
+      required:
+      - model
+      - coordinates
+      - velocities
+      title: ModelCoordinates
     ModelImport:
       properties:
         format:

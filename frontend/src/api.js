@@ -101,6 +101,7 @@ export const api = {
   tasks: () => request('GET', '/api/tasks'),
   models,
   model: (name) => request('GET', `/api/models/${encodeURIComponent(name)}`),
+  coordinates: (name) => request('GET', `/api/models/${encodeURIComponent(name)}/coordinates`),
   graphs: () => request('GET', '/api/graphs'),
   cancel: (id) => request('POST', `/api/jobs/${encodeURIComponent(id)}/cancel`),
 

@@ -1,44 +1,20 @@
 // Coordinate maps of a spec (q0, v0, a pose constraint's q and v, a figure's q0): which rows the
-// form shows for them, from the model the spec names (GET /api/models/{name}). Pure, so node's
-// test runner checks it. Names follow the server's Model.coordinate_names() / velocity_names().
+// form shows for them, from the coordinates the server declares for the model the spec names
+// (GET /api/models/{name}/coordinates: name, unit, range, neutral value). Pure, so node's test
+// runner checks it.
 
-const Q_SUFFIXES = { planar: ['x', 'y', 'theta'], ball: ['qw', 'qx', 'qy', 'qz'], free: ['x', 'y', 'z', 'qw', 'qx', 'qy', 'qz'] };
-const V_SUFFIXES = { planar: ['x', 'y', 'theta'], ball: ['wx', 'wy', 'wz'], free: ['vx', 'vy', 'vz', 'wx', 'wy', 'wz'] };
-// Ranges where a joint states no limits: a turn either way, a figure's reach, a brisk speed.
+// Ranges guessed for names the model does not declare: a turn either way, a figure's reach, a brisk speed.
 const ANGLE = Math.PI;
 const LENGTH = 2;
 const SPEED = 10;
 
-// What one degree of freedom is: an angle, a length or a quaternion component.
-function dofKind(type, suffix) {
-  if (type === 'revolute') return 'angle';
-  if (type === 'prismatic') return 'length';
-  if (/^q[wxyz]$/.test(suffix)) return 'quat';
-  if (suffix === 'theta' || /^w[xyz]$/.test(suffix)) return 'angle';
-  return 'length';
-}
-
 const round = (v) => Number(v.toFixed(6));
 
-// One row per coordinate (rate false) or velocity (rate true) of a full model, in the server's
-// order: {name, unit, min, max, neutral, step}. A 1-DOF joint's limits bound its slider.
-export function coordinateRows(model, { rate = false } = {}) {
-  const rows = [];
-  for (const b of model?.bodies ?? []) {
-    const j = b.joint ?? {};
-    const joint = j.name ?? b.name;
-    const suffixes = (rate ? V_SUFFIXES : Q_SUFFIXES)[j.type];
-    const dofs = suffixes ? suffixes.map((s) => [`${joint}_${s}`, s]) : j.type === 'revolute' || j.type === 'prismatic' ? [[joint, '']] : [];
-    for (const [name, suffix] of dofs) {
-      const kind = dofKind(j.type, suffix);
-      const limited = !suffixes && !rate && typeof j.lower === 'number' && typeof j.upper === 'number' && j.upper > j.lower;
-      let [min, max] = kind === 'quat' ? [-1, 1] : rate ? [-SPEED, SPEED] : kind === 'angle' ? [-ANGLE, ANGLE] : [-LENGTH, LENGTH];
-      if (limited) [min, max] = [j.lower, j.upper];
-      const unit = kind === 'quat' ? '' : kind === 'angle' ? (rate ? 'rad/s' : 'rad') : rate ? 'm/s' : 'm';
-      rows.push({ name, unit, min: round(min), max: round(max), neutral: suffix === 'qw' && !rate ? 1 : 0, step: round((max - min) / 200) });
-    }
-  }
-  return rows;
+// One row per coordinate (rate false) or velocity (rate true) the server declares for the model
+// (declared: GET /api/models/{name}/coordinates), in its order: {name, unit, min, max, neutral, step}.
+export function coordinateRows(declared, { rate = false } = {}) {
+  const entries = (rate ? declared?.velocities : declared?.coordinates) ?? [];
+  return entries.map((c) => ({ name: c.name, unit: c.unit, min: round(c.lower), max: round(c.upper), neutral: c.neutral, step: round((c.upper - c.lower) / 200) }));
 }
 
 // Rows for names the spec sets that the model does not have (or for every name when the model is
@@ -53,8 +29,8 @@ export function guessedRow(name, { rate = false } = {}) {
 
 // The rows a coordinate map shows: the model's, then any other name the value sets. A value given
 // as a list (one per coordinate, as q0 may be) maps by position.
-export function mapRows(model, value, { rate = false } = {}) {
-  const rows = model ? coordinateRows(model, { rate }) : [];
+export function mapRows(declared, value, { rate = false } = {}) {
+  const rows = declared ? coordinateRows(declared, { rate }) : [];
   const known = new Set(rows.map((r) => r.name));
   if (value && !Array.isArray(value) && typeof value === 'object') {
     for (const k of Object.keys(value)) if (!known.has(k)) rows.push(guessedRow(k, { rate }));

@@ -22,10 +22,10 @@ function boundsText(n) {
 
 const show = (v) => (v === null || v === undefined ? '' : String(v));
 
-// resources: {modelDoc(name) -> the full model or undefined (asked for, then refresh()), models()
+// resources: {coordinatesOf(name) -> the coordinates the server declares for a model, or undefined (asked for, then refresh()), models()
 // -> names the server lists, presets() -> [{name, model}] of control-graph presets}.
 export function createSpecForm(el, { onEdit, resources = {} }) {
-  const modelDoc = resources.modelDoc ?? (() => undefined);
+  const coordinatesOf = resources.coordinatesOf ?? (() => undefined);
   const modelNames = resources.models ?? (() => []);
   const presets = resources.presets ?? (() => []);
   el.classList.add('spec-form');
@@ -137,7 +137,7 @@ export function createSpecForm(el, { onEdit, resources = {} }) {
 
   function coordsGroup(node, path, value) {
     const name = modelNameFor(spec, path, presets());
-    const doc = name ? modelDoc(name) ?? null : null;
+    const doc = name ? coordinatesOf(name) ?? null : null;
     const { rows, html } = coordsHtml(node, path, value, doc, { modelName: name, titled: !node.nullable });
     coordRows.set(path, rows);
     const head = node.nullable ? `<legend>${toggle(node, path, value)}</legend>` : '';

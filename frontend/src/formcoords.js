@@ -8,7 +8,7 @@ import { guessedRow, mapRows, setCoordinate } from './coordfields.js';
 const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const fieldId = (path) => `field-${path.replace(/[^A-Za-z0-9_-]/g, '_')}`;
 
-// The rows of the map at `path`: the model's coordinates (doc: GET /api/models/{name}, or null),
+// The rows of the map at `path`: the coordinates the model declares (doc: GET /api/models/{name}/coordinates, or null),
 // else the names the value sets (a list's places when it is a list).
 export function rowsFor(node, value, doc) {
   if (doc || !Array.isArray(value)) return mapRows(doc, value, { rate: node.rate });

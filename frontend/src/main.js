@@ -68,7 +68,7 @@ const task = createTaskPanel($('task'), {
   onEdit: edit,
   onSolve: () => session.solveFromPanel(),
   defaultSpec: () => session.defaultFor(state.spec.kind),
-  loadModel: (name) => api.model(name),
+  loadCoordinates: (name) => api.coordinates(name),
   loadPresets: () => api.graphs(),
 });
 // A control graph's picture; its edits replace the spec (a preset's name becomes its data).

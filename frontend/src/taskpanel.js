@@ -17,9 +17,9 @@ export function modelField(schema) {
   return branches.some((b) => b.type === 'string' || Array.isArray(b.enum)) ? 'model' : null;
 }
 
-// loadModel(name) -> Promise of GET /api/models/{name}; loadPresets() -> Promise of GET /api/graphs
+// loadCoordinates(name) -> Promise of GET /api/models/{name}/coordinates; loadPresets() -> Promise of GET /api/graphs
 // (the form's coordinate rows and a control graph's preset need them; both optional).
-export function createTaskPanel(el, { onKind, onModel, onEdit, onSolve, defaultSpec, loadModel = null, loadPresets = null }) {
+export function createTaskPanel(el, { onKind, onModel, onEdit, onSolve, defaultSpec, loadCoordinates = null, loadPresets = null }) {
   el.innerHTML = `
     <div class="panel-title">Task</div>
     <div class="picker-row">
@@ -38,18 +38,18 @@ export function createTaskPanel(el, { onKind, onModel, onEdit, onSolve, defaultS
   const $ = (s) => el.querySelector(s);
   const kindSelect = $('.kind-select');
   const modelSelect = $('.model-select');
-  const modelDocs = new Map(); // name -> the full model, null while it loads or when it cannot be had
+  const declaredCoordinates = new Map(); // name -> its declared coordinates, null while they load or when it cannot be had
   let presets = [];
   const form = createSpecForm($('.tab-form'), {
     onEdit,
     resources: {
-      modelDoc(name) {
+      coordinatesOf(name) {
         // Only models the server lists are asked for (an inline or mistyped name provokes no 404).
-        if (!modelDocs.has(name) && loadModel && models?.some((m) => m.name === name)) {
-          modelDocs.set(name, null);
-          loadModel(name).then((doc) => { modelDocs.set(name, doc); form.refresh(); }, () => {});
+        if (!declaredCoordinates.has(name) && loadCoordinates && models?.some((m) => m.name === name)) {
+          declaredCoordinates.set(name, null);
+          loadCoordinates(name).then((doc) => { declaredCoordinates.set(name, doc); form.refresh(); }, () => {});
         }
-        return modelDocs.get(name) ?? undefined;
+        return declaredCoordinates.get(name) ?? undefined;
       },
       models: () => (models ?? []).map((m) => m.name),
       presets: () => presets,

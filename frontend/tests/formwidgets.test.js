@@ -7,13 +7,18 @@ import { coordinateRows, mapRows, modelNameFor, presetModel, setCoordinate } fro
 import { formModel, nodeAt, defaultValue } from '../src/schemaform.js';
 import { itemSummary, newItem } from '../src/formitems.js';
 
-const HOPPER = { bodies: [
-  { name: 'body', parent: null, joint: { name: 'base', type: 'planar', lower: null, upper: null } },
-  { name: 'leg_upper', parent: 'body', joint: { name: 'hip', type: 'revolute', lower: -1, upper: 1 } },
-  { name: 'leg_lower', parent: 'leg_upper', joint: { name: 'leg', type: 'prismatic', lower: -0.15, upper: 0.1 } },
-  { name: 'foot', parent: 'leg_lower', joint: { name: null, type: 'fixed' } },
-  { name: 'head', parent: 'body', joint: { name: 'neck', type: 'ball' } },
-] };
+// GET /api/models/{name}/coordinates of the hopper with a ball neck added (its coordinates as the
+// server declares them: tests/api/test_models_api.py checks the server's side).
+const c = (name, kind, unit, lower, upper, limited = false, neutral = 0) => ({ name, joint: name.replace(/_(x|y|theta|q[wxyz]|w[xyz])$/, ''), kind, unit, lower, upper, limited, neutral });
+const HOPPER = {
+  model: 'hopper',
+  coordinates: [c('base_x', 'length', 'm', -2, 2), c('base_y', 'length', 'm', -2, 2), c('base_theta', 'angle', 'rad', -Math.PI, Math.PI),
+    c('hip', 'angle', 'rad', -1, 1, true), c('leg', 'length', 'm', -0.15, 0.1, true),
+    c('neck_qw', 'quaternion', '', -1, 1, false, 1), c('neck_qx', 'quaternion', '', -1, 1), c('neck_qy', 'quaternion', '', -1, 1), c('neck_qz', 'quaternion', '', -1, 1)],
+  velocities: [c('base_x', 'length', 'm/s', -10, 10), c('base_y', 'length', 'm/s', -10, 10), c('base_theta', 'angle', 'rad/s', -10, 10),
+    c('hip', 'angle', 'rad/s', -10, 10), c('leg', 'length', 'm/s', -10, 10),
+    c('neck_wx', 'angle', 'rad/s', -10, 10), c('neck_wy', 'angle', 'rad/s', -10, 10), c('neck_wz', 'angle', 'rad/s', -10, 10)],
+};
 
 const Q0 = { anyOf: [{ additionalProperties: { type: 'number' }, type: 'object' }, { items: { type: 'number' }, type: 'array' }, { type: 'null' }], default: null, description: 'initial coordinates (m, rad)' };
 const SCHEMA = {
@@ -32,13 +37,13 @@ const SCHEMA = {
   },
 };
 
-test("a model's coordinates become rows with the joint's range, else a default one, and units", () => {
+test("the declared coordinates become rows in the server's order, with its ranges, units and neutral values", () => {
   const q = coordinateRows(HOPPER);
   assert.deepEqual(q.map((r) => r.name), ['base_x', 'base_y', 'base_theta', 'hip', 'leg', 'neck_qw', 'neck_qx', 'neck_qy', 'neck_qz']);
   const by = Object.fromEntries(q.map((r) => [r.name, r]));
   assert.deepEqual([by.base_x.min, by.base_x.max, by.base_x.unit], [-2, 2, 'm']);
   assert.deepEqual([by.base_theta.min, by.base_theta.max, by.base_theta.unit], [-3.141593, 3.141593, 'rad']);
-  assert.deepEqual([by.hip.min, by.hip.max], [-1, 1]); // the joint's limits
+  assert.deepEqual([by.hip.min, by.hip.max, by.hip.step], [-1, 1, 0.01]); // the joint's limits, 200 slider steps
   assert.deepEqual([by.leg.min, by.leg.max, by.leg.unit], [-0.15, 0.1, 'm']);
   assert.deepEqual([by.neck_qw.neutral, by.neck_qx.neutral, by.neck_qw.unit], [1, 0, '']);
   const v = coordinateRows(HOPPER, { rate: true });

@@ -11,6 +11,7 @@ from physanim.api import stored_models
 from physanim.api.deps import StoreDep
 from physanim.api.schemas import ErrorPublic, ValidationErrorPublic
 from physanim.models import Model, to_mjcf
+from physanim.models.coordinates import ModelCoordinates, coordinates
 from physanim.models.importers import MAX_BYTES
 from physanim.models.schema import Name
 
@@ -91,6 +92,14 @@ def _lists(contacts: dict[str, list[Point]] | None) -> dict[str, list[list[float
 def get_model(store: StoreDep, name: str) -> Model:
     """The whole model: bodies, joints, masses, inertias, contact points, actuators, display geometry."""
     return stored_models.find_model(store, name)
+
+
+@router.get("/{name}/coordinates", response_model=ModelCoordinates, operation_id="models-coordinates",
+            responses=NOT_FOUND)
+def get_model_coordinates(store: StoreDep, name: str) -> ModelCoordinates:
+    """Each coordinate and velocity by name, in order: its joint, kind, unit, range and neutral value (what a
+    state's fields and sliders show)."""
+    return coordinates(stored_models.find_model(store, name))
 
 
 @router.get("/{name}/mjcf", operation_id="models-mjcf", response_class=Response,
