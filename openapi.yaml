@@ -826,8 +826,11 @@ components:
         point:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -1022,12 +1025,15 @@ components:
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: x
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: y
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -1094,12 +1100,15 @@ components:
           - type: number
             maximum: 10000.0
             minimum: -10000.0
+            title: x
           - type: number
             maximum: 10000.0
             minimum: -10000.0
+            title: y
           - type: number
             maximum: 10000.0
             minimum: -10000.0
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -1319,12 +1328,15 @@ components:
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: x
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: y
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -1600,8 +1612,11 @@ components:
         point:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -1721,8 +1736,11 @@ components:
         origin:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -2114,8 +2132,11 @@ components:
           items:
             prefixItems:
             - type: number
+              title: x
             - type: number
+              title: y
             - type: number
+              title: z
             type: array
             maxItems: 3
             minItems: 3
@@ -2224,8 +2245,11 @@ components:
           additionalProperties:
             prefixItems:
             - type: number
+              title: x
             - type: number
+              title: y
             - type: number
+              title: z
             type: array
             maxItems: 3
             minItems: 3
@@ -2326,8 +2350,11 @@ components:
         position:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -2340,9 +2367,13 @@ components:
         quaternion:
           prefixItems:
           - type: number
+            title: w
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 4
           minItems: 4
@@ -2959,7 +2990,9 @@ components:
               items:
                 prefixItems:
                 - type: number
+                  title: start
                 - type: number
+                  title: end
                 type: array
                 maxItems: 2
                 minItems: 2
@@ -3122,12 +3155,15 @@ components:
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: x
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: y
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -3142,15 +3178,19 @@ components:
           - type: number
             maximum: 1.0
             minimum: -1.0
+            title: w
           - type: number
             maximum: 1.0
             minimum: -1.0
+            title: x
           - type: number
             maximum: 1.0
             minimum: -1.0
+            title: y
           - type: number
             maximum: 1.0
             minimum: -1.0
+            title: z
           type: array
           maxItems: 4
           minItems: 4
@@ -3166,12 +3206,15 @@ components:
           - type: number
             maximum: 1.0
             minimum: -1.0
+            title: x
           - type: number
             maximum: 1.0
             minimum: -1.0
+            title: y
           - type: number
             maximum: 1.0
             minimum: -1.0
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -3244,9 +3287,11 @@ components:
               - type: number
                 maximum: 10000.0
                 minimum: -10000.0
+                title: lower
               - type: number
                 maximum: 10000.0
                 minimum: -10000.0
+                title: upper
               type: array
               maxItems: 2
               minItems: 2
@@ -3723,12 +3768,15 @@ components:
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: x
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: y
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -4342,12 +4390,15 @@ components:
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: x
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: y
           - type: number
             maximum: 100.0
             minimum: -100.0
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -4446,8 +4497,11 @@ components:
           anyOf:
           - prefixItems:
             - type: number
+              title: x
             - type: number
+              title: y
             - type: number
+              title: z
             type: array
             maxItems: 3
             minItems: 3
@@ -4651,8 +4705,11 @@ components:
         start:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -4665,8 +4722,11 @@ components:
         velocity:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -4900,12 +4960,15 @@ components:
           - type: number
             maximum: 10000.0
             minimum: -10000.0
+            title: x
           - type: number
             maximum: 10000.0
             minimum: -10000.0
+            title: y
           - type: number
             maximum: 10000.0
             minimum: -10000.0
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -5042,8 +5105,11 @@ components:
         force:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -6174,9 +6240,11 @@ components:
               - type: number
                 maximum: 10000.0
                 minimum: -10000.0
+                title: lower
               - type: number
                 maximum: 10000.0
                 minimum: -10000.0
+                title: upper
               type: array
               maxItems: 2
               minItems: 2
@@ -6859,8 +6927,11 @@ components:
         centre:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -6888,8 +6959,11 @@ components:
         target:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           - type: number
+            title: z
           type: array
           maxItems: 3
           minItems: 3
@@ -6994,7 +7068,9 @@ components:
         target:
           prefixItems:
           - type: number
+            title: x
           - type: number
+            title: y
           type: array
           maxItems: 2
           minItems: 2

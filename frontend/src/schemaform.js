@@ -116,7 +116,9 @@ function build(root, raw, key, depth) {
     case 'array': {
       const common = { minItems: s.minItems ?? 0, maxItems: s.maxItems ?? Infinity };
       if (Array.isArray(s.prefixItems)) {
-        return { ...node, type: 'array', ...common, prefix: s.prefixItems.map((p, i) => build(root, p, String(i), depth + 1)) };
+        // A place the server names (its title: a point's x, y, z, a quaternion's w, x, y, z) is labelled so.
+        const place = (p, i) => { const n = build(root, p, String(i), depth + 1); const t = deref(root, p).title; return t ? { ...n, label: t } : n; };
+        return { ...node, type: 'array', ...common, prefix: s.prefixItems.map(place) };
       }
       if (!s.items) return { ...node, type: 'json' };
       return { ...node, type: 'array', ...common, items: build(root, s.items, '#', depth + 1) };

@@ -62,7 +62,7 @@ export const HOP_SCHEMA = {
     phases: { items: { $ref: '#/$defs/Phase' }, minItems: 1, title: 'Phases', type: 'array' },
     keyframes: { default: [], items: { $ref: '#/$defs/Key' }, title: 'Keyframes', type: 'array' },
     weights: { default: [1.0, 2.0], items: { type: 'number' }, title: 'Weights', type: 'array' },
-    origin: { default: [0, 0, 0], maxItems: 3, minItems: 3, prefixItems: [{ type: 'number' }, { type: 'number' }, { type: 'number' }], title: 'Origin', type: 'array' },
+    origin: { default: [0, 0, 0], maxItems: 3, minItems: 3, prefixItems: [{ title: 'x', type: 'number' }, { title: 'y', type: 'number' }, { title: 'z', type: 'number' }], title: 'Origin', type: 'array' },
     mode: { $ref: '#/$defs/Mode', default: 'a' },
     obstacle: { anyOf: [{ $ref: '#/$defs/Target' }, { type: 'null' }], default: null },
     warm_start: { anyOf: [{ type: 'string' }, { type: 'null' }], default: null, title: 'Warm Start' },

@@ -83,7 +83,7 @@ test('q0, v0 and a pose dict are coordinate maps; a discriminated union is shape
   const spec = { constraints: [{ type: 'point', body: 'foot' }, { type: 'pose', at: 'end', q: {} }] };
   assert.equal(nodeAt(m, 'constraints.1.q', spec).type, 'coords');
   assert.equal(nodeAt(m, 'constraints.1.q', spec).values.max, 10);
-  assert.equal(nodeAt(m, 'constraints.0.point', spec).prefix.length, 3);
+  assert.deepEqual(nodeAt(m, 'constraints.0.point', spec).prefix.map((x) => x.label), ['0', '1', '2']); // untitled places: by index
   assert.equal(nodeAt(m, 'constraints.0.q', spec), undefined); // a point constraint has no q
   assert.equal(nodeAt(m, 'constraints.0.q').type, 'coords'); // without the spec: the first shape with it
   assert.deepEqual(defaultValue(c), { type: 'pose', at: 'start', q: {} });

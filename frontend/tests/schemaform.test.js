@@ -51,7 +51,7 @@ test('$ref, enums by $ref, nullable objects, lists, tuples and unions become the
   assert.equal(f('keyframes').items.fields[1].type, 'coords'); // dict[str, float] by coordinate: rows of the model
   assert.equal(f('keyframes').items.fields[1].values.type, 'number');
   assert.equal(f('weights').items.type, 'number');
-  assert.equal(f('origin').prefix.length, 3);
+  assert.deepEqual(f('origin').prefix.map((x) => x.label), ['x', 'y', 'z']); // the places the server names
   assert.equal(f('model').type, 'modelref'); // str | object: a name picked, an inline model as JSON text
   assert.equal(f('n').type, 'integer');
   assert.ok(hasField(HOP_SCHEMA, 'warm_start'));

@@ -16,6 +16,10 @@ import casadi as ca
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from physanim.models.components import components
+
+Point = components("xyz")
+
 TermKind = Literal["distance", "speed", "turn_rate", "heading", "effort", "tracking", "upright", "reach", "height"]
 DIVERGED = 1e30  # the objective of a rollout that did not finish: the worst candidate
 SYMBOLIC_KINDS = ("distance", "speed", "turn_rate", "effort", "reach", "upright")  # what shooting differentiates
@@ -37,7 +41,7 @@ class ObjectiveTerm(BaseModel):
     weight: float = Field(default=1.0, ge=-1e6, le=1e6, description="multiplies the term (dimension: 1/term)")
     value: float = Field(default=0.0, ge=-1e3, le=1e3, description="speed: m/s; turn_rate: rad/s; heading: rad; "
                                                                    "upright, height: the coordinate's (m or rad)")
-    target: tuple[float, float, float] | None = Field(default=None, description="reach: point in the world (m)")
+    target: Point | None = Field(default=None, description="reach: point in the world (m)")
     coordinate: str | None = Field(default=None, max_length=200, description="distance, speed, upright, height: "
                                    "a coordinate of the model, e.g. 'base_x' (upright needs one)")
     object: str | None = Field(default=None, max_length=200, description="tracking: the tracked object's name; "

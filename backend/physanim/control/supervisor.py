@@ -22,8 +22,11 @@ from physanim.control.creatures import Fluid, GaitLoop, OscillatorSpec, cached_g
 from physanim.control.objectives import forward_speed
 from physanim.control.recording import full_trajectory, motion_from_rollout
 from physanim.control.skills import SkillTable
+from physanim.models.components import components
 from physanim.motion import Handle, Motion, SolverReport
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
+
+PlanePoint = components("xy")
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 Speed = Annotated[float, Field(gt=0.0, le=5.0, description="m/s")]
@@ -55,7 +58,7 @@ Command = Annotated[MoveForward | Turn | Rest, Field(discriminator="command")]
 
 class Seek(BaseModel):
     model_config = _STRICT
-    target: tuple[float, float] = Field(description="point in the x-y plane to swim to (m)")
+    target: PlanePoint = Field(description="point in the x-y plane to swim to (m)")
     velocity: Speed = 0.15
     turn_when: float = Field(default=0.35, gt=0.0, le=3.2, description="turn while the bearing is off by more (rad)")
     arrive_radius: float = Field(default=0.15, gt=0.0, le=10.0, description="arrived within this distance (m)")

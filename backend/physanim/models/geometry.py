@@ -9,8 +9,10 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-Vector3 = tuple[float, float, float]
-Quaternion = tuple[float, float, float, float]
+from physanim.models.components import components
+
+Vector3 = components("xyz")
+Quaternion = components("wxyz")
 
 
 class Geometry(BaseModel):

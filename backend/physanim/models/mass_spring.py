@@ -29,9 +29,11 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PlainSeriali
 
 from physanim import cache
 from physanim.models.checks import FieldErrors
+from physanim.models.components import components
 
 Name = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$")]
 Length = Annotated[float, Field(ge=-100.0, le=100.0)]
+Point = components("xyz", Length)
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 _PACKAGE = "physanim.models.bodies"
 MIN_LENGTH = 1e-4  # m: a spring shorter than this has no axis
@@ -41,7 +43,7 @@ class Node(BaseModel):
     model_config = _STRICT
 
     name: Name
-    position: tuple[Length, Length, Length] = Field(description="rest position in the world (m)")
+    position: Point = Field(description="rest position in the world (m)")
     mass: float = Field(gt=0.0, le=1e4, description="kg")
     damping: float = Field(default=0.0, ge=0.0, le=1e4, description="gamma: viscous damping against still "
                                                                      "surroundings (N s/m)")

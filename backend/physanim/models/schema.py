@@ -32,13 +32,15 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
+from physanim.models.components import components
 from physanim.models.geometry import BodyDisplay, DisplayModel, Geometry
 
 Name = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z_][A-Za-z0-9_.-]*$")]
 Length = Annotated[float, Field(ge=-100.0, le=100.0)]
-Position = tuple[Length, Length, Length]
+Position = components("xyz", Length)
 Unit = Annotated[float, Field(ge=-1.0, le=1.0)]
-Quaternion = tuple[Unit, Unit, Unit, Unit]
+Quaternion = components("wxyz", Unit)
+Direction = components("xyz", Unit)
 JointType = Literal["revolute", "prismatic", "fixed", "planar", "ball", "free"]
 
 JOINT_NQ = {"revolute": 1, "prismatic": 1, "fixed": 0, "planar": 3, "ball": 4, "free": 7}
@@ -71,7 +73,7 @@ class Joint(BaseModel):
         default=(1.0, 0.0, 0.0, 0.0),
         description="orientation of the joint frame in the parent frame [w, x, y, z]; normalized",
     )
-    axis: tuple[Unit, Unit, Unit] = Field(
+    axis: Direction = Field(
         default=(0.0, 0.0, 1.0),
         description="revolute: rotation axis, prismatic: sliding direction, in the joint frame; normalized",
     )

@@ -20,11 +20,14 @@ from typing import Annotated, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from physanim.models.components import components
+
 Axis = Literal["x", "y", "z"]
 AXES: dict[str, int] = {"x": 0, "y": 1, "z": 2}
 Event = Annotated[str, Field(min_length=1, max_length=80)] | Annotated[float, Field(ge=0.0, le=1e4)]
 Finite = Annotated[float, Field(ge=-1e4, le=1e4)]
-Offset = tuple[Finite, Finite, Finite]
+Offset = components("xyz", Finite)
+Range = components(("lower", "upper"), Finite)
 
 
 class Declared(BaseModel):
@@ -110,7 +113,7 @@ class JointLimits(Declared):
 
     VALUES: ClassVar[tuple[str, ...]] = ("limits",)
     type: Literal["joint_limits"]
-    limits: dict[str, tuple[Finite, Finite]] | None = Field(
+    limits: dict[str, Range] | None = Field(
         default=None, description="coordinate -> [lower, upper] (rad or m); default: the model's joint limits")
 
 
@@ -131,7 +134,7 @@ class TorqueLimits(Declared):
     VALUES: ClassVar[tuple[str, ...]] = ("limits", "scale")
     type: Literal["torque_limits"]
     elastic: bool = Field(default=False, description="rows with a penalized overshoot instead of hard bounds")
-    limits: dict[str, tuple[Finite, Finite]] | None = Field(
+    limits: dict[str, Range] | None = Field(
         default=None, description="actuator -> [lower, upper] (N m or N); default: the model's actuator limits")
     scale: float = Field(default=1.0, gt=0.0, le=1e3, description="factor on every limit (dimensionless)")
 

@@ -18,6 +18,7 @@ from physanim import dynamics as D
 from physanim.dynamics import Figure
 from physanim.dynamics.contact_split import contact_kinematics, contact_wrenches, split_contacts, unexplained_forces
 from physanim.dynamics.sampled import finite_differences, generalized_velocities, spline_derivatives
+from physanim.models.components import components
 from physanim.models.fields import ModelRef, check_names
 from physanim.motion import SolverReport
 from physanim.motion.build import articulated_motion, contact_series
@@ -26,6 +27,8 @@ from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation.validity import resimulation_defect
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
 from physanim.tasks.fields import Samples, samples_or_bvh
+
+Interval = components(("start", "end"))  # s
 
 
 class InverseSpec(SpecBase):
@@ -53,7 +56,7 @@ class InverseSpec(SpecBase):
                                    "contacts; default the model's ground friction")
     stance_height: float = Field(default=0.005, ge=0.0, le=1.0, description="a contact point at most this high "
                                  "(m) is in stance, unless `stance` gives the schedule")
-    stance: dict[str, list[tuple[float, float]]] | None = Field(
+    stance: dict[str, list[Interval]] | None = Field(
         default=None, description="contact schedule: per contact point, its stance intervals [start, end] (s); "
         "points not named are never in stance")
 

@@ -22,10 +22,11 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from physanim.control.fish.skills import FishSkills
 from physanim.control.fish.trial import Swim, centre_of_mass, direction, heading, swim
+from physanim.models.components import components
 from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
-Point = tuple[float, float, float]
+Point = components("xyz")
 GAIN = 1.5  # rad/s of turn per rad of bearing
 
 

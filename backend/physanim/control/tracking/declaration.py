@@ -18,12 +18,13 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 
 from physanim.control.paths import Interpolation, KeyframedPath
 from physanim.limits import DurationLimit, dt_within_step_limit
+from physanim.models.components import components
 from physanim.models.fields import ModelRef
 from physanim.motion.capture import MotionCapture
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 Name = Annotated[str, Field(min_length=1, max_length=32, pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
-Vec3 = tuple[float, float, float]
+Vec3 = components("xyz")
 
 
 class Gains(BaseModel):
