@@ -19,13 +19,25 @@ from dataclasses import dataclass
 import casadi as ca
 
 from physanim.control.graph.expressions import parse_condition, parse_number
-from physanim.control.graph.schema import PD, Attitude, FootPlacement, Graph, State, Thrust
+from physanim.control.graph.schema import (
+    PD,
+    Attitude,
+    Attitude3D,
+    BallPD,
+    BallTarget,
+    FootPlacement,
+    Graph,
+    State,
+    Thrust,
+)
 from physanim.control.graph.sensors import Sensors
 from physanim.dynamics.integrators import INTEGRATORS, IntegratorName
+from physanim.dynamics.spatial import rotation_from_quaternion
 from physanim.models.schema import Model
 from physanim.simulation import ArticulatedPlant, Layout, Step
 
 LEG_SINE_LIMIT = 0.8  # foot placement: at most asin(0.8) = 53 degrees of leg angle
+AnyLaw = PD | Attitude | Thrust | FootPlacement | BallPD | Attitude3D
 
 
 @dataclass(frozen=True)
@@ -38,8 +50,8 @@ class Push:
     duration: float  # s
 
 
-def law_label(law: PD | Attitude | Thrust | FootPlacement) -> str:
-    return law.body if isinstance(law, Attitude) else law.joint
+def law_label(law: AnyLaw) -> str:
+    return law.body if isinstance(law, (Attitude, Attitude3D)) else law.joint
 
 
 def law_labels(state: State) -> list[str]:
@@ -69,12 +81,45 @@ def parameter_table(graph: Graph, pushes: Sequence[Push] = ()) -> dict[str, floa
     return table
 
 
-def _value_fields(law: PD | Attitude | Thrust | FootPlacement) -> list[tuple[str, float | str]]:
+def _value_fields(law: AnyLaw) -> list[tuple[str, float | str]]:
     fields = [(n, getattr(law, n)) for n in ("target", "kp", "kd", "force", "speed", "stance_time", "gain")
-              if hasattr(law, n)]
+              if hasattr(law, n) and not isinstance(getattr(law, n), BallTarget)]
+    if isinstance(law, (BallPD, Attitude3D)):
+        fields += [(n, getattr(law.target, n)) for n in ("sagittal", "coronal", "twist")]
+        if law.heading is not None:
+            fields.append(("heading", law.heading))
     if isinstance(law, PD) and law.balance is not None:
         fields += [("cd", law.balance.cd), ("cv", law.balance.cv)]
+    if isinstance(law, BallPD) and law.balance is not None:
+        fields += [(n, getattr(law.balance, n)) for n in ("cd", "cv", "cd_coronal", "cv_coronal")]
     return fields
+
+
+def target_rotation(sagittal: ca.SX, coronal: ca.SX, twist: ca.SX) -> ca.SX:
+    """R_d = Rz(sagittal) Rx(coronal) Ry(twist): a ball joint's (or a body's) target in its frame."""
+    return ca.mtimes(ca.mtimes(_about(2, sagittal), _about(0, coronal)), _about(1, twist))
+
+
+def yaw_rotation(psi: ca.SX) -> ca.SX:
+    """Ry(psi): the heading frame of yaw psi."""
+    return _about(1, psi)
+
+
+def _about(axis: int, angle: ca.SX) -> ca.SX:
+    c, s = ca.cos(angle), ca.sin(angle)
+    i, j = [(1, 2), (2, 0), (0, 1)][axis]  # the plane the rotation turns, right-handed about `axis`
+    R = ca.SX.eye(3)
+    R[i, i], R[j, j], R[i, j], R[j, i] = c, c, -s, s
+    return R
+
+
+def log_rotation(R: ca.SX) -> ca.SX:
+    """The rotation vector (axis times angle, angle in [0, pi]) of a rotation matrix: the log map. Exact away
+    from a half turn (where the axis is lost and the vector shrinks to zero)."""
+    w = 0.5 * ca.vertcat(R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1])  # sin(angle) * axis
+    s = ca.norm_2(w)
+    angle = ca.atan2(s, (R[0, 0] + R[1, 1] + R[2, 2] - 1) / 2)
+    return ca.if_else(s > 1e-12, angle / s, 1.0) * w
 
 
 def _state_torques(model: Model, graph: Graph, s: int, sensors: Sensors, p: dict[str, ca.SX],
@@ -82,9 +127,30 @@ def _state_torques(model: Model, graph: Graph, s: int, sensors: Sensors, p: dict
     """Generalized forces (nv) of state s's laws: PD, thrust and foot placement first, attitude servos last."""
     state = graph.states[s]
     tau = ca.SX.zeros(model.nv, 1)
-    per_joint: dict[str, ca.SX] = {}
-    vel = model.velocity_names()
+    per_joint: dict[str, ca.SX] = {}  # 1-DOF joints: the torque; ball joints: the torque in the world (3)
+    vel, coords = model.velocity_names(), model.coordinate_names()
     body_of = {b.joint_name: b.name for b in model.bodies}
+    axis_of = {b.joint_name: b.joint.axis for b in model.bodies}
+
+    def add_ball(joint: str, torque: ca.SX) -> None:
+        """A ball joint's torque, in the child body's frame (its generalized force)."""
+        i = vel.index(f"{joint}_wx")
+        tau[i:i + 3] += torque
+        world = ca.mtimes(sensors.rotation(body_of[joint]), torque)
+        per_joint[joint] = per_joint.get(joint, 0) + world
+
+    def world_torque(joint: str) -> ca.SX:
+        if joint not in per_joint:
+            return ca.SX.zeros(3, 1)
+        if f"{joint}_wx" in vel:
+            return per_joint[joint]
+        return ca.mtimes(sensors.rotation(body_of[joint]), ca.DM(axis_of[joint])) * per_joint[joint]
+
+    def frame_of(k: int, law: BallPD | Attitude3D) -> tuple[ca.SX, bool]:
+        """The heading frame's yaw: the law's desired heading, or the current one (True: it moves with the root)."""
+        if law.heading is None:
+            return sensors.heading, True
+        return value(k, "heading", law.heading), False
 
     def value(law_k: int, field: str, given: float | str) -> ca.SX:
         return sensors.evaluate(parse_number(given)) if isinstance(given, str) else p[f"{labels[law_k]}.{field}"]
@@ -113,11 +179,51 @@ def _state_torques(model: Model, graph: Graph, s: int, sensors: Sensors, p: dict
         elif isinstance(law, FootPlacement):
             speed = sensors.values["com_vx"]
             x_f = speed * f("stance_time") / 2 + f("gain") * (speed - f("speed"))
-            leg = sensors.point_position[:, sensors.points.index(law.foot)] - sensors.joint_origin(body_of[law.joint])
+            leg = sensors.horizontal(sensors.point_position[:, sensors.points.index(law.foot)]
+                                     - sensors.joint_origin(body_of[law.joint]))
             length = ca.sqrt(leg[0] ** 2 + leg[1] ** 2)
             phi = ca.atan2(leg[0], -leg[1])  # the leg's angle from the downward vertical, positive forward
             phi_d = ca.asin(ca.fmin(ca.fmax(x_f / length, -LEG_SINE_LIMIT), LEG_SINE_LIMIT))
             add(law.joint, f("kp") * (phi_d - phi) - f("kd") * sensors.rate_of(phi))
+        elif isinstance(law, BallPD):
+            sagittal, coronal, twist = (value(k, n, getattr(law.target, n)) for n in ("sagittal", "coronal", "twist"))
+            if law.balance is not None:
+                b = law.balance
+                d = sensors.horizontal(sensors.com - sensors.joint_origin(b.reference))
+                w = sensors.horizontal(sensors.com_velocity)
+                sagittal = sagittal + value(k, "cd", b.cd) * d[0] + value(k, "cv", b.cv) * w[0]
+                coronal = coronal - value(k, "cd_coronal", b.cd_coronal) * d[2] \
+                    - value(k, "cv_coronal", b.cv_coronal) * w[2]
+            R_d = target_rotation(sagittal, coronal, twist)
+            if law.frame == "parent":
+                iq, iv = coords.index(f"{law.joint}_qw"), vel.index(f"{law.joint}_wx")
+                R = ca.vertcat(*[ca.horzcat(*row) for row in
+                                 rotation_from_quaternion(*(sensors.q[iq + i] for i in range(4)))])
+                error, omega = log_rotation(ca.mtimes(R.T, R_d)), sensors.v[iv:iv + 3]
+            else:
+                psi, moving = frame_of(k, law)
+                R = sensors.rotation(body_of[law.joint])
+                error = log_rotation(ca.mtimes(R.T, ca.mtimes(yaw_rotation(psi), R_d)))
+                spin = sensors.angular_velocity(body_of[law.joint])
+                if moving:
+                    spin = spin - ca.vertcat(0, sensors.values["facing_rate"], 0)
+                omega = ca.mtimes(R.T, spin)
+            add_ball(law.joint, f("kp") * error - f("kd") * omega)
+    for k, law in enumerate(state.laws):
+        if isinstance(law, Attitude3D):
+            sagittal, coronal, twist = (value(k, n, getattr(law.target, n)) for n in ("sagittal", "coronal", "twist"))
+            psi, moving = frame_of(k, law)
+            R_b = sensors.rotation(law.body)
+            R_d = ca.mtimes(yaw_rotation(psi), target_rotation(sagittal, coronal, twist))
+            error = ca.mtimes(R_b, log_rotation(ca.mtimes(R_b.T, R_d)))  # world
+            spin = sensors.angular_velocity(law.body)
+            if moving:
+                spin = spin - ca.vertcat(0, sensors.values["facing_rate"], 0)
+            servo = f("kp") * error - f("kd") * spin  # the torque the body should get (world)
+            reaction = -servo - sum((world_torque(j) for j in law.compensate), ca.SX.zeros(3, 1))
+            R_c = sensors.rotation(body_of[law.joint])
+            i = vel.index(f"{law.joint}_wx")
+            tau[i:i + 3] += ca.mtimes(R_c.T, reaction)
     for k, law in enumerate(state.laws):
         if isinstance(law, Attitude):
             f = lambda field, law=law, k=k: value(k, field, getattr(law, field))  # noqa: E731

@@ -66,6 +66,10 @@ FUNCTIONS: dict[str, tuple[int, Kind, str]] = {
     "px": (1, "number", "point"), "height": (1, "number", "point"), "pvx": (1, "number", "point"),
     "x": (1, "number", "body"), "y": (1, "number", "body"), "vx": (1, "number", "body"), "vy": (1, "number", "body"),
     "pitch": (1, "number", "body"), "pitch_rate": (1, "number", "body"),
+    # 3D models only: lateral readings (heading frame) and the body's roll and yaw
+    "z": (1, "number", "body"), "vz": (1, "number", "body"), "pz": (1, "number", "point"),
+    "pvz": (1, "number", "point"), "roll": (1, "number", "body"), "yaw": (1, "number", "body"),
+    "roll_rate": (1, "number", "body"), "yaw_rate": (1, "number", "body"),
 }
 
 

@@ -169,10 +169,76 @@ def _run() -> dict[str, Any]:
     }
 
 
+def _humanoid_state(name: str, stance: str, swing: str, end: dict[str, Any], phase: str) -> dict[str, Any]:
+    """One of SIMBICON's four states on the 3D humanoid; `phase` 0 (timed, the swing leg lifts) or 1 (until the
+    swing foot strikes). Coronal angles turn a leg about +x, toward the model's left (-z): `side` = +1 for a left
+    swing leg, -1 for a right one, so `swing_width` abducts either swing leg."""
+    side = "1" if swing == "l" else "-1"
+    return {
+        "name": name,
+        "laws": [
+            {"type": "ball_pd", "joint": f"hip_{swing}", "frame": "heading",
+             "target": {"sagittal": f"swing_hip{phase} - cv{phase} * speed",
+                        "coronal": f"{side} * swing_width", "twist": 0.0},
+             "kp": "hip_kp", "kd": "hip_kd",
+             "balance": {"cd": f"cd{phase}", "cv": f"cv{phase}", "cd_coronal": "cd_coronal",
+                         "cv_coronal": "cv_coronal", "reference": f"foot_{stance}"}},
+            {"type": "pd", "joint": f"knee_{swing}", "target": f"swing_knee{phase}", "kp": "knee_kp",
+             "kd": "knee_kd"},
+            {"type": "pd", "joint": f"ankle_{swing}", "target": f"swing_ankle{phase}", "kp": "ankle_kp",
+             "kd": "ankle_kd"},
+            {"type": "pd", "joint": f"knee_{stance}", "target": f"stance_knee{phase}", "kp": "knee_kp",
+             "kd": "knee_kd"},
+            {"type": "pd", "joint": f"ankle_{stance}", "target": "stance_ankle", "kp": "stance_ankle_kp",
+             "kd": "ankle_kd"},
+            {"type": "ball_pd", "joint": "waist", "kp": "waist_kp", "kd": "waist_kd"},
+            {"type": "ball_pd", "joint": "shoulder_l", "target": {"coronal": "-arm_out"}, "kp": "arm_kp",
+             "kd": "arm_kd"},
+            {"type": "ball_pd", "joint": "shoulder_r", "target": {"coronal": "arm_out"}, "kp": "arm_kp",
+             "kd": "arm_kd"},
+            {"type": "pd", "joint": "elbow_l", "target": "elbow", "kp": "arm_kp", "kd": "arm_kd"},
+            {"type": "pd", "joint": "elbow_r", "target": "elbow", "kp": "arm_kp", "kd": "arm_kd"},
+            {"type": "attitude_3d", "body": "pelvis", "joint": f"hip_{stance}", "compensate": [f"hip_{swing}", "waist"],
+             "target": {"sagittal": "pelvis_lean"},
+             "heading": "clip(heading, -turn_rate * max(t - turn_at, 0), turn_rate * max(t - turn_at, 0))",
+             "kp": "pelvis_kp", "kd": "pelvis_kd"},
+        ],
+        "transitions": [end],
+    }
+
+
+def _humanoid_walk() -> dict[str, Any]:
+    states = []
+    for k, (stance, swing) in enumerate((("r", "l"), ("l", "r"))):
+        a, b, nxt = 2 * k, 2 * k + 1, (2 * k + 2) % 4
+        states.append(_humanoid_state(f"state{a}", stance, swing, {"to": f"state{b}", "condition": "time >= dt0"},
+                                      "0"))
+        touch = " or ".join(f"contact({p}_{swing}_{e})" for p in ("heel", "toe") for e in ("in", "out"))
+        states.append(_humanoid_state(f"state{b}", stance, swing,
+                                      {"to": f"state{nxt}", "condition": f"time >= 0.05 and ({touch})"}, "1"))
+    return {
+        "parameters": HUMANOID_WALK_PARAMETERS.copy(),
+        "initial": "state0",
+        "states": states,
+    }
+
+
+HUMANOID_WALK_PARAMETERS: dict[str, float] = {
+    "speed": 0.6, "heading": 0.0, "turn_at": 0.0, "turn_rate": 0.5,
+    "dt0": 0.3, "swing_hip0": 0.5, "swing_hip1": -0.1, "swing_knee0": -1.1, "swing_knee1": -0.05,
+    "swing_ankle0": 0.6, "swing_ankle1": 0.15, "stance_knee0": -0.05, "stance_knee1": -0.1, "stance_ankle": 0.0,
+    "cd0": 0.0, "cv0": 0.2, "cd1": 2.2, "cv1": 0.0, "cd_coronal": 1.0, "cv_coronal": 0.3, "swing_width": 0.0,
+    "hip_kp": 400.0, "hip_kd": 40.0, "knee_kp": 300.0, "knee_kd": 30.0, "ankle_kp": 60.0, "ankle_kd": 6.0,
+    "stance_ankle_kp": 60.0, "waist_kp": 500.0, "waist_kd": 50.0, "arm_kp": 50.0, "arm_kd": 5.0, "arm_out": 0.1,
+    "elbow": 0.3, "pelvis_lean": 0.0, "pelvis_kp": 1000.0, "pelvis_kd": 100.0,
+}
+
+
 PRESETS: dict[str, tuple[str, dict[str, Any]]] = {  # name: (the model it is written for, the graph)
     "raibert_hopper": ("raibert_hopper", _HOPPER),
     "simbicon_walk": ("biped", _simbicon()),
     "biped_run": ("biped", _run()),
+    "humanoid_walk": ("humanoid", _humanoid_walk()),
 }
 
 
@@ -186,6 +252,7 @@ INITIAL_STATES: dict[str, dict[str, dict[str, float]]] = {
     "biped_run": {"q0": {"base_y": 1.03, "hip_r": 0.1, "knee_r": -0.35, "ankle_r": 0.25, "hip_l": -0.3,
                          "knee_l": -0.6},
                   "v0": {"base_x": 1.5}},
+    "humanoid_walk": {"q0": {"root_y": 0.965}, "v0": {"root_vx": 0.6}},
 }
 
 

@@ -23,7 +23,10 @@ from physanim.control.graph.expressions import FUNCTIONS, Node, parse_condition,
 from physanim.models.schema import Model
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
-BUILTIN_NAMES = ("time", "t", "com_x", "com_y", "com_vx", "com_vy", "pi")  # see sensors.py
+BUILTIN_NAMES = ("time", "t", "com_x", "com_y", "com_vx", "com_vy", "pi", "com_z", "com_vz", "facing",
+                 "facing_rate")  # see sensors.py
+SPATIAL_NAMES = ("com_z", "com_vz", "facing", "facing_rate")  # names of 3D models only
+SPATIAL_FUNCTIONS = ("z", "vz", "pz", "pvz", "roll", "yaw", "roll_rate", "yaw_rate")  # sensors of 3D models only
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,8 @@ class Names:
     joint: tuple[str, ...] | None = None  # actuated coordinates
     point: tuple[str, ...] | None = None
     body: tuple[str, ...] | None = None
+    ball: tuple[str, ...] | None = None  # actuated ball joints (all three axes)
+    planar: tuple[str, ...] | None = None  # ("planar",) or ("spatial",): which sensors and laws apply
 
 
 _UNKNOWN = Names()
@@ -46,9 +51,13 @@ _names: ContextVar[Names] = ContextVar("control_graph_names", default=_UNKNOWN) 
 def model_names(model: Model) -> Names:
     actuated = {a.joint for a in model.actuators}
     joints = [b.joint_name for b in model.bodies if b.joint_name in actuated and b.joint.nv == 1]
+    axes = {(a.joint, a.dof) for a in model.actuators}
+    balls = [b.joint_name for b in model.bodies if b.joint.type == "ball"
+             and all((b.joint_name, k) in axes for k in range(3))]
     return Names(coordinate=tuple(model.coordinate_names()), joint=tuple(joints),
                  point=tuple(c.name for b in model.bodies for c in b.contacts),
-                 body=tuple(b.name for b in model.bodies))
+                 body=tuple(b.name for b in model.bodies), ball=tuple(balls),
+                 planar=("planar",) if model.planar else ("spatial",))
 
 
 @contextmanager
@@ -61,21 +70,39 @@ def naming(**known: tuple[str, ...] | None) -> Iterator[None]:
         _names.reset(token)
 
 
+def spatial_model() -> bool | None:
+    """Whether the model the graph is validated for is 3D (None: not known here)."""
+    planar = _names.get().planar
+    return None if planar is None else planar == ("spatial",)
+
+
 def _known(kind: str, name: str, column: int | None = None) -> None:
     known = getattr(_names.get(), kind)
     if known is not None and name not in known:
         where = f" at column {column}" if column is not None else ""
         what = {"joint": "an actuated joint", "point": "a contact point", "coordinate": "a coordinate",
-                "body": "a body", "states": "a state"}[kind]
+                "body": "a body", "states": "a state", "ball": "an actuated ball joint"}[kind]
+        balls = _names.get().ball or ()
+        if kind == "joint" and name in balls:
+            raise ValueError(f"{name!r}{where} is a ball joint (3 DOF): use a ball_pd law (or attitude_3d) for it; "
+                             f"hinges and slides: {', '.join(known) or 'none'}")
+        if kind == "ball" and name in (_names.get().joint or ()):
+            raise ValueError(f"{name!r}{where} is a 1-DOF joint, not a ball joint: use a pd law for it; "
+                             f"ball joints: {', '.join(known) or 'none (the model is planar or has none)'}")
         raise ValueError(f"{name!r}{where} is not {what} of this {'graph' if kind == 'states' else 'model'}; "
                          f"known: {', '.join(known) or 'none'}")
 
 
 def check_names(node: Node) -> None:
     """Every function argument names a thing of its kind; every bare name is a parameter or a sensor."""
+    spatial = spatial_model()
     if node.op == "call" and node.args and node.args[0].op == "ref":
+        if spatial is False and node.value in SPATIAL_FUNCTIONS:
+            raise ValueError(f"{node.value}() at column {node.column} is a sensor of 3D models; this model is planar")
         _known(FUNCTIONS[str(node.value)][2], str(node.args[0].value), node.args[0].column)
     if node.op == "name":
+        if spatial is False and node.value in SPATIAL_NAMES:
+            raise ValueError(f"{node.value!r} at column {node.column} is a sensor of 3D models; this model is planar")
         params = _names.get().parameters
         if params is not None and node.value not in params and node.value not in BUILTIN_NAMES:
             raise ValueError(f"unknown name {node.value!r} at column {node.column}; known: "
@@ -173,7 +200,102 @@ class FootPlacement(BaseModel):
     kd: Value = Field(default=5.0, description="N m s/rad")
 
 
-Law = Annotated[PD | Attitude | Thrust | FootPlacement, Field(discriminator="type")]
+def _spatial_only(kind: str) -> None:
+    if spatial_model() is False:
+        raise ValueError(f"a {kind} law needs a 3D model (ball joints, a heading frame); this model is planar")
+
+
+class BallTarget(BaseModel):
+    """A ball joint's target as three angles (rad): R_d = Rz(sagittal) Rx(coronal) Ry(twist) in the frame
+    (parent or heading). For a leg hanging along its body's -y: sagittal swings it forward (about z), coronal
+    about x (toward -z, the model's left), twist turns it about its own long axis."""
+
+    model_config = _STRICT
+    sagittal: Value = 0.0
+    coronal: Value = 0.0
+    twist: Value = 0.0
+
+
+class Balance3D(BaseModel):
+    """SIMBICON's balance feedback in both planes, added to a ball_pd target: sagittal + cd d_x + cv v_x and
+    coronal - (cd_coronal d_z + cv_coronal v_z), with d the centre of mass less the reference body's frame
+    origin (the stance ankle) and v the centre of mass's velocity, both in the heading frame (x forward, z to the
+    right). The coronal term is subtracted because a positive coronal angle swings a leg toward -z: with
+    positive gains the swing foot goes where the centre of mass is going, in both planes."""
+
+    model_config = _STRICT
+    cd: Value = Field(default=0.0, description="sagittal gain on d_x (rad/m)")
+    cv: Value = Field(default=0.0, description="sagittal gain on v_x (rad s/m)")
+    cd_coronal: Value = Field(default=0.0, description="coronal gain on d_z (rad/m)")
+    cv_coronal: Value = Field(default=0.0, description="coronal gain on v_z (rad s/m)")
+    reference: BodyName = Field(description="the body whose frame origin d is measured from (the stance foot)")
+
+
+BallJoint = Annotated[str, _name_of("ball")]
+
+
+class BallPD(BaseModel):
+    """A PD servo of a ball joint toward a rotation: tau = kp log(R^T R_d) - kd omega (child frame, the ball
+    joint's generalized force), R the child body's rotation in the frame, omega its angular velocity relative
+    to the frame. frame parent: R is the joint's own rotation, omega its velocity; frame heading: R_d is in the
+    heading frame Ry(heading) (default the root body's current yaw; or the given desired yaw), so a swing hip
+    holds its thigh against the vertical and the walking direction (SIMBICON)."""
+
+    model_config = _STRICT
+    type: Literal["ball_pd"]
+    joint: BallJoint
+    target: BallTarget = Field(default_factory=BallTarget)
+    kp: Value = Field(default=300.0, description="N m/rad")
+    kd: Value = Field(default=30.0, description="N m s/rad")
+    frame: Literal["parent", "heading"] = "parent"
+    heading: Value | None = Field(default=None, description="frame heading: the frame's yaw (rad, about y); "
+                                  "default the root body's current yaw")
+    balance: Balance3D | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _spatial(cls, data: Any) -> Any:
+        _spatial_only("ball_pd")
+        return data
+
+
+class Attitude3D(BaseModel):
+    """A 3D servo of a body's orientation in the heading frame, tau_b = kp log(R_b^T R_d) - kd omega_b (world),
+    applied through the ball `joint` (whose parent is that body) as its reaction: tau_joint = -tau_b - the torques
+    of `compensate` (3-vectors; SIMBICON's stance hip: -tau_torso - tau_swing_hip). `heading` (a value, so a
+    command can change it) is the desired yaw: the heading servo that turns the figure; without it the yaw is
+    left free (the frame is the body's current heading)."""
+
+    model_config = _STRICT
+    type: Literal["attitude_3d"]
+    body: BodyName
+    joint: BallJoint
+    compensate: list[str] = Field(default_factory=list, description="other joints on the same body (ball or 1-DOF), "
+                                  "e.g. the swing hip and the waist: their torques are taken off")
+    target: BallTarget = Field(default_factory=BallTarget, description="the body's lean in the heading frame")
+    heading: Value | None = Field(default=None, description="desired yaw (rad, about y; 0 faces +x)")
+    kp: Value = Field(default=300.0, description="N m/rad")
+    kd: Value = Field(default=30.0, description="N m s/rad")
+
+    @field_validator("compensate")
+    @classmethod
+    def _joints(cls, names: list[str]) -> list[str]:
+        known = _names.get()
+        if known.joint is not None and known.ball is not None:
+            for n in names:
+                if n not in known.joint and n not in known.ball:
+                    raise ValueError(f"{n!r} is not an actuated joint of this model; known: "
+                                     f"{', '.join([*known.ball, *known.joint])}")
+        return names
+
+    @model_validator(mode="before")
+    @classmethod
+    def _spatial(cls, data: Any) -> Any:
+        _spatial_only("attitude_3d")
+        return data
+
+
+Law = Annotated[PD | Attitude | Thrust | FootPlacement | BallPD | Attitude3D, Field(discriminator="type")]
 
 
 class Transition(BaseModel):

@@ -5,6 +5,14 @@ contact (inside the ground, where the spring-damper pushes); per body its frame 
 world pitch and pitch rate (planar figures: the rotation about z); the centre of mass and its
 velocity; time since the start (t) and in the active state (time). Everything is an expression of
 the symbols, so the whole graph inlines into one function with the dynamics.
+
+3D models (y up): a body's rotation is read as yaw, pitch, roll with R = Ry(yaw) Rz(pitch) Rx(roll) (yaw
+about the world's vertical, then pitch about the turned z, then roll about the body's own x; pitch in
+[-pi/2, pi/2]). The *heading* is the yaw of the root body (the pelvis): the heading frame H = Ry(heading)
+faces along the root's x axis projected on the floor. Every horizontal reading of a 3D model is in the heading
+frame: x forward, z to the right (H^T of the world vector, positions through the world origin; velocities are
+world velocities expressed in H, not rates of the rotated coordinates); y is height, as in the world. Planar
+models read exactly as before (the world frame; pitch = the rotation about z, in (-pi, pi]).
 """
 
 from __future__ import annotations
@@ -32,9 +40,40 @@ class Sensors:
         self.point_position, self.point_velocity = figure.contact_function()(q, v)
         self.point_force = plant.contact_forces(q, v) if plant.contacts else ca.SX.zeros(3, len(self.points))
         self.com, self.com_velocity = figure.com_function()(q, v)
-        self.values: dict[str, ca.SX] = {"t": t, "time": time, "pi": ca.SX(math.pi), "com_x": self.com[0],
-                                         "com_y": self.com[1], "com_vx": self.com_velocity[0],
-                                         "com_vy": self.com_velocity[1], **parameters}
+        self.spatial = not figure.planar
+        self.heading = self.yaw(self.bodies[0]) if self.spatial else ca.SX(0.0)
+        com, com_velocity = self.horizontal(self.com), self.horizontal(self.com_velocity)
+        self.values: dict[str, ca.SX] = {"t": t, "time": time, "pi": ca.SX(math.pi), "com_x": com[0],
+                                         "com_y": com[1], "com_vx": com_velocity[0],
+                                         "com_vy": com_velocity[1], **parameters}
+        if self.spatial:
+            self.values |= {"com_z": com[2], "com_vz": com_velocity[2], "facing": self.heading,
+                            "facing_rate": self.rate_of(self.heading)}
+
+    def horizontal(self, w: ca.SX) -> ca.SX:
+        """A world vector in the heading frame (3D models; planar ones: as it is): H^T w, H = Ry(heading)."""
+        if not self.spatial:
+            return w
+        c, s = ca.cos(self.heading), ca.sin(self.heading)
+        return ca.vertcat(c * w[0] - s * w[2], w[1], s * w[0] + c * w[2])
+
+    def rotation(self, body: str) -> ca.SX:
+        """The body's rotation in the world (3 x 3, its axes as columns)."""
+        return ca.reshape(self.body_rotation[:, self.bodies.index(body)], 3, 3).T  # stored row-major
+
+    def angular_velocity(self, body: str) -> ca.SX:
+        """The body's angular velocity in the world: vee(R' R^T)."""
+        R = self.rotation(body)
+        W = ca.mtimes(ca.reshape(self.rate_of(ca.vec(R)), 3, 3), R.T)
+        return ca.vertcat(W[2, 1], W[0, 2], W[1, 0])
+
+    def yaw(self, body: str) -> ca.SX:
+        r = self.body_rotation[:, self.bodies.index(body)]
+        return ca.atan2(-r[6], r[0])  # -R[2][0], R[0][0]: the body's x axis turned about y
+
+    def roll(self, body: str) -> ca.SX:
+        r = self.body_rotation[:, self.bodies.index(body)]
+        return ca.atan2(-r[5], r[4])  # -R[1][2], R[1][1]
 
     def rate_of(self, e: ca.SX) -> ca.SX:
         """d e / dt along the motion: (d e / d q) q'."""
@@ -42,6 +81,8 @@ class Sensors:
 
     def pitch(self, body: str) -> ca.SX:
         r = self.body_rotation[:, self.bodies.index(body)]
+        if self.spatial:  # the elevation of the body's x axis: R[1][0] = sin(pitch)
+            return ca.atan2(r[3], ca.sqrt(r[0] ** 2 + r[6] ** 2))
         return ca.atan2(r[3], r[0])  # R[1][0], R[0][0]: the body's x axis turned about z
 
     def joint_origin(self, body: str) -> ca.SX:
@@ -52,20 +93,31 @@ class Sensors:
             return self.q[self.coordinates.index(name)]
         if function == "rate":
             return self.v[self.velocities.index(name)]
-        if function in ("contact", "force", "px", "height", "pvx"):
+        if function in ("contact", "force", "px", "height", "pvx", "pz", "pvz"):
             k = self.points.index(name)
-            return {"contact": self.point_position[1, k] < 0, "force": self.point_force[1, k],
-                    "px": self.point_position[0, k], "height": self.point_position[1, k],
-                    "pvx": self.point_velocity[0, k]}[function]
+            if function == "contact":
+                return self.point_position[1, k] < 0
+            if function == "force":
+                return self.point_force[1, k]
+            if function == "height":
+                return self.point_position[1, k]
+            if function in ("px", "pz"):
+                return self.horizontal(self.point_position[:, k])["xyz".index(function[1])]
+            return self.horizontal(self.point_velocity[:, k])["xyz".index(function[2])]
         k = self.bodies.index(name)
-        if function in ("x", "y"):
-            return self.body_position["xy".index(function), k]
-        if function in ("vx", "vy"):
+        if not self.spatial and function in ("x", "y", "vx", "vy"):  # planar: the world frame, as always
+            if function in ("x", "y"):
+                return self.body_position["xy".index(function), k]
             return self.rate_of(self.body_position["xy".index(function[1]), k])
-        if function == "pitch":
-            return self.pitch(name)
-        if function == "pitch_rate":
-            return self.rate_of(self.pitch(name))
+        if function in ("x", "y", "z"):
+            return self.horizontal(self.body_position[:, k])["xyz".index(function)]
+        if function in ("vx", "vy", "vz"):
+            return self.horizontal(self.rate_of(self.body_position[:, k]))["xyz".index(function[1])]
+        angle = {"pitch": self.pitch, "roll": self.roll, "yaw": self.yaw}
+        if function in angle:
+            return angle[function](name)
+        if function.endswith("_rate") and function[:-5] in angle:
+            return self.rate_of(angle[function[:-5]](name))
         raise KeyError(function)
 
     def evaluate(self, node: Node) -> ca.SX:
