@@ -202,7 +202,8 @@ class FootPlacement(BaseModel):
 
 def _spatial_only(kind: str) -> None:
     if spatial_model() is False:
-        raise ValueError(f"a {kind} law needs a 3D model (ball joints, a heading frame); this model is planar")
+        article = "an" if kind[0] in "aeiou" else "a"
+        raise ValueError(f"{article} {kind} law needs a 3D model (ball joints, a heading frame); this model is planar")
 
 
 class BallTarget(BaseModel):
