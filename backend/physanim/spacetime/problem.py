@@ -209,8 +209,6 @@ def _node(problem: Problem, c: Constraint) -> list[int] | None:
 def check_problem(problem: Problem) -> None:
     """Every name a declaration uses exists in the model or the schedule; defaults filled in."""
     model = problem.model
-    if model.nq != model.nv or any(b.joint.type in ("ball", "free") for b in model.bodies):
-        raise ValueError("spacetime problems need q' = v: planar, revolute, prismatic and fixed joints only")
     contacts = [c.name for b in model.bodies for c in b.contacts]
     names = [p.name for p in problem.phases]
     if len(set(names)) != len(names):
@@ -220,6 +218,8 @@ def check_problem(problem: Problem) -> None:
         if unknown:
             raise ValueError(f"phase {p.name}: no contact points named {sorted(unknown)}; the model has {contacts}")
     coordinates, velocities = model.coordinate_names(), model.velocity_names()
+    quaternions = {coordinates[i].removesuffix("_qw"): tuple(coordinates[i: i + 4]) for i in model.quaternion_starts()}
+    in_quaternions = {n for names in quaternions.values() for n in names}
     bodies, actuators = [b.name for b in model.bodies], [a.name for a in model.actuators]
     for k, c in enumerate(problem.constraints):
         where = f"constraints[{k}] ({c.type})"
@@ -232,10 +232,21 @@ def check_problem(problem: Problem) -> None:
         if isinstance(c, PoseConstraint):
             _known(where, "coordinate", c.q, coordinates)
             _known(where, "velocity", c.v, velocities)
+            for joint, names in quaternions.items():
+                given = [n for n in names if n in c.q]
+                if given and len(given) < 4:
+                    raise ValueError(f"{where}: the rotation {joint} is given by its whole quaternion "
+                                     f"{list(names)}; q names only {given}")
+                if given and sum(c.q[n] ** 2 for n in names) < 1e-18:
+                    raise ValueError(f"{where}: q: the quaternion {joint} ({', '.join(names)}) has zero length")
         if isinstance(c, PointConstraint):
             _known(where, "body", [c.body], bodies)
         if c.type == "joint_limits":
             _known(where, "coordinate", c.limits or {}, coordinates)
+            curved = sorted(set(c.limits or {}) & in_quaternions)
+            if curved:
+                raise ValueError(f"{where}: a quaternion's components have no limits ({curved}); limit a "
+                                 "rotation by the points it moves instead")
         if c.type == "velocity_limits":
             _known(where, "velocity", c.limits, velocities)
         if c.type == "torque_limits":
@@ -250,6 +261,13 @@ def check_problem(problem: Problem) -> None:
                 c.coordinates = list(coordinates)
             _known(where, "coordinate", c.coordinates, coordinates)
             _known(where, "coordinate", c.offsets, c.coordinates)
+            for joint, names in quaternions.items():
+                given = [n for n in names if n in c.coordinates]
+                if given and len(given) < 4:
+                    raise ValueError(f"{where}: the rotation {joint} is periodic as a whole quaternion "
+                                     f"{list(names)}; coordinates names only {given}")
+            if set(c.offsets) & in_quaternions:
+                raise ValueError(f"{where}: a rotation has no offset ({sorted(set(c.offsets) & in_quaternions)})")
 
 
 def _known(where: str, what: str, given: object, known: list[str]) -> None:

@@ -28,6 +28,7 @@ from physanim.spacetime.problem import Objective, Phase, Problem
 from physanim.spacetime.refine import solve_refined
 from physanim.spacetime.solve import WarmStart
 from physanim.spacetime.transcription import Guess, SplineLayout, TranscriptionName, default_layout, structure_key
+from physanim.spacetime.transcription.bspline import BALL_AND_FREE
 from physanim.spacetime.validity import resimulate
 from physanim.tasks.base import Lookup, Solved, SpecBase, SpecReferenceError, TaskKind, with_examples
 
@@ -135,6 +136,8 @@ class SpacetimeSpec(SpecBase):
                              "several nodes, so the bspline transcription cannot be staged; use ipopt, or "
                              "hermite_simpson or finite_differences with fatrop")
         errors = FieldErrors()
+        if self.transcription == "bspline" and problem.model.quaternion_starts():
+            errors.add(("transcription",), self.transcription, "value_error", BALL_AND_FREE)
         self._check_control_points(errors)
         if self.window is not None:
             if self.warm_start is None:

@@ -19,6 +19,7 @@ from physanim.spacetime.constraints import AXES
 from physanim.spacetime.problem import NodeRef, Problem, torque_limits
 from physanim.spacetime.terms import actuator_velocity, contact_wrench
 from physanim.spacetime.transcription.base import Elastic, Node, Parameters, Rows
+from physanim.spacetime.transcription.manifold import Manifold, conj, qmul, unit
 
 INF = float("inf")
 
@@ -36,7 +37,11 @@ def add_junction(rows: Rows, figure: Figure, nodes: list[Node], column: int, imp
     """Node `column` starts a phase at the instant node `column - 1` ended the last one: q continuous;
     v continuous, or after an inelastic impact at touchdown M (v+ - v-) = J' impulse."""
     before, after = nodes[column - 1], nodes[column]
-    rows.add("continuity", after.q - before.q, node=column, labels=figure.coordinates)
+    manifold = Manifold.of(figure)
+    if manifold.curved:  # a rotation's three rows (its quaternion's four would repeat the norm's gauge row)
+        rows.add("continuity", manifold.difference(before.q, after.q), node=column, labels=manifold.tangent_names)
+    else:
+        rows.add("continuity", after.q - before.q, node=column, labels=figure.coordinates)
     if impulse is None:
         rows.add("continuity", after.v - before.v, node=column, labels=[n + "'" for n in figure.velocities])
         return
@@ -49,6 +54,8 @@ def add_junction(rows: Rows, figure: Figure, nodes: list[Node], column: int, imp
 def add_declared(rows: Rows, figure: Figure, problem: Problem, params: Parameters, nodes: list[Node],
                  event_node: dict[NodeRef, int], elastic: Elastic) -> None:
     """The declared constraints, each taking its values from its named parameter block."""
+    manifold = Manifold.of(figure)
+    quaternions = set(manifold.quaternion_indices)
     for index, c in enumerate(problem.constraints):
         values = params[f"constraints.{index}"]
         name = c.label()
@@ -61,13 +68,19 @@ def add_declared(rows: Rows, figure: Figure, problem: Problem, params: Parameter
             rows.add(name, expr + slack, node=k, labels=[label])
 
         if c.type == "pose":
-            j = 0
+            given = {coord: values[j] for j, coord in enumerate(sorted(c.q))}
             for coord in sorted(c.q):
-                equal(n.q[figure.coordinates.index(coord)] - values[j], coord)
-                j += 1
-            for vel in sorted(c.v):
+                if figure.coordinates.index(coord) not in quaternions:
+                    equal(n.q[figure.coordinates.index(coord)] - given[coord], coord)
+            for iq, _ in manifold.rotations:  # a rotation: the vector part of target* q, zero for q and -q
+                names = figure.coordinates[iq: iq + 4]
+                if names[0] in given:
+                    target = unit(ca.vertcat(*[given[m] for m in names]))
+                    error = qmul(conj(target), n.q[iq: iq + 4])[1:4]
+                    for axis in range(3):
+                        equal(error[axis], names[0].removesuffix("_qw") + " r" + "xyz"[axis])
+            for j, vel in enumerate(sorted(c.v), start=len(c.q)):
                 equal(n.event_velocity[figure.velocities.index(vel)] - values[j], vel + "'")
-                j += 1
         elif c.type in ("point", "com"):
             f = figure.com_function() if c.type == "com" else figure.point_function(c.body, c.point)
             position, velocity = f(n.q, n.event_velocity)
@@ -113,11 +126,17 @@ def add_declared(rows: Rows, figure: Figure, problem: Problem, params: Parameter
             first, last = nodes[event_node[problem.resolve("start")]], nodes[event_node[problem.resolve("end")]]
             for j, coord in enumerate(c.coordinates):
                 i = figure.coordinates.index(coord)
-                rows.add(name, last.q[i] - first.q[i] - values[j], labels=[coord])
+                if i not in quaternions:
+                    rows.add(name, last.q[i] - first.q[i] - values[j], labels=[coord])
+            for iq, _ in manifold.rotations:  # a rotation ends as it started (no offsets: check_problem)
+                if figure.coordinates[iq] in c.coordinates:
+                    joint = figure.coordinates[iq].removesuffix("_qw")
+                    rows.add(name, qmul(conj(first.q[iq: iq + 4]), last.q[iq: iq + 4])[1:4],
+                             labels=[f"{joint} r{a}" for a in "xyz"])
             if c.velocities:
-                for coord in c.coordinates:
-                    i = figure.coordinates.index(coord)
-                    rows.add(name, last.event_velocity[i] - first.event_velocity[i], labels=[coord + "'"])
+                for i in manifold.velocity_indices([figure.coordinates.index(coord) for coord in c.coordinates]):
+                    rows.add(name, last.event_velocity[i] - first.event_velocity[i],
+                             labels=[figure.velocities[i] + "'"])
         # joint_limits and torque_limits are bounds on the variables (see bounds.py)
 
 

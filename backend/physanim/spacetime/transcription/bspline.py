@@ -45,8 +45,14 @@ from physanim.spacetime.transcription.splines import DEGREE, SplineLayout
 WEIGHTS = 3 * (DEGREE + 1)  # per node: value, first and second derivative weights of its four control points
 
 
+BALL_AND_FREE = ("transcription bspline: a spline of control points has no quaternions yet (this model has ball or "
+                 "free joints); use hermite_simpson or finite_differences")
+
+
 def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
     figure = Figure.of(problem.model)
+    if figure.quaternion_slices:
+        raise ValueError(BALL_AND_FREE)
     phases = problem.phases
     if len(layout.phases) != len(phases):
         raise ValueError(f"the spline layout has {len(layout.phases)} phases, the problem {len(phases)}")

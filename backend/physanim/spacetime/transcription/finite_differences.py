@@ -39,6 +39,7 @@ from physanim.spacetime.transcription.base import (
     tangential_groups,
 )
 from physanim.spacetime.transcription.guess import pack_finite_differences
+from physanim.spacetime.transcription.manifold import Manifold
 
 
 def transcribe(problem: Problem, key: str) -> Transcribed:
@@ -53,7 +54,9 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     refs = [(i, k) for i, p in enumerate(phases) for k in range(p.steps + (1 if i == last else 0))]
     K = len(refs)
     var, params, rows = Variables(), Parameters.of(problem), Rows()
-    Q = var.add("q", figure.nq, K + 2)  # column j + 1 is knot j; columns 0 and K + 1 are the ghosts
+    raw = var.add("q", figure.nq, K + 2)  # column j + 1 is knot j; columns 0 and K + 1 are the ghosts
+    manifold = Manifold.of(figure)  # quaternions: the variables divided by their norm, the norm held at 1
+    Q = ca.horzcat(*[manifold.configuration(raw[:, j]) for j in range(K + 2)]) if manifold.curved else raw
     U = var.add("u", figure.nu, K)
     mu, weights, rho = params["friction"], params["weights"], params["elastic_weight"]
     elastic = Elastic(var)
@@ -77,9 +80,13 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     for j, (i, k) in enumerate(refs):
         hl, hr = (h[j - 1] if j > 0 else h[0]), (h[j] if j < K - 1 else h[-1])
         q_prev, q, q_next = Q[:, j], Q[:, j + 1], Q[:, j + 2]
-        v = (q_next - q_prev) / (hl + hr)
-        a = 2 / (hl + hr) * ((q_next - q) / hr - (q - q_prev) / hl)
-        v_event = (q - q_prev) / hl if j == 0 else (q_next - q) / hr if j == K - 1 else None
+        if manifold.curved:  # on the manifold: each interval at a constant body angular velocity (exp map)
+            v, a, v_left, v_right = manifold.differences(q_prev, q, q_next, hl, hr)
+            v_event = v_left if j == 0 else v_right if j == K - 1 else None
+        else:
+            v = (q_next - q_prev) / (hl + hr)
+            a = 2 / (hl + hr) * ((q_next - q) / hr - (q - q_prev) / hl)
+            v_event = (q - q_prev) / hl if j == 0 else (q_next - q) / hr if j == K - 1 else None
         size = k_edges * len(in_contact[j])
         forces = contact_forces(figure, in_contact[j], F[offset: offset + size], mu) if size else {}
         offset += size
@@ -87,6 +94,9 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     nodes.append(Node(last, phases[last].steps + 1, t[-1] + h[-1], Q[:, K + 1], ca.SX.zeros(figure.nv), None, None,
                       {}, ca.SX(0), pinned[K + 1]))
 
+    if manifold.curved:
+        for j in range(K + 2):
+            rows.add("quaternion_norm", manifold.gauge(raw[:, j]), node=j, labels=manifold.gauge_labels(figure))
     _hold_contacts(rows, figure, nodes)
     assemble.add_dynamics(rows, figure, nodes)
     event_node = {NodeRef(i, k): j + 1 for j, (i, k) in enumerate(refs)}

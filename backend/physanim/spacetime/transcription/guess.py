@@ -15,6 +15,7 @@ from scipy.interpolate import PchipInterpolator
 from physanim.dynamics.figure import Figure
 from physanim.spacetime.problem import Problem
 from physanim.spacetime.transcription.base import edges_per_point
+from physanim.spacetime.transcription.manifold import aligned
 
 
 @dataclass
@@ -51,7 +52,34 @@ def default_guess(problem: Problem) -> Guess:
         points = sorted(given[name])
         if points:
             q[:, j] = np.interp(times, [p[0] for p in points], [p[1] for p in points])
-    return Guess(times, q)
+    for i in problem.model.quaternion_starts():  # a rotation: the shorter arc between the poses (its
+        keys: dict[float, np.ndarray] = {}  # components interpolated between sign-aligned keys, normalized)
+        for name_k, name in enumerate(terms_coords[i:i + 4]):
+            for t, value in given[name]:
+                keys.setdefault(t, np.zeros(4))[name_k] = value
+        if not keys:
+            q[:, i] = 1.0
+            continue
+        at = sorted(keys)
+        rotations = aligned(np.array([keys[t] for t in at]), [0])
+        for k in range(4):
+            q[:, i + k] = np.interp(times, at, rotations[:, k])
+    return Guess(times, aligned(q, problem.model.quaternion_starts()))
+
+
+def _configurations(figure: Figure, qf: PchipInterpolator, t: np.ndarray) -> np.ndarray:
+    """The guess's q at these times (N, nq), each quaternion of unit length and near the one before."""
+    return aligned(qf(t), figure.quaternion_slices)
+
+
+def _velocities(figure: Figure, qf: PchipInterpolator, t: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """v and a (N, nv) of the guess: its coordinate rates, turned into body angular velocities where q
+    has quaternions (and a free joint's velocity into its body frame)."""
+    qd, qdd = qf.derivative(1)(t), qf.derivative(2)(t)
+    if figure.nq == figure.nv:
+        return qd, qdd
+    v, a = figure.rates_to_velocities_function().map(t.size)(q.T, qd.T, qdd.T)
+    return np.asarray(v).T, np.asarray(a).T
 
 
 def durations_of(problem: Problem, guess: Guess) -> np.ndarray:
@@ -78,7 +106,7 @@ def pack_finite_differences(var, figure: Figure, problem: Problem, refs: list[tu
     qf, uf = guess.curves()
     x0 = np.zeros(var.size)
     x0[var.slices["duration"]] = d[[p.free for p in problem.phases]]
-    x0[var.index("q")] = qf(np.concatenate([[t[0] - h0], t, [t[-1] + h1]])).T
+    x0[var.index("q")] = _configurations(figure, qf, np.concatenate([[t[0] - h0], t, [t[-1] + h1]])).T
     if uf is not None:
         x0[var.index("u")] = uf(t).T
     x0[var.slices["contact_force"]] = np.concatenate([forces_guess(figure, c) for c in pushing] or [np.zeros(0)])
@@ -94,9 +122,9 @@ def pack_hermite_simpson(var, figure: Figure, problem: Problem, pushing: list[li
     qf, uf = guess.curves()
     x0 = np.zeros(var.size)
     x0[var.slices["duration"]] = d[[p.free for p in problem.phases]]
-    x0[var.index("q")] = qf(t).T
-    x0[var.index("v")] = qf.derivative(1)(t).T
-    x0[var.index("a")] = qf.derivative(2)(t).T
+    q = _configurations(figure, qf, t)
+    v, a = _velocities(figure, qf, t, q)
+    x0[var.index("q")], x0[var.index("v")], x0[var.index("a")] = q.T, v.T, a.T
     if uf is not None:
         x0[var.index("u")] = uf(t).T
     x0[var.slices["contact_force"]] = np.concatenate([forces_guess(figure, c) for c in pushing] or [np.zeros(0)])

@@ -45,6 +45,7 @@ from physanim.spacetime.transcription.base import (
 )
 from physanim.spacetime.transcription.finite_differences import _trajectory
 from physanim.spacetime.transcription.guess import pack_hermite_simpson
+from physanim.spacetime.transcription.manifold import Manifold, conj, dexp_inv, log, qmul
 
 
 def transcribe(problem: Problem, key: str) -> Transcribed:
@@ -56,7 +57,9 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     per_phase = [2 * p.steps + 1 for p in phases]
     N = sum(per_phase)
     var, params, rows = Variables(), Parameters.of(problem), Rows()
-    Q, V, A = var.add("q", figure.nq, N), var.add("v", figure.nv, N), var.add("a", figure.nv, N)
+    raw, V, A = var.add("q", figure.nq, N), var.add("v", figure.nv, N), var.add("a", figure.nv, N)
+    manifold = Manifold.of(figure)  # quaternions: the variables divided by their norm, the norm held at 1
+    Q = ca.horzcat(*[manifold.configuration(raw[:, c]) for c in range(N)]) if manifold.curved else raw
     U = var.add("u", figure.nu, N)
     mu, weights, rho = params["friction"], params["weights"], params["elastic_weight"]
     elastic = Elastic(var)
@@ -85,6 +88,9 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
                 event_node[NodeRef(i, j // 2)] = c
         for j in range(0, per_phase[i] - 1, 2):  # the collocation defects of each interval
             k0, km, k1 = column + j, column + j + 1, column + j + 2
+            if manifold.curved:
+                _collocate_curved(rows, figure, manifold, Q, V, A, h, k0, km, k1)
+                continue
             rows.add("collocation", ca.vertcat(
                 Q[:, km] - (Q[:, k0] + Q[:, k1]) / 2 - h * (V[:, k0] - V[:, k1]) / 8,
                 V[:, km] - (V[:, k0] + V[:, k1]) / 2 - h * (A[:, k0] - A[:, k1]) / 8,
@@ -105,6 +111,9 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
                       i in impacts, level=problem.contact_height == "zero")
         start, column = start + T[i], column + per_phase[i]
 
+    if manifold.curved:
+        for c in range(N):
+            rows.add("quaternion_norm", manifold.gauge(raw[:, c]), node=c, labels=manifold.gauge_labels(figure))
     assemble.add_dynamics(rows, figure, nodes)
     assemble.add_declared(rows, figure, problem, params, nodes, event_node, elastic)
     params.done()
@@ -144,6 +153,38 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
         pack=lambda guess: pack_hermite_simpson(var, figure, problem, pushing, guess), reach=reach,
         variable_nodes=nodes_of_variables(var.size, per_node, elastic.rows),
     )
+
+
+def _collocate_curved(rows: Rows, figure: Figure, manifold: Manifold, Q: ca.SX, V: ca.SX, A: ca.SX, h: ca.SX,
+                      k0: int, km: int, k1: int) -> None:
+    """One interval's defects with quaternions. Flat coordinates and free joints' positions as in the flat
+    case with q' = G(q) v (a position's rate is R v, its body-frame velocity turned into the world). Each
+    rotation in the chart at the interval's first knot, R = R_0 Exp(xi): xi(t_0) = 0, xi at the midpoint
+    and the far knot are log(q_0* q), and xi' = J_r(xi)^-1 w; Hermite-Simpson holds on xi, three rows
+    each where the quaternion has four components (its norm is the gauge row's)."""
+    rate = figure.configuration_rate_function()
+    qd0, qdm, qd1 = (rate(Q[:, k], V[:, k]) for k in (k0, km, k1))
+    linear = [iq for iq, _ in manifold.flat] + [iq + k for iq, _, _ in manifold.positions for k in range(3)]
+    mid, end, mid_labels, end_labels = [], [], [], []
+    for iq in linear:
+        mid.append(Q[iq, km] - (Q[iq, k0] + Q[iq, k1]) / 2 - h * (qd0[iq] - qd1[iq]) / 8)
+        end.append(Q[iq, k1] - Q[iq, k0] - h * (qd0[iq] + 4 * qdm[iq] + qd1[iq]) / 6)
+        mid_labels.append(f"q mid {figure.coordinates[iq]}")
+        end_labels.append(f"q {figure.coordinates[iq]}")
+    for iq, iv in manifold.rotations:
+        q0 = Q[iq: iq + 4, k0]
+        xm, x1 = log(qmul(conj(q0), Q[iq: iq + 4, km])), log(qmul(conj(q0), Q[iq: iq + 4, k1]))
+        r0, rm, r1 = V[iv: iv + 3, k0], dexp_inv(xm, V[iv: iv + 3, km]), dexp_inv(x1, V[iv: iv + 3, k1])
+        mid.append(xm - x1 / 2 - h * (r0 - r1) / 8)
+        end.append(x1 - h * (r0 + 4 * rm + r1) / 6)
+        names = manifold.tangent_names[iv: iv + 3]
+        mid_labels += [f"q mid {n}" for n in names]
+        end_labels += [f"q {n}" for n in names]
+    rows.add("collocation", ca.vertcat(
+        *mid, V[:, km] - (V[:, k0] + V[:, k1]) / 2 - h * (A[:, k0] - A[:, k1]) / 8,
+        *end, V[:, k1] - V[:, k0] - h * (A[:, k0] + 4 * A[:, km] + A[:, k1]) / 6), node=km,
+        labels=mid_labels + [f"v mid {n}" for n in figure.velocities] + end_labels
+        + [f"v {n}" for n in figure.velocities])
 
 
 def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, count: int, points: list[str],
