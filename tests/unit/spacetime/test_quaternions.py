@@ -39,7 +39,8 @@ def rotor(inertia: list[float]) -> dict:
 def turn(inertia: list[float], steps: int, target: np.ndarray = TARGET) -> Problem:
     return Problem.model_validate({
         "model": rotor(inertia), "phases": [{"name": "turn", "steps": steps, "duration": T}],
-        "constraints": [{"type": "pose", "name": "start", "at": "start", "q": dict(zip(BALL, [1.0, 0.0, 0.0, 0.0], strict=True)),
+        "constraints": [{"type": "pose", "name": "start", "at": "start",
+                         "q": dict(zip(BALL, [1.0, 0.0, 0.0, 0.0], strict=True)),
                          "v": AT_REST},
                         {"type": "pose", "name": "end", "at": "end", "q": dict(zip(BALL, target.tolist(), strict=True)),
                          "v": AT_REST}]})
