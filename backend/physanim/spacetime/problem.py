@@ -218,7 +218,8 @@ def check_problem(problem: Problem) -> None:
         if unknown:
             raise ValueError(f"phase {p.name}: no contact points named {sorted(unknown)}; the model has {contacts}")
     coordinates, velocities = model.coordinate_names(), model.velocity_names()
-    quaternions = {coordinates[i].removesuffix("_qw"): tuple(coordinates[i: i + 4]) for i in model.quaternion_starts()}
+    quaternions = {coordinates[i].removesuffix("_qw"): tuple(coordinates[i: i + 4])
+                   for i in model.quaternion_starts()}
     in_quaternions = {n for names in quaternions.values() for n in names}
     bodies, actuators = [b.name for b in model.bodies], [a.name for a in model.actuators]
     for k, c in enumerate(problem.constraints):
@@ -232,13 +233,13 @@ def check_problem(problem: Problem) -> None:
         if isinstance(c, PoseConstraint):
             _known(where, "coordinate", c.q, coordinates)
             _known(where, "velocity", c.v, velocities)
-            for joint, names in quaternions.items():
-                given = [n for n in names if n in c.q]
+            for joint, parts in quaternions.items():
+                given = [n for n in parts if n in c.q]
                 if given and len(given) < 4:
                     raise ValueError(f"{where}: the rotation {joint} is given by its whole quaternion "
-                                     f"{list(names)}; q names only {given}")
-                if given and sum(c.q[n] ** 2 for n in names) < 1e-18:
-                    raise ValueError(f"{where}: q: the quaternion {joint} ({', '.join(names)}) has zero length")
+                                     f"{list(parts)}; q names only {given}")
+                if given and sum(c.q[n] ** 2 for n in parts) < 1e-18:
+                    raise ValueError(f"{where}: q: the quaternion {joint} ({', '.join(parts)}) has zero length")
         if isinstance(c, PointConstraint):
             _known(where, "body", [c.body], bodies)
         if c.type == "joint_limits":
@@ -261,11 +262,11 @@ def check_problem(problem: Problem) -> None:
                 c.coordinates = list(coordinates)
             _known(where, "coordinate", c.coordinates, coordinates)
             _known(where, "coordinate", c.offsets, c.coordinates)
-            for joint, names in quaternions.items():
-                given = [n for n in names if n in c.coordinates]
+            for joint, parts in quaternions.items():
+                given = [n for n in parts if n in c.coordinates]
                 if given and len(given) < 4:
                     raise ValueError(f"{where}: the rotation {joint} is periodic as a whole quaternion "
-                                     f"{list(names)}; coordinates names only {given}")
+                                     f"{list(parts)}; coordinates names only {given}")
             if set(c.offsets) & in_quaternions:
                 raise ValueError(f"{where}: a rotation has no offset ({sorted(set(c.offsets) & in_quaternions)})")
 
