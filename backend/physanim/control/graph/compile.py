@@ -91,7 +91,7 @@ def _value_fields(law: AnyLaw) -> list[tuple[str, float | str]]:
     if isinstance(law, PD) and law.balance is not None:
         fields += [("cd", law.balance.cd), ("cv", law.balance.cv)]
     if isinstance(law, BallPD) and law.balance is not None:
-        fields += [(n, getattr(law.balance, n)) for n in ("cd", "cv", "cd_coronal", "cv_coronal")]
+        fields += [(n, getattr(law.balance, n)) for n in ("cd", "cv", "cd_coronal", "cv_coronal", "limit")]
     return fields
 
 
@@ -191,9 +191,11 @@ def _state_torques(model: Model, graph: Graph, s: int, sensors: Sensors, p: dict
                 b = law.balance
                 d = sensors.horizontal(sensors.com - sensors.joint_origin(b.reference))
                 w = sensors.horizontal(sensors.com_velocity)
-                sagittal = sagittal + value(k, "cd", b.cd) * d[0] + value(k, "cv", b.cv) * w[0]
-                coronal = coronal - value(k, "cd_coronal", b.cd_coronal) * d[2] \
-                    - value(k, "cv_coronal", b.cv_coronal) * w[2]
+                limit = value(k, "limit", b.limit)
+                sagittal = sagittal + ca.fmin(ca.fmax(value(k, "cd", b.cd) * d[0] + value(k, "cv", b.cv) * w[0],
+                                                      -limit), limit)
+                coronal = coronal - ca.fmin(ca.fmax(value(k, "cd_coronal", b.cd_coronal) * d[2]
+                                                    + value(k, "cv_coronal", b.cv_coronal) * w[2], -limit), limit)
             R_d = target_rotation(sagittal, coronal, twist)
             if law.frame == "parent":
                 iq, iv = coords.index(f"{law.joint}_qw"), vel.index(f"{law.joint}_wx")

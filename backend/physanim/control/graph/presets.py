@@ -182,7 +182,7 @@ def _humanoid_state(name: str, stance: str, swing: str, end: dict[str, Any], pha
                         "coronal": f"{side} * swing_width", "twist": 0.0},
              "kp": "hip_kp", "kd": "hip_kd",
              "balance": {"cd": f"cd{phase}", "cv": f"cv{phase}", "cd_coronal": "cd_coronal",
-                         "cv_coronal": "cv_coronal", "reference": f"foot_{stance}"}},
+                         "cv_coronal": "cv_coronal", "limit": "balance_limit", "reference": f"foot_{stance}"}},
             {"type": "pd", "joint": f"knee_{swing}", "target": f"swing_knee{phase}", "kp": "knee_kp",
              "kd": "knee_kd"},
             {"type": "pd", "joint": f"ankle_{swing}", "target": f"swing_ankle{phase}", "kp": "ankle_kp",
@@ -223,14 +223,24 @@ def _humanoid_walk() -> dict[str, Any]:
     }
 
 
+# Found by a search (tmp scripts, recorded here): from SIMBICON's 2D numbers (Yin et al. 2007: dt0 0.3, swing hip 0.5 /
+# -0.1, swing knee -1.1 / -0.05, swing ankle 0.6 / 0.15, cd1 2.2, cv0 0.2) and hand-set gains, which fell at 1.5 s,
+# a (1+1) random search (each number moved with probability 0.4 by 8 % of its range, kept when better) over the 26
+# numbers of the gait and the gains: 150 walks of 8 s scored by the time before a fall (the pelvis below 0.75 m or
+# tilted 0.7 rad), then 400 walks of 20 s scored by that less the error of the 0.6 m/s speed, the lateral drift and
+# the yaw excursion (rounded to 3 decimals). Then two numbers were set by hand from what failed, not searched: that
+# walk fell after a 100 N side push from its right (the swing leg, abducted ever further by the coronal feedback,
+# lifted its foot off the floor and never landed), so each plane's feedback is clipped to `balance_limit` 0.4 rad
+# (0.6 and 0.8 still fell); clipped, a 90 degree turn at 0.5 rad/s sped it up to 1.1 m/s and it fell, so the desired
+# heading turns at `turn_rate` 0.3 rad/s. Checked by tests/unit/control/graph/test_humanoid_walk.py.
 HUMANOID_WALK_PARAMETERS: dict[str, float] = {
-    "speed": 0.6, "heading": 0.0, "turn_at": 0.0, "turn_rate": 0.5,
-    "dt0": 0.3, "swing_hip0": 0.5, "swing_hip1": -0.1, "swing_knee0": -1.1, "swing_knee1": -0.05,
-    "swing_ankle0": 0.6, "swing_ankle1": 0.15, "stance_knee0": -0.05, "stance_knee1": -0.1, "stance_ankle": 0.0,
-    "cd0": 0.0, "cv0": 0.2, "cd1": 2.2, "cv1": 0.0, "cd_coronal": 1.0, "cv_coronal": 0.3, "swing_width": 0.0,
-    "hip_kp": 400.0, "hip_kd": 40.0, "knee_kp": 300.0, "knee_kd": 30.0, "ankle_kp": 60.0, "ankle_kd": 6.0,
-    "stance_ankle_kp": 60.0, "waist_kp": 500.0, "waist_kd": 50.0, "arm_kp": 50.0, "arm_kd": 5.0, "arm_out": 0.1,
-    "elbow": 0.3, "pelvis_lean": 0.0, "pelvis_kp": 1000.0, "pelvis_kd": 100.0,
+    "speed": 0.6, "heading": 0.0, "turn_at": 0.0, "turn_rate": 0.3, "dt0": 0.289, "swing_hip0": 0.52,
+    "swing_hip1": 0.034, "swing_knee0": -1.166, "swing_knee1": -0.113, "swing_ankle0": 0.52, "swing_ankle1": 0.087,
+    "stance_knee0": -0.049, "stance_knee1": -0.199, "stance_ankle": 0.001, "cd0": 0.287, "cv0": 0.262, "cd1": 2.199,
+    "cv1": 0.142, "cd_coronal": 0.612, "cv_coronal": 0.646, "swing_width": 0.029, "hip_kp": 264.448,
+    "hip_kd": 44.202, "knee_kp": 326.494, "knee_kd": 49.965, "ankle_kp": 67.13, "ankle_kd": 6.0,
+    "stance_ankle_kp": 58.111, "waist_kp": 500.0, "waist_kd": 50.0, "arm_kp": 50.0, "arm_kd": 5.0, "arm_out": 0.1,
+    "elbow": 0.3, "balance_limit": 0.4, "pelvis_lean": -0.004, "pelvis_kp": 776.96, "pelvis_kd": 68.422,
 }
 
 

@@ -230,6 +230,8 @@ class Balance3D(BaseModel):
     cd_coronal: Value = Field(default=0.0, description="coronal gain on d_z (rad/m)")
     cv_coronal: Value = Field(default=0.0, description="coronal gain on v_z (rad s/m)")
     reference: BodyName = Field(description="the body whose frame origin d is measured from (the stance foot)")
+    limit: Value = Field(default=1.0, description="each plane's feedback term clipped to +-limit (rad): a leg "
+                         "swung far out lifts its foot off the floor instead of catching the fall")
 
 
 BallJoint = Annotated[str, _name_of("ball")]
