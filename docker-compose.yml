@@ -50,6 +50,24 @@ services:
       retries: 5
     restart: unless-stopped
 
+  worker-interactive:  # takes interactive jobs only: a short job starts while the workers above run long ones
+    image: physanim:0.1.0
+    command: ["physanim", "worker", "--interactive-only"]
+    environment: *physanim-env
+    volumes:
+      - compiled-functions:/home/physanim/.cache/physanim
+    depends_on:
+      api:
+        condition: service_healthy
+      redis:
+        condition: service_healthy
+    healthcheck:
+      test: ["CMD", "physanim", "worker", "--check"]
+      interval: 10s
+      timeout: 3s
+      retries: 5
+    restart: unless-stopped
+
   redis:
     image: redis:7.0
     command: ["redis-server", "--appendonly", "yes", "--requirepass", "${REDIS_PASSWORD:?set REDIS_PASSWORD}"]

@@ -34,6 +34,26 @@ paths:
       security:
       - HTTPBearer: []
       - APIKeyHeader: []
+      parameters:
+      - name: priority
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - enum:
+            - interactive
+            - batch
+            type: string
+          - type: 'null'
+          description: 'interactive: a short job a person waits for; it starts before batch jobs, in slots
+            of its own, and is stopped past PHYSANIM_INTERACTIVE_TIMEOUT_S (120 s). batch: no such limit.
+            Default: interactive where the spec is surely short (a particle of at most 5000 steps), else
+            batch'
+          title: Priority
+        description: 'interactive: a short job a person waits for; it starts before batch jobs, in slots
+          of its own, and is stopped past PHYSANIM_INTERACTIVE_TIMEOUT_S (120 s). batch: no such limit.
+          Default: interactive where the spec is surely short (a particle of at most 5000 steps), else
+          batch'
       requestBody:
         content:
           application/json:
@@ -960,6 +980,69 @@ components:
         through `joint`
 
         (whose parent is that body) as its reaction: tau_joint = -tau_b - the torques of `compensate`.'
+    Attitude3D:
+      properties:
+        type:
+          type: string
+          const: attitude_3d
+          title: Type
+        body:
+          type: string
+          title: Body
+        joint:
+          type: string
+          title: Joint
+        compensate:
+          items:
+            type: string
+          type: array
+          title: Compensate
+          description: 'other joints on the same body (ball or 1-DOF), e.g. the swing hip and the waist:
+            their torques are taken off'
+        target:
+          $ref: '#/components/schemas/BallTarget'
+          description: the body's lean in the heading frame
+        heading:
+          anyOf:
+          - type: number
+          - type: string
+          - type: 'null'
+          title: Heading
+          description: desired yaw (rad, about y; 0 faces +x)
+        kp:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kp
+          description: N m/rad
+          default: 300.0
+        kd:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kd
+          description: N m s/rad
+          default: 30.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - body
+      - joint
+      title: Attitude3D
+      description: 'A 3D servo of a body''s orientation in the heading frame, tau_b = kp log(R_b^T R_d)
+        - kd omega_b (world),
+
+        applied through the ball `joint` (whose parent is that body) as its reaction: tau_joint = -tau_b
+        - the torques
+
+        of `compensate` (3-vectors; SIMBICON''s stance hip: -tau_torso - tau_swing_hip). `heading` (a
+        value, so a
+
+        command can change it) is the desired yaw: the heading servo that turns the figure; without it
+        the yaw is
+
+        left free (the frame is the body''s current heading).'
     Balance:
       properties:
         cd:
@@ -989,6 +1072,159 @@ components:
         x(reference)
 
         (the horizontal distance from the stance ankle to the centre of mass, m) and v = com_vx (m/s).'
+    Balance3D:
+      properties:
+        cd:
+          anyOf:
+          - type: number
+          - type: string
+          title: Cd
+          description: sagittal gain on d_x (rad/m)
+          default: 0.0
+        cv:
+          anyOf:
+          - type: number
+          - type: string
+          title: Cv
+          description: sagittal gain on v_x (rad s/m)
+          default: 0.0
+        cd_coronal:
+          anyOf:
+          - type: number
+          - type: string
+          title: Cd Coronal
+          description: coronal gain on d_z (rad/m)
+          default: 0.0
+        cv_coronal:
+          anyOf:
+          - type: number
+          - type: string
+          title: Cv Coronal
+          description: coronal gain on v_z (rad s/m)
+          default: 0.0
+        reference:
+          type: string
+          title: Reference
+          description: the body whose frame origin d is measured from (the stance foot)
+        limit:
+          anyOf:
+          - type: number
+          - type: string
+          title: Limit
+          description: 'each plane''s feedback term clipped to +-limit (rad): a leg swung far out lifts
+            its foot off the floor instead of catching the fall'
+          default: 1.0
+      additionalProperties: false
+      type: object
+      required:
+      - reference
+      title: Balance3D
+      description: 'SIMBICON''s balance feedback in both planes, added to a ball_pd target: sagittal +
+        cd d_x + cv v_x and
+
+        coronal - (cd_coronal d_z + cv_coronal v_z), with d the centre of mass less the reference body''s
+        frame
+
+        origin (the stance ankle) and v the centre of mass''s velocity, both in the heading frame (x forward,
+        z to the
+
+        right). The coronal term is subtracted because a positive coronal angle swings a leg toward -z:
+        with
+
+        positive gains the swing foot goes where the centre of mass is going, in both planes.'
+    BallPD:
+      properties:
+        type:
+          type: string
+          const: ball_pd
+          title: Type
+        joint:
+          type: string
+          title: Joint
+        target:
+          $ref: '#/components/schemas/BallTarget'
+        kp:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kp
+          description: N m/rad
+          default: 300.0
+        kd:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kd
+          description: N m s/rad
+          default: 30.0
+        frame:
+          type: string
+          enum:
+          - parent
+          - heading
+          title: Frame
+          default: parent
+        heading:
+          anyOf:
+          - type: number
+          - type: string
+          - type: 'null'
+          title: Heading
+          description: 'frame heading: the frame''s yaw (rad, about y); default the root body''s current
+            yaw'
+        balance:
+          anyOf:
+          - $ref: '#/components/schemas/Balance3D'
+          - type: 'null'
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - joint
+      title: BallPD
+      description: 'A PD servo of a ball joint toward a rotation: tau = kp log(R^T R_d) - kd omega (child
+        frame, the ball
+
+        joint''s generalized force), R the child body''s rotation in the frame, omega its angular velocity
+        relative
+
+        to the frame. frame parent: R is the joint''s own rotation, omega its velocity; frame heading:
+        R_d is in the
+
+        heading frame Ry(heading) (default the root body''s current yaw; or the given desired yaw), so
+        a swing hip
+
+        holds its thigh against the vertical and the walking direction (SIMBICON).'
+    BallTarget:
+      properties:
+        sagittal:
+          anyOf:
+          - type: number
+          - type: string
+          title: Sagittal
+          default: 0.0
+        coronal:
+          anyOf:
+          - type: number
+          - type: string
+          title: Coronal
+          default: 0.0
+        twist:
+          anyOf:
+          - type: number
+          - type: string
+          title: Twist
+          default: 0.0
+      additionalProperties: false
+      type: object
+      title: BallTarget
+      description: 'A ball joint''s target as three angles (rad): R_d = Rz(sagittal) Rx(coronal) Ry(twist)
+        in the frame
+
+        (parent or heading). For a leg hanging along its body''s -y: sagittal swings it forward (about
+        z), coronal
+
+        about x (toward -z, the model''s left), twist turns it about its own long axis.'
     Body:
       properties:
         name:
@@ -1381,7 +1617,8 @@ components:
           default: raibert_hopper
         graph:
           $ref: '#/components/schemas/Graph'
-          description: 'the graph inline, or a preset''s name: raibert_hopper, simbicon_walk, biped_run'
+          description: 'the graph inline, or a preset''s name: raibert_hopper, simbicon_walk, biped_run,
+            humanoid_walk'
         parameters:
           additionalProperties:
             type: number
@@ -3105,6 +3342,15 @@ components:
           - type: 'null'
           title: Pid
           description: the process that runs or ran it
+        priority:
+          type: string
+          enum:
+          - interactive
+          - batch
+          title: Priority
+          description: 'interactive: a short job a person waits for, started before batch jobs (and in
+            slots of its own) and stopped past PHYSANIM_INTERACTIVE_TIMEOUT_S; batch: everything else'
+          default: batch
       type: object
       required:
       - id
@@ -6030,10 +6276,14 @@ components:
             - $ref: '#/components/schemas/Attitude'
             - $ref: '#/components/schemas/Thrust'
             - $ref: '#/components/schemas/FootPlacement'
+            - $ref: '#/components/schemas/BallPD'
+            - $ref: '#/components/schemas/Attitude3D'
             discriminator:
               propertyName: type
               mapping:
                 attitude: '#/components/schemas/Attitude'
+                attitude_3d: '#/components/schemas/Attitude3D'
+                ball_pd: '#/components/schemas/BallPD'
                 foot_placement: '#/components/schemas/FootPlacement'
                 pd: '#/components/schemas/PD'
                 thrust: '#/components/schemas/Thrust'

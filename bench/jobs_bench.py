@@ -1,10 +1,13 @@
-"""Jobs through each engine: 200 particle jobs from 20 concurrent clients (one process each), 2 job slots/workers.
+"""Jobs through each engine: 200 particle jobs from 20 concurrent clients (one process each, each its own
+owner with its own API key: keys required, the per-owner limits at their defaults), 2 job slots/workers.
 
 Run: .venv/bin/python bench/jobs_bench.py [--jobs 200 --clients 20 --workers 2]
 The rq engine needs PostgreSQL (PHYSANIM_TEST_POSTGRES_URL, default the local test database; a
 fresh database is made and dropped) and starts its own throwaway Redis. Loopback only; bounded.
 Prints JSON and a table: enqueue latency (POST /api/jobs), job start latency (claimed minus
-created), throughput, and whether every job finished exactly once.
+created), throughput, whether every job finished exactly once, and a short job's wait while long
+jobs hold every general slot (the priority classes: embedded, the reserved interactive slot; rq, one
+worker started with --interactive-only beside the others).
 """
 
 import argparse
@@ -29,7 +32,8 @@ from support import free_port, start_server, start_worker, stop_process  # noqa:
 
 from physanim.jobs.store import JobStore  # noqa: E402
 
-SPEC = {"kind": "particle", "steps": 60, "end": 1.0}
+SPEC = {"kind": "particle", "steps": 60, "end": 1.0}  # interactive by default (at most 5000 steps)
+LONG = {"kind": "particle", "steps": 60_000, "duration": 2.0, "end": 2.0, "max_force": 2.05}  # batch, ~minutes
 
 
 def percentile(values: list[float], q: float) -> float:
@@ -51,15 +55,16 @@ def wait_for_idle_workers(redis_url: str, n: int, timeout: float = 60.0) -> None
     connection.close()
 
 
-def client_session(args: tuple[str, int, int, int, float]) -> tuple[list[str], list[float], float]:
+def client_session(args: tuple[str, int, int, int, float, str | None]) -> tuple[list[str], list[float], float]:
     """One client, in its own process as a real client would be (20 client threads in one process would
     measure their own GIL): a kept-alive connection, its share of the jobs sent one after another."""
-    url, c, n_jobs, n_clients, pace_s = args
+    url, c, n_jobs, n_clients, pace_s, key = args
     made, latencies = [], []
     # Paced clients are independent people: they start at spread-out moments, not all at once
     # (in step, 20 clients make a burst of 20 every pace_s, and the p99 is that burst's queue).
     time.sleep(pace_s * c / n_clients)
-    with httpx.Client(base_url=url, timeout=30) as client:
+    headers = {"Authorization": f"Bearer {key}"} if key else {}
+    with httpx.Client(base_url=url, timeout=30, headers=headers) as client:
         # One untimed request first: this client's connection, and a server connection to the store
         # (the pool grows as clients arrive); reported apart as the first-request latency.
         started = time.perf_counter()
@@ -75,15 +80,30 @@ def client_session(args: tuple[str, int, int, int, float]) -> tuple[list[str], l
     return made, latencies, first
 
 
+def owners_keys(env: dict[str, str], data_dir: Path, n: int) -> tuple[str, list[str]]:
+    """An admin key and one key per client (owner client-<k>), made in the store the server will use."""
+    store = JobStore(database_url(env, data_dir))
+    store.migrate()
+    try:
+        return store.add_key("bench-admin", admin=True)[1], [store.add_key(f"client-{k}")[1] for k in range(n)]
+    finally:
+        store.close()
+
+
+def database_url(env: dict[str, str], data_dir: Path) -> str:
+    return env.get("PHYSANIM_DATABASE_URL") or f"sqlite:///{data_dir / 'physanim.sqlite3'}"
+
+
 def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers: int, data_dir: Path,
         pace_s: float = 0.0) -> dict:
     """All jobs from n_clients threads; each client waits pace_s between its requests (0: a burst, every
     client as fast as it can: latency is then mostly the queue, n_clients x the service time)."""
+    admin, keys = owners_keys(env, data_dir, n_clients)
     server = start_server(data_dir, **env)
     workers = [start_worker(env, data_dir / f"worker-{k}.log") for k in range(n_workers)] if engine == "rq" else []
     if workers:  # workers up (casadi and the tasks imported) and listening before the clock starts
         wait_for_idle_workers(env["PHYSANIM_REDIS_URL"], n_workers)
-    with httpx.Client(base_url=server.url, timeout=30) as client:
+    with httpx.Client(base_url=server.url, timeout=30, headers={"Authorization": f"Bearer {admin}"}) as client:
         client.get("/api/jobs", params={"limit": 1}).raise_for_status()  # the server's store connected
         # and each job slot has run a first job: a fresh worker's first job costs more than the next
         # (its solver is built, its connections opened), which is start-up, not the service running
@@ -97,17 +117,17 @@ def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers
         with ProcessPoolExecutor(n_clients, mp_context=multiprocessing.get_context("fork")) as pool:
             list(pool.map(time.sleep, [0.0] * n_clients))  # every client process up before the clock starts
             wall = time.perf_counter()
-            sessions = list(pool.map(client_session, [(server.url, c, n_jobs, n_clients, pace_s)
+            sessions = list(pool.map(client_session, [(server.url, c, n_jobs, n_clients, pace_s, keys[c])
                                                       for c in range(n_clients)]))
         ids = [job_id for made, _, _ in sessions for job_id in made]
         latencies = [t for _, measured, _ in sessions for t in measured]
         first_requests = [first for _, _, first in sessions]
         deadline = time.monotonic() + 300
-        with httpx.Client(base_url=server.url, timeout=30) as client:
+        with httpx.Client(base_url=server.url, timeout=30, headers={"Authorization": f"Bearer {admin}"}) as client:
             while time.monotonic() < deadline:
                 page = client.get("/api/jobs", params={"limit": 1}).json()
                 running = client.get("/api/health").json()["running_jobs"]
-                store = JobStore(env.get("PHYSANIM_DATABASE_URL") or f"sqlite:///{data_dir / 'physanim.sqlite3'}")
+                store = JobStore(database_url(env, data_dir))
                 done = sum(1 for j in ids if (job := store.get(j)) is not None and job.finished)
                 if done == len(ids):
                     break
@@ -141,12 +161,13 @@ def run(engine: str, env: dict[str, str], n_jobs: int, n_clients: int, n_workers
 
 def start_start_latency(engine: str, env: dict[str, str], data_dir: Path, n: int = 10) -> float:
     """Job start latency on an idle engine (one job at a time, nothing queued ahead): median ms."""
+    admin, _ = owners_keys(env, data_dir, 0)
     server = start_server(data_dir, **env)
     workers = [start_worker(env, data_dir / "idle-worker.log")] if engine == "rq" else []
     time.sleep(1.0 if workers else 0.0)
     samples = []
     try:
-        with httpx.Client(base_url=server.url, timeout=30) as client:
+        with httpx.Client(base_url=server.url, timeout=30, headers={"Authorization": f"Bearer {admin}"}) as client:
             for k in range(n + 1):
                 job = client.post("/api/jobs", json={**SPEC, "end": 2.0 + k}).json()
                 while (job := client.get(f"/api/jobs/{job['id']}").json())["status"] in ("queued", "running"):
@@ -159,6 +180,47 @@ def start_start_latency(engine: str, env: dict[str, str], data_dir: Path, n: int
         for worker in workers:
             stop_process(worker)
     return statistics.median(samples)
+
+
+def short_behind_long(engine: str, env: dict[str, str], data_dir: Path, n_workers: int, n: int = 10) -> dict:
+    """Long batch jobs hold every general slot (n_workers of them, minutes each); then n short particle jobs,
+    one after another, from another owner: how long each waits to start (started minus created)."""
+    admin, (patient, hurried) = owners_keys(env, data_dir, 2)
+    server = start_server(data_dir, **env)
+    workers = [start_worker(env, data_dir / f"long-worker-{k}.log") for k in range(n_workers)] if engine == "rq" \
+        else []
+    if workers:
+        workers.append(start_worker(env, data_dir / "interactive-worker.log", "--interactive-only"))
+        wait_for_idle_workers(env["PHYSANIM_REDIS_URL"], n_workers + 1)
+    waits = []
+    try:
+        with httpx.Client(base_url=server.url, timeout=30) as client:
+            as_ = lambda key: {"Authorization": f"Bearer {key}"}  # noqa: E731
+            longs = [client.post("/api/jobs", json={**LONG, "end": 2.0 + k / 10}, headers=as_(patient)).json()
+                     for k in range(n_workers)]
+            deadline = time.monotonic() + 120
+            while not all(client.get(f"/api/jobs/{j['id']}", headers=as_(patient)).json()["status"] == "running"
+                          for j in longs):
+                if time.monotonic() > deadline:
+                    raise RuntimeError("the long jobs did not start")
+                time.sleep(0.05)
+            for k in range(n + 1):
+                job = client.post("/api/jobs", json={**SPEC, "end": 3.0 + k}, headers=as_(hurried)).json()
+                while (job := client.get(f"/api/jobs/{job['id']}", headers=as_(hurried)).json())["status"] in (
+                        "queued", "running"):
+                    time.sleep(0.02)
+                if k:  # the first also warms the slot
+                    created, started = (datetime.fromisoformat(job[f]) for f in ("created_at", "started_at"))
+                    waits.append((started - created).total_seconds() * 1e3)
+            still = [client.get(f"/api/jobs/{j['id']}", headers=as_(patient)).json()["status"] for j in longs]
+            for j in longs:
+                client.post(f"/api/jobs/{j['id']}/cancel", headers=as_(admin))
+    finally:
+        server.stop()
+        for worker in workers:
+            stop_process(worker)
+    return {"engine": engine, "short_jobs": n, "short_wait_p50_ms": statistics.median(waits),
+            "short_wait_max_ms": max(waits), "long_jobs_still_running": still.count("running"), "long_jobs": n_workers}
 
 
 def main() -> None:
@@ -187,13 +249,14 @@ def main() -> None:
                    "PHYSANIM_DATABASE_URL": base.rsplit("/", 1)[0] + f"/{database}",
                    "PHYSANIM_QUEUE_NAME": "bench"},
         }
-        # one open server's clients share one owner: its rate and unfinished-job limits would refuse the burst
-        # this benchmark sends (per-owner limits with keys: issue 20's benchmark, not measured here)
-        unlimited = {"PHYSANIM_SUBMIT_RATE_PER_MINUTE": "1000000", "PHYSANIM_MAX_UNFINISHED_JOBS": "1000000"}
+        # keys required, each client its own owner, the per-owner limits at their defaults (a client's 10 jobs
+        # are within the submission rate's burst and the unfinished-job quota)
+        keyed = {"PHYSANIM_REQUIRE_KEYS": "1"}
+        waits = []
         for engine, env in engines.items():
             if engine not in args.engines.split(","):
                 continue
-            env = {**env, **unlimited}
+            env = {**env, **keyed}
             with tempfile.TemporaryDirectory() as directory:
                 idle_start = start_start_latency(engine, env, Path(directory))
             for pace in map(float, args.paces.split(",")):
@@ -201,11 +264,13 @@ def main() -> None:
                     row = run(engine, env, args.jobs, args.clients, args.workers, Path(directory), pace_s=pace)
                 row["idle_start_ms"] = idle_start
                 rows.append(row)
+            with tempfile.TemporaryDirectory() as directory:
+                waits.append(short_behind_long(engine, env, Path(directory), args.workers))
     finally:
         redis.terminate()
         with psycopg.connect(admin, autocommit=True) as connection:
             connection.execute(f'DROP DATABASE IF EXISTS "{database}" WITH (FORCE)')
-    print(json.dumps({"benchmark": "jobs", "rows": rows}, indent=1))
+    print(json.dumps({"benchmark": "jobs", "rows": rows, "short_behind_long": waits}, indent=1))
     print(f"\n{'engine':>9} {'mode':>11} {'ok':>5} {'lost':>5} {'twice':>6} {'enq p50':>8} {'enq p99':>8} "
           f"{'start idle':>11} {'start p50 (queued)':>19} {'jobs/s':>7}")
     for r in rows:
@@ -214,6 +279,11 @@ def main() -> None:
               f"{r['idle_start_ms']:9.1f}ms "
               f"{r['start_p50_ms']:17.0f}ms "
               f"{r['throughput_jobs_per_s']:7.1f}")
+
+    print(f"\n{'engine':>9} {'long jobs running':>18} {'short wait p50':>15} {'short wait max':>15}")
+    for w in waits:
+        running = f"{w['long_jobs_still_running']}/{w['long_jobs']}"
+        print(f"{w['engine']:>9} {running:>18} {w['short_wait_p50_ms']:13.0f}ms {w['short_wait_max_ms']:13.0f}ms")
 
 
 if __name__ == "__main__":

@@ -60,9 +60,9 @@ def start_server(data_dir: Path, **env: str) -> LiveServer:
     raise RuntimeError("server did not answer /api/health within 30 s")
 
 
-def start_worker(env: dict[str, str], log_path: Path) -> subprocess.Popen:
+def start_worker(env: dict[str, str], log_path: Path, *args: str) -> subprocess.Popen:
     log = open(log_path, "ab")  # noqa: SIM115 (lives as long as the worker)
-    return subprocess.Popen([sys.executable, "-m", "physanim.cli", "worker"], cwd=REPO,
+    return subprocess.Popen([sys.executable, "-m", "physanim.cli", "worker", *args], cwd=REPO,
                             env={**os.environ, **env}, stdout=log, stderr=subprocess.STDOUT)
 
 

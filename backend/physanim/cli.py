@@ -143,7 +143,7 @@ def _worker(args: argparse.Namespace) -> int:
         alive = worker_alive()
         print(f"physanim: {'a' if alive else 'no'} worker of this host is heartbeating on the queue", file=sys.stderr)
         return 0 if alive else 1
-    run_worker(burst=args.burst, name=args.name)
+    run_worker(burst=args.burst, name=args.name, interactive_only=args.interactive_only)
     return 0
 
 
@@ -235,6 +235,8 @@ def main(argv: list[str] | None = None) -> int:
     worker = sub.add_parser("worker", help="run an RQ worker (engine rq; PHYSANIM_REDIS_URL, PHYSANIM_DATABASE_URL)")
     worker.add_argument("--burst", action="store_true", help="stop when the queue is empty")
     worker.add_argument("--name", help="worker name (default: physanim-HOST-PID)")
+    worker.add_argument("--interactive-only", action="store_true", help="take interactive jobs only (a slot kept "
+                        "for short jobs a person waits for; every worker takes them first)")
     worker.add_argument("--check", action="store_true", help="exit 0 if a worker of this host is heartbeating on "
                         "the queue, else 1 (a health check); starts no worker")
     worker.set_defaults(run=_worker)

@@ -26,6 +26,11 @@ class Settings(BaseSettings):
         default_factory=lambda: max(1, (os.cpu_count() or 2) - 1), ge=1, description="embedded engine: jobs at once"
     )
     cancel_grace_s: float = Field(default=2.0, ge=0, description="seconds between the stop flag and the kill")
+    # Priority classes (jobs/scheduling.py): a short job a person waits for is not queued behind long ones
+    interactive_slots: int = Field(default=1, ge=0, description="embedded engine: job slots beside "
+                                   "max_parallel_jobs that only interactive jobs take")
+    interactive_timeout_s: float = Field(default=120.0, gt=0, description="an interactive job running longer "
+                                         "fails as timed out (it was not short: submit it as batch)")
     max_body_bytes: int = Field(default=32 * 2**20, ge=1024, description="request bodies over this many bytes are "
                                                                         "refused with 413 before they are read")
     # Accounts and limits (README, "Keys and limits")

@@ -31,19 +31,21 @@ def test_the_compose_file_is_valid_and_scales_workers() -> None:
     assert done.returncode == 0, done.stderr
     config = yaml.safe_load(done.stdout)
     services = config["services"]
-    assert set(services) == {"api", "worker", "redis", "postgres"}
+    assert set(services) == {"api", "worker", "worker-interactive", "redis", "postgres"}
     for name, service in services.items():
         assert "healthcheck" in service, f"{name} has no health check"
     worker = services["worker"]
     assert "ports" not in worker and "container_name" not in worker  # what would stop --scale worker=4
     assert worker["command"] == ["physanim", "worker"]
-    for name in ("api", "worker"):
+    # one worker keeps a slot for the short jobs a person waits for (the priority classes)
+    assert services["worker-interactive"]["command"] == ["physanim", "worker", "--interactive-only"]
+    for name in ("api", "worker", "worker-interactive"):
         env = services[name]["environment"]
         assert env["PHYSANIM_ENGINE"] == "rq" and env["PHYSANIM_DATABASE_URL"].startswith("postgresql")
     assert {"redis-data", "postgres-data"} <= set(config["volumes"])
     assert services["api"]["depends_on"]["postgres"]["condition"] == "service_healthy"
     # secrets from the environment, keys required
-    for name in ("api", "worker"):
+    for name in ("api", "worker", "worker-interactive"):
         env = services[name]["environment"]
         assert env["PHYSANIM_REQUIRE_KEYS"] == "1" and env["PHYSANIM_ADMIN_KEY"] == SECRETS["PHYSANIM_ADMIN_KEY"]
         assert SECRETS["POSTGRES_PASSWORD"] in env["PHYSANIM_DATABASE_URL"]

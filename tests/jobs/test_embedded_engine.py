@@ -126,3 +126,42 @@ def test_the_engine_survives_the_death_of_its_zygote(store: JobStore, tmp_path: 
         assert wait_status(store, nxt.id, ("succeeded",)).status == "succeeded"
     finally:
         engine.stop()
+
+
+def test_owners_take_turns_on_one_slot(store: JobStore, tmp_path: Path) -> None:
+    """Alice queues three jobs, then Bob one, behind a long job of Alice's: that long job was Alice's turn, so
+    Bob's starts first, then Alice's in order (first in, first out would have run Bob's last)."""
+    engine = EmbeddedEngine(store, Settings(data_dir=tmp_path, max_parallel_jobs=1, interactive_slots=0))
+    engine.start()
+    try:
+        blocker = store.create("particle", SLOW, owner="alice")
+        engine.submit(blocker.id)
+        wait_status(store, blocker.id, ("running",))
+        alice = [store.create("particle", {**QUICK, "end": 1.0 + k}, owner="alice") for k in range(3)]
+        bob = store.create("particle", QUICK, owner="bob")
+        assert [q.owner for q in store.queue()] == ["alice"] * 3 + ["bob"]
+        assert engine.cancel(blocker.id)
+        done = [wait_status(store, j.id, ("succeeded",)) for j in [*alice, bob]]
+        order = [j.id for j in sorted(done, key=lambda j: j.started_at)]
+        assert order == [bob.id, *(j.id for j in alice)]
+    finally:
+        engine.stop()
+
+
+def test_an_interactive_job_takes_the_reserved_slot_while_batch_work_waits(store: JobStore, tmp_path: Path) -> None:
+    engine = EmbeddedEngine(store, Settings(data_dir=tmp_path, max_parallel_jobs=1, interactive_slots=1))
+    engine.start()
+    try:
+        long = store.create("particle", SLOW)
+        engine.submit(long.id)
+        wait_status(store, long.id, ("running",))
+        waiting = store.create("particle", QUICK)  # batch: the general slot is busy, and the reserved one is not its
+        short = store.create("particle", QUICK, priority="interactive")
+        engine.submit(short.id)
+        assert wait_status(store, short.id, ("succeeded",)).status == "succeeded"
+        assert store.get(waiting.id).status == "queued" and store.get(long.id).status == "running"
+        assert engine.workers() == (2, None)  # the slots health reports: one general, one reserved
+        engine.cancel(long.id)
+        assert wait_status(store, waiting.id, ("succeeded",)).status == "succeeded"
+    finally:
+        engine.stop()

@@ -53,7 +53,9 @@ def test_cancel_a_queued_job_before_it_runs(deployment_factory) -> None:
     with httpx.Client(base_url=d.url, timeout=60) as client:
         busy = client.post("/api/jobs", json=SLOW).json()
         wait_for(client, busy["id"], lambda j: j["status"] == "running")
-        queued = client.post("/api/jobs", json=QUICK).json()
+        # batch: an interactive job would start at once in the slot kept for such jobs
+        queued = client.post("/api/jobs", json=QUICK, params={"priority": "batch"}).json()
+        assert queued["priority"] == "batch"
         assert client.post(f"/api/jobs/{queued['id']}/cancel").json()["status"] == "cancelled"
         client.post(f"/api/jobs/{busy['id']}/cancel")
         wait_for(client, busy["id"], finished, timeout=60)
@@ -82,6 +84,42 @@ def test_a_job_past_its_time_limit_fails_as_timed_out(deployment_factory) -> Non
         job = client.post("/api/jobs", json=SLOW).json()
         job = wait_for(client, job["id"], finished)
         assert job["status"] == "failed" and job["error"]["code"] == "timeout", job["error"]
+
+
+def test_a_short_job_starts_while_a_long_one_holds_every_general_slot(deployment_factory, tmp_path) -> None:  # noqa: ANN001
+    """Two priority classes: a particle of 60 steps is interactive by default and runs in a slot batch jobs
+    cannot take (embedded: PHYSANIM_INTERACTIVE_SLOTS beside the one general slot; rq: a worker started with
+    --interactive-only beside the one that runs the long job), so it finishes while the long job still runs."""
+    d = deployment_factory(n_workers=1, PHYSANIM_MAX_PARALLEL_JOBS="1")
+    extra = start_worker(d.env, tmp_path / "interactive-worker.log", "--interactive-only") if d.engine == "rq" \
+        else None
+    try:
+        with httpx.Client(base_url=d.url, timeout=60) as client:
+            long = client.post("/api/jobs", json=SLOW).json()
+            assert long["priority"] == "batch"  # 60 000 steps is not surely short
+            wait_for(client, long["id"], lambda j: j["progress"] is not None)
+            short = client.post("/api/jobs", json=QUICK).json()
+            assert short["priority"] == "interactive"
+            short = wait_for(client, short["id"], finished, timeout=60)
+            assert short["status"] == "succeeded", short
+            assert client.get(f"/api/jobs/{long['id']}").json()["status"] == "running"  # it did not wait for it
+            client.post(f"/api/jobs/{long['id']}/cancel")
+            assert wait_for(client, long["id"], finished, timeout=60)["status"] == "cancelled"
+    finally:
+        if extra is not None:
+            stop_process(extra)
+
+
+def test_an_interactive_job_past_its_short_limit_is_stopped_and_told_to_go_batch(deployment_factory) -> None:
+    d = deployment_factory(PHYSANIM_INTERACTIVE_TIMEOUT_S="1.5")
+    with httpx.Client(base_url=d.url, timeout=60) as client:
+        job = client.post("/api/jobs", json=SLOW, params={"priority": "interactive"}).json()
+        assert job["priority"] == "interactive"
+        job = wait_for(client, job["id"], finished)
+        assert job["status"] == "failed" and job["error"]["code"] == "timeout", job["error"]
+        assert "interactive" in job["error"]["message"] and "priority=batch" in job["error"]["message"]
+        bad = client.post("/api/jobs", json=QUICK, params={"priority": "urgent"})
+        assert bad.status_code == 422 and "priority" in bad.text
 
 
 def test_a_restart_keeps_results(deployment_factory) -> None:
@@ -158,7 +196,8 @@ def test_a_queued_job_that_redis_lost_is_queued_again(deployment_factory, tmp_pa
         r = redis.Redis.from_url(d.env["PHYSANIM_REDIS_URL"])
         assert r.exists(RQJob.key_for(job["id"]))
         # Redis restarts empty (it keeps nothing on disk here): the queue and the job are gone
-        r.delete(RQJob.key_for(job["id"]), f"rq:queue:{d.env['PHYSANIM_QUEUE_NAME']}")
+        name = d.env["PHYSANIM_QUEUE_NAME"]
+        r.delete(RQJob.key_for(job["id"]), f"rq:queue:{name}", f"rq:queue:{name}-interactive")
         worker = start_worker(d.env, tmp_path / "late-worker.log")
         try:
             job = wait_for(client, job["id"], finished, timeout=60)

@@ -21,6 +21,15 @@ def test_jobs_by_status_counted_listed_and_filtered_by_age(store: JobStore) -> N
     assert [j.id for j in store.with_status("queued", limit=1)] == [jobs[0].id]
 
 
+def test_the_queue_as_the_scheduler_reads_it_owners_and_priorities_oldest_first(store: JobStore) -> None:
+    a = store.create("particle", {"kind": "particle"}, owner="alice")
+    b = store.create("particle", {"kind": "particle"}, owner="bob", priority="interactive")
+    c = store.create("particle", {"kind": "particle"})
+    assert store.claim(a.id, "test")
+    assert [(q.id, q.owner, q.priority) for q in store.queue()] == [(b.id, "bob", "interactive"), (c.id, None, "batch")]
+    assert (store.get(b.id).priority, store.get(a.id).priority) == ("interactive", "batch")
+
+
 @pytest.mark.parametrize("engine", ["sqlite", "postgresql"])
 def test_an_id_that_cannot_be_a_job_never_reaches_the_database(engine: str, store: JobStore,
                                                                request: pytest.FixtureRequest) -> None:

@@ -5,6 +5,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, Field
 
+from physanim.jobs.scheduling import Priority
 from physanim.jobs.store import Job
 
 JobStatus = Literal["queued", "running", "succeeded", "infeasible", "failed", "cancelled"]
@@ -35,12 +36,15 @@ class JobPublic(BaseModel):
     spec: dict[str, Any]
     worker: str | None = Field(default=None, description="who runs or ran it, e.g. embedded:HOST:PID or rq:NAME")
     pid: int | None = Field(default=None, description="the process that runs or ran it")
+    priority: Priority = Field(default="batch", description="interactive: a short job a person waits for, started "
+                               "before batch jobs (and in slots of its own) and stopped past "
+                               "PHYSANIM_INTERACTIVE_TIMEOUT_S; batch: everything else")
 
     @classmethod
     def of(cls, job: Job) -> "JobPublic":
         return cls(id=job.id, kind=job.kind, status=job.status, created_at=job.created_at,  # type: ignore[arg-type]
                    started_at=job.started_at, finished_at=job.finished_at, progress=job.progress,
-                   error=job.error, spec=job.spec, worker=job.worker, pid=job.pid)
+                   error=job.error, spec=job.spec, worker=job.worker, pid=job.pid, priority=job.priority)
 
 
 class JobsPublic(BaseModel):

@@ -10,6 +10,7 @@ from physanim import __version__, tasks
 from physanim.api.auth import OPEN, Principal
 from physanim.api.errors import Conflict, InvalidField, NotFound
 from physanim.api.schemas import HealthPublic
+from physanim.jobs.scheduling import Priority
 from physanim.jobs.store import Job, JobStore, is_job_id, utcnow
 from physanim.models.schema import Model
 from physanim.motion import Motion
@@ -49,9 +50,10 @@ def health(store: JobStore, engine: Engine) -> HealthPublic:
                         problems=problems)
 
 
-def submit_job(store: JobStore, engine: Engine, spec: Any, who: Principal = OPEN) -> Job:
+def submit_job(store: JobStore, engine: Engine, spec: Any, who: Principal = OPEN,
+               priority: Priority | None = None) -> Job:
     """Store and queue a job of `who`; what its spec names by job id (only `who`'s own jobs) is copied in
-    first (the job keeps it)."""
+    first (the job keeps it). Its priority class is the client's, else the one its kind gives the spec."""
 
     def lookup(job_id: str) -> tasks.Reference | None:
         job, text = store.get(job_id), store.result_json(job_id)
@@ -70,7 +72,8 @@ def submit_job(store: JobStore, engine: Engine, spec: Any, who: Principal = OPEN
     except ValidationError as error:  # the copied data fails the spec's own checks
         first = error.errors()[0]
         raise InvalidField(tuple(first["loc"]), first["msg"]) from None
-    job = store.create(spec.kind, spec.model_dump(mode="json"), owner=who.owner)
+    job = store.create(spec.kind, spec.model_dump(mode="json"), owner=who.owner,
+                       priority=priority or tasks.default_priority(spec))
     engine.submit(job.id)
     return job
 

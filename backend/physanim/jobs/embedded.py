@@ -1,4 +1,6 @@
-"""The embedded engine: no servers, one process per job, at most `max_parallel_jobs` at once.
+"""The embedded engine: no servers, one process per job, at most `max_parallel_jobs` at once, and beside
+them `interactive_slots` that only interactive jobs take (jobs/scheduling.py picks which job starts next:
+interactive first, the owners taking turns).
 
 A dispatcher thread in the server claims queued jobs and asks the zygote (jobs/zygote.py) to
 fork a process for each, from a process that has casadi and the tasks imported and the job's
@@ -18,6 +20,7 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
+from physanim.jobs.scheduling import Priority, Running, next_starts, note_start, timeout_words
 from physanim.jobs.store import JobStore
 from physanim.jobs.zygote import zygote_main
 from physanim.lifetime import kill_group
@@ -30,6 +33,9 @@ PRELOAD = ["casadi", "numpy", "scipy.sparse.linalg", "physanim.tasks", "physanim
 @dataclass
 class _Running:
     started: float
+    owner: str | None = None
+    priority: Priority = "batch"
+    reserved: bool = False  # it holds one of the slots only interactive jobs take
     pid: int | None = None
     stop_sent: bool = False
     kill_at: float | None = None
@@ -47,6 +53,7 @@ class EmbeddedEngine:
         self._zygote: Any = None
         self._conn: Any = None
         self._running: dict[str, _Running] = {}
+        self._last_start: dict[str | None, int] = {}  # owner -> the number of its last start (the owners' turns)
         self._lock = threading.Lock()
         self._wake = threading.Event()
         self._stopping = threading.Event()
@@ -119,7 +126,8 @@ class EmbeddedEngine:
     def workers(self) -> tuple[int | None, str | None]:
         """The job slots of this server (its own processes run the jobs), or why there are none."""
         alive = self._thread is not None and self._thread.is_alive()
-        return (self.settings.max_parallel_jobs, None) if alive else (0, "the job dispatcher is not running")
+        slots = self.settings.max_parallel_jobs + self.settings.interactive_slots
+        return (slots, None) if alive else (0, "the job dispatcher is not running")
 
     # -- the dispatcher
     def _loop(self) -> None:
@@ -133,21 +141,30 @@ class EmbeddedEngine:
             self._wake.wait(timeout=0.02 if self._running else 0.2)
             self._wake.clear()
 
+    def _timeout(self, run: _Running) -> float:
+        return self.settings.interactive_timeout_s if run.priority == "interactive" else self.settings.job_timeout_s
+
     def _start_queued(self) -> None:
         if not self._zygote.is_alive():
             self._zygote_died()
+        general, reserved = self.settings.max_parallel_jobs, self.settings.interactive_slots
         with self._lock:
-            free = self.settings.max_parallel_jobs - len(self._running)
-        if free <= 0 or self._stopping.is_set():
+            running = [Running(r.owner, r.priority, r.reserved) for r in self._running.values()]
+        if len(running) >= general + reserved or self._stopping.is_set():
             return
-        for job_id in self.store.ids_with_status("queued", limit=free):
+        queued = {q.id: q for q in self.store.queue()}
+        for start in next_starts(list(queued.values()), running, general=general, reserved=reserved,
+                                 last_start=self._last_start):
+            q = queued[start.id]
+            run = _Running(started=time.monotonic(), owner=q.owner, priority=q.priority, reserved=start.reserved)
             # Claim and register under the lock: a cancel that sees the job running finds it here.
             with self._lock:
-                if not self.store.claim(job_id, self.worker_id):
+                if not self.store.claim(start.id, self.worker_id):
                     continue
-                self._running[job_id] = _Running(started=time.monotonic())
-            job = self.store.get(job_id)
-            self._conn.send(("run", job_id, job.spec, self.store.url, self.settings.job_timeout_s))
+                self._running[start.id] = run
+            note_start(self._last_start, q.owner)
+            job = self.store.get(start.id)
+            self._conn.send(("run", start.id, job.spec, self.store.url, self._timeout(run)))
 
     def _receive(self) -> None:
         while self._conn.poll():
@@ -175,7 +192,7 @@ class EmbeddedEngine:
         with self._lock:
             runs = list(self._running.items())
         for job_id, run in runs:
-            overdue = now - run.started > self.settings.job_timeout_s + self.settings.cancel_grace_s
+            overdue = now - run.started > self._timeout(run) + self.settings.cancel_grace_s
             cancelled = run.kill_at is not None and now >= run.kill_at
             if run.pid is None or run.killed or not (cancelled or overdue):
                 continue
@@ -196,9 +213,9 @@ class EmbeddedEngine:
             self.store.finish(job_id, "cancelled", error={
                 "code": "cancelled", "details": None,
                 "message": "cancelled; the job's process was stopped (after the grace period, if it was iterating)"})
-        elif time.monotonic() - run.started > self.settings.job_timeout_s:
-            self.store.fail_running(job_id, "timeout", f"the job ran past its time limit of "
-                                    f"{self.settings.job_timeout_s:g} s and its process was killed")
+        elif time.monotonic() - run.started > self._timeout(run):
+            self.store.fail_running(job_id, "timeout", f"{timeout_words(run.priority, self._timeout(run))}; its "
+                                    "process was killed")
         else:
             how = f"was killed by signal {-code}" if code < 0 else f"exited with code {code}"
             self.store.fail_running(job_id, "process_died", f"the job's process {how} before it finished")
@@ -229,3 +246,4 @@ class EmbeddedEngine:
             return True
         except ProcessLookupError:
             return False
+

@@ -5,6 +5,12 @@ The store is the truth; RQ only carries work. A monitor thread in the API reconc
 it ends jobs whose work-horse or worker died (RQ moves them to its failed registry, or their
 heartbeat expires), sends RQ's stop-job command to a job that outlived its cancel grace period,
 and re-enqueues queued jobs that Redis lost (Redis here keeps nothing on disk).
+
+Two queues carry the two priority classes (jobs/scheduling.py): interactive jobs go to
+`<queue_name>-interactive`, which every worker takes from first (RQ dequeues in the order of its
+queues), and which workers started with `--interactive-only` take from alone, so a deployment that
+runs one such worker starts a short job at once while the others run long ones. Fairness between
+owners within a queue is the embedded engine's only: RQ's queues are first in, first out.
 """
 
 import contextlib
@@ -37,6 +43,11 @@ def stop_key(job_id: str) -> str:
     return f"physanim:stop:{job_id}"
 
 
+def queue_names(queue_name: str) -> tuple[str, str]:
+    """(interactive, batch): the queues of the two priority classes, in the order workers take from them."""
+    return f"{queue_name}-interactive", queue_name
+
+
 def alive_key(job_id: str) -> str:
     """Set by the worker running the job; expires 3 heartbeats after the worker falls silent."""
     return f"physanim:alive:{job_id}"
@@ -50,6 +61,7 @@ class RQEngine:
         self.settings = settings
         self.redis = Redis.from_url(settings.redis_url)
         self.queue = Queue(settings.queue_name, connection=self.redis)
+        self.interactive_queue = Queue(queue_names(settings.queue_name)[0], connection=self.redis)
         self._hard_stop_at: dict[str, float] = {}
         self._lock = threading.Lock()
         self._stopping = threading.Event()
@@ -68,10 +80,13 @@ class RQEngine:
 
     def submit(self, job_id: str) -> None:
         # RQ's own timeout is the hard limit; the runner stops the solver cooperatively before it.
-        hard_timeout = max(1, round(self.settings.job_timeout_s + self.settings.cancel_grace_s + 2))
+        job = self.store.get(job_id)
+        interactive = job is not None and job.priority == "interactive"
+        limit = self.settings.interactive_timeout_s if interactive else self.settings.job_timeout_s
+        hard_timeout = max(1, round(limit + self.settings.cancel_grace_s + 2))
         try:
-            self.queue.enqueue(PERFORM, job_id, job_id=job_id, job_timeout=hard_timeout,
-                               result_ttl=600, failure_ttl=7 * 86400)
+            (self.interactive_queue if interactive else self.queue).enqueue(
+                PERFORM, job_id, job_id=job_id, job_timeout=hard_timeout, result_ttl=600, failure_ttl=7 * 86400)
         except RedisError:  # the job is in the store; the monitor queues it again when Redis is back
             log.exception("could not enqueue job %s", job_id)
 
@@ -95,9 +110,11 @@ class RQEngine:
         return self.store.count_with_status("running")
 
     def workers(self) -> tuple[int | None, str | None]:
-        """Live RQ workers on this queue, or (None, why) when Redis does not answer."""
+        """Live RQ workers on either queue, or (None, why) when Redis does not answer."""
         try:
-            return Worker.count(connection=self.redis, queue=self.queue), None
+            names = {w.name for q in (self.queue, self.interactive_queue)
+                     for w in Worker.all(connection=self.redis, queue=q)}
+            return len(names), None
         except RedisError as error:
             return None, f"Redis (the job queue) is unavailable: {type(error).__name__}"
 
@@ -122,6 +139,7 @@ class RQEngine:
                     send_stop_job_command(self.redis, job_id)
         # Jobs whose worker died: their heartbeat expires and RQ moves them to the failed registry.
         StartedJobRegistry(queue=self.queue).cleanup()
+        StartedJobRegistry(queue=self.interactive_queue).cleanup()
         # One query and one Redis round trip for all running jobs, whatever their number: this thread
         # shares the API's interpreter, and a loop of per-job calls here delays every request.
         running = [j for j in self.store.with_status("running", limit=10_000) if (j.worker or "").startswith("rq:")]

@@ -21,7 +21,7 @@ from rq import Queue, Worker, get_current_job
 from sqlalchemy.exc import SQLAlchemyError
 
 from physanim import tasks
-from physanim.jobs.rq_engine import alive_key, stop_key
+from physanim.jobs.rq_engine import alive_key, queue_names, stop_key
 from physanim.jobs.runner import run_job
 from physanim.jobs.store import JobStore, utcnow
 from physanim.jobs.zygote import JOB_NICENESS
@@ -72,7 +72,10 @@ def perform(job_id: str) -> str:
                     pass
             return stop
 
-        return run_job(store, job_id, should_stop, timeout_s=settings.job_timeout_s)
+        job = store.get(job_id)
+        interactive = job is not None and job.priority == "interactive"
+        limit = settings.interactive_timeout_s if interactive else settings.job_timeout_s
+        return run_job(store, job_id, should_stop, timeout_s=limit)
     finally:
         store.engine.dispose(close=False)
 
@@ -189,7 +192,7 @@ def _end_horse(worker: Worker) -> None:
         os.waitpid(pid, 0)
 
 
-def run_worker(*, burst: bool = False, name: str | None = None) -> None:
+def run_worker(*, burst: bool = False, name: str | None = None, interactive_only: bool = False) -> None:
     import casadi  # noqa: F401  (preloaded: every forked work-horse has it)
 
     import physanim.tasks  # noqa: F401
@@ -206,7 +209,10 @@ def run_worker(*, burst: bool = False, name: str | None = None) -> None:
         redis = Redis.from_url(settings.redis_url)
         _wait_for("Redis (the job queue)", redis.ping, (RedisError,))
         # after a reconnect, a new name: a Redis that kept the old registration would refuse the same one
-        worker = PhysanimWorker([Queue(settings.queue_name, connection=redis)], connection=redis,
+        # interactive jobs first (RQ takes from its queues in order); an interactive-only worker keeps a slot
+        # free for them whatever the batch queue holds
+        names = queue_names(settings.queue_name)[:1 if interactive_only else 2]
+        worker = PhysanimWorker([Queue(n, connection=redis) for n in names], connection=redis,
                                 name=base if generation == 0 else f"{base}-{generation}",
                                 job_monitoring_interval=max(1, round(settings.heartbeat_s)))
         try:
@@ -228,7 +234,8 @@ def worker_alive() -> bool:
     settings = get_settings()
     redis = Redis.from_url(settings.redis_url)
     try:
-        workers = Worker.all(connection=redis, queue=Queue(settings.queue_name, connection=redis))
+        workers = [w for n in queue_names(settings.queue_name) for w in Worker.all(connection=redis,
+                                                                                    queue=Queue(n, connection=redis))]
     except RedisError:
         return False
     finally:

@@ -14,6 +14,7 @@ from pydantic import BaseModel
 from physanim import tasks
 from physanim.jobs.outcome import job_outcome
 from physanim.jobs.reporting import ProgressWriter
+from physanim.jobs.scheduling import timeout_words
 from physanim.jobs.store import JobStore
 from physanim.progress import StopFn
 
@@ -43,7 +44,7 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
     except Exception as err:  # a crash is a result too: the job says why, the server goes on
         writer.close()
         if timed_out():  # e.g. RQ's own time limit, raised in the middle of a solver build
-            store.fail_running(job_id, "timeout", f"the job ran past its time limit of {timeout_s:g} s ({err})")
+            store.fail_running(job_id, "timeout", f"{timeout_words(job.priority, timeout_s)} ({err})")
         else:
             log.exception("job %s failed", job_id)  # the traceback, for operators
             store.fail_running(job_id, "exception", public_reason(err, job_id))
@@ -56,8 +57,8 @@ def run_job(store: JobStore, job_id: str, should_stop: StopFn, *, timeout_s: flo
         # User_Requested_Stop, or reports an error when RQ's hard time limit fired inside a callback.
         ended = motion.solver.return_status
         status, error = "failed", {"code": "timeout", "details": {"return_status": ended},
-                                   "message": f"the job ran past its time limit of {timeout_s:g} s and was "
-                                              f"stopped (the solver ended with {ended})"}
+                                   "message": f"{timeout_words(job.priority, timeout_s)} (the solver ended "
+                                              f"with {ended})"}
     warm = None if solved.warm_start is None else solved.warm_start.model_dump_json()
     store.finish(job_id, status, error=error, motion_json=motion.model_dump_json(), warm_start_json=warm)
     return status

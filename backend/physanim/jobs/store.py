@@ -33,6 +33,7 @@ from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, sessionmaker
 
+from physanim.jobs.scheduling import Priority, Queued
 from physanim.jobs.signals import Announcer
 from physanim.models.schema import Model
 
@@ -64,6 +65,7 @@ class JobRow(Base):
     worker: Mapped[str | None] = mapped_column(String(128), nullable=True)
     pid: Mapped[int | None] = mapped_column(Integer, nullable=True)
     owner: Mapped[str | None] = mapped_column(String(64), nullable=True)  # None: submitted to an open server
+    priority: Mapped[str] = mapped_column(String(16), default="batch", server_default="batch")  # scheduling.py
 
 
 class KeyRow(Base):
@@ -144,6 +146,7 @@ class Job:
     worker: str | None
     pid: int | None
     owner: str | None = None
+    priority: Priority = "batch"
 
     @property
     def finished(self) -> bool:
@@ -157,7 +160,7 @@ def _snapshot(row: JobRow) -> Job:
     return Job(id=row.id, kind=row.kind, status=row.status, spec=row.spec, progress=row.progress, error=row.error,
                cancel_requested=row.cancel_requested, created_at=aware(row.created_at),
                started_at=aware(row.started_at), finished_at=aware(row.finished_at), worker=row.worker,
-               pid=row.pid, owner=row.owner)
+               pid=row.pid, owner=row.owner, priority=row.priority)  # type: ignore[arg-type]
 
 
 def make_engine(url: str) -> Engine:
@@ -208,14 +211,15 @@ class JobStore:
         self.engine.dispose()
 
     # -- creating and reading
-    def create(self, kind: str, spec: dict[str, Any], owner: str | None = None) -> Job:
+    def create(self, kind: str, spec: dict[str, Any], owner: str | None = None, priority: Priority = "batch") -> Job:
         job = Job(id=uuid.uuid4().hex, kind=kind, status="queued", spec=spec, progress=None, error=None,
                   cancel_requested=False, created_at=utcnow(), started_at=None, finished_at=None, worker=None,
-                  pid=None, owner=owner)
+                  pid=None, owner=owner, priority=priority)
         # one Core INSERT: the ORM's unit of work costs more than the insert itself on every POST /api/jobs
         with self.engine.begin() as connection:
             connection.execute(insert(JobRow).values(id=job.id, kind=kind, status=job.status, spec=spec,
-                                                     created_at=job.created_at, cancel_requested=False, owner=owner))
+                                                     created_at=job.created_at, cancel_requested=False, owner=owner,
+                                                     priority=priority))
         return job
 
     def get(self, job_id: str) -> Job | None:
@@ -261,6 +265,13 @@ class JobStore:
         if oldest is not None and oldest.tzinfo is None:
             oldest = oldest.replace(tzinfo=UTC)
         return int(count or 0), oldest
+
+    def queue(self, *, limit: int = 1000) -> list[Queued]:
+        """The queued jobs, oldest first, as the scheduler reads them (no spec: a spec may be megabytes)."""
+        with self._session() as s:
+            rows = s.execute(select(JobRow.id, JobRow.owner, JobRow.priority, JobRow.created_at)
+                             .where(JobRow.status == "queued").order_by(JobRow.created_at).limit(limit)).all()
+        return [Queued(r.id, r.owner, r.priority, r.created_at) for r in rows]
 
     def ids_with_status(self, status: str, *, limit: int = 100) -> list[str]:
         with self._session() as s:

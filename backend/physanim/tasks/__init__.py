@@ -5,7 +5,7 @@ provides). A new kind is one module and one entry in KINDS below.
 """
 
 from collections.abc import Callable
-from typing import Annotated, Any, Union
+from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, Field, TypeAdapter
 
@@ -74,6 +74,13 @@ def resolve(spec: Any, lookup: Lookup) -> Any:
     or None); raises SpecReferenceError naming the field."""
     hook = KINDS[spec.kind].resolve
     return spec if hook is None else hook(spec, lookup)
+
+
+def default_priority(spec: Any) -> Literal["interactive", "batch"]:
+    """The priority class a job of this spec gets when its client names none: interactive where its kind says
+    the spec is surely short, batch otherwise."""
+    hook = KINDS[spec.kind].interactive
+    return "interactive" if hook is not None and hook(spec) else "batch"
 
 
 def prepare(spec: Any) -> None:

@@ -9,7 +9,9 @@ A kind is a `TaskKind`: its name, its spec model (pydantic, with a `kind` litera
   from there;
 - `resolve(spec, lookup) -> spec` (optional): at submission, copy into the spec what it names by job
   id (a motion to track, a skill table), or raise SpecReferenceError naming the field;
-- `warm_start`: the model of the state its solves keep for warm starts (None: they keep none).
+- `warm_start`: the model of the state its solves keep for warm starts (None: they keep none);
+- `interactive(spec) -> bool` (optional): whether a job of this spec is surely short (seconds, no
+  compilation), so by default it is queued as an interactive job (jobs/scheduling.py); None: batch.
 A task module is thin: spec -> domain calls -> Motion. It imports no casadi.
 """
 
@@ -93,3 +95,4 @@ class TaskKind(Generic[S]):
     prepare: Callable[[S], None] | None = None
     resolve: Callable[[S, Lookup], S] | None = None
     warm_start: type[BaseModel] | None = None
+    interactive: Callable[[S], bool] | None = None

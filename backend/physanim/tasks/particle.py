@@ -12,6 +12,7 @@ from physanim.spacetime import particle
 from physanim.tasks.base import Solved, SpecBase, TaskKind
 
 RADIUS = 0.05  # m; fixed, so dragging a marker does not resize the particle
+INTERACTIVE_STEPS = 5000  # a cold solve of 5000 steps takes about a second (2000: 0.4 s), solver build included
 
 
 class ParticleSpec(particle.ParticleProblem, SpecBase):
@@ -48,4 +49,8 @@ def solve(spec: ParticleSpec, *, report: ReportFn = no_report, should_stop: Stop
     ))
 
 
-KIND = TaskKind("particle", ParticleSpec, solve, prepare=prepare)
+def interactive(spec: ParticleSpec) -> bool:
+    return spec.steps <= INTERACTIVE_STEPS
+
+
+KIND = TaskKind("particle", ParticleSpec, solve, prepare=prepare, interactive=interactive)

@@ -18,6 +18,7 @@ from physanim.api import services
 from physanim.api.auth import PrincipalDep
 from physanim.api.deps import EngineDep, StoreDep
 from physanim.api.schemas import ErrorPublic, JobPublic, JobsPublic, ValidationErrorPublic
+from physanim.jobs.scheduling import Priority
 from physanim.jobs.signals import SAFETY_POLL_S
 from physanim.tasks import TaskSpec, parse_spec
 
@@ -30,6 +31,9 @@ UNAUTHORIZED = {**UNAVAILABLE, 401: {"model": ErrorPublic, "description": "no AP
                                                                          "or a key it does not know"}}
 POLL_S = 0.1  # without a listener (a store in memory), a stream reads the store this often
 KEEPALIVE_S = 15.0
+PRIORITY = ("interactive: a short job a person waits for; it starts before batch jobs, in slots of its own, and is "
+            "stopped past PHYSANIM_INTERACTIVE_TIMEOUT_S (120 s). batch: no such limit. Default: interactive where "
+            "the spec is surely short (a particle of at most 5000 steps), else batch")
 
 
 @router.post("", status_code=202, response_model=JobPublic, operation_id="jobs-create",
@@ -40,7 +44,8 @@ KEEPALIVE_S = 15.0
                         429: {"model": ErrorPublic, "description": "over the owner's submission rate or its number "
                                                                    "of unfinished jobs; Retry-After says when to "
                                                                    "try again (s)"}})
-async def create_job(request: Request, store: StoreDep, engine: EngineDep, who: PrincipalDep) -> JobPublic:
+async def create_job(request: Request, store: StoreDep, engine: EngineDep, who: PrincipalDep,
+                     priority: Priority | None = Query(default=None, description=PRIORITY)) -> JobPublic:  # noqa: B008
     """Queue a task; its spec's `kind` says which. The job belongs to the key's owner."""
     # Read here, parsed and validated in a worker thread: a 20 MB body parsed on the event loop held every
     # other request (health included) for seconds. The key was checked first, so a stranger's body is never
@@ -48,7 +53,7 @@ async def create_job(request: Request, store: StoreDep, engine: EngineDep, who: 
     raw = await request.body()
     spec = await run_in_threadpool(_spec_of, raw)
     await run_in_threadpool(request.app.state.limits.admit, store, who.owner)
-    return JobPublic.of(await run_in_threadpool(services.submit_job, store, engine, spec, who))
+    return JobPublic.of(await run_in_threadpool(services.submit_job, store, engine, spec, who, priority))
 
 
 def _spec_of(raw: bytes) -> object:
