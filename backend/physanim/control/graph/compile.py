@@ -280,8 +280,11 @@ def build_step(plant: ArticulatedPlant, graph: Graph, *, dt: float, integrator: 
                              ["z", "p"], ["u", "f_push", "state", "time", "memory"], {"cse": True})
     qs, vs, us = ca.SX.sym("q", nq), ca.SX.sym("v", nv), ca.SX.sym("u", nu)
     fs = ca.SX.sym("f_push", 6, len(figure.bodies))
+    # a 3D figure without pushes skips the external forces (14 % of the humanoid's accelerations); planar figures
+    # keep the step they always had (and its compiled C code)
+    external = fs if pushes or figure.planar else None
     accelerations = ca.Function("graph_accelerations", [qs, vs, us, fs],
-                                [plant.accelerations(qs, vs, u=us, f_ext=fs)], {"cse": True})
+                                [plant.accelerations(qs, vs, u=us, f_ext=external)], {"cse": True})
     Z, PP = ca.MX.sym("z", nq + nv + 3 + nm), ca.MX.sym("p", len(names))
     U, F, S, T, M = controller(Z, PP)
     qm, vm = Z[:nq], Z[nq:nq + nv]

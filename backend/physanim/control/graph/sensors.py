@@ -41,6 +41,7 @@ class Sensors:
         self.point_force = plant.contact_forces(q, v) if plant.contacts else ca.SX.zeros(3, len(self.points))
         self.com, self.com_velocity = figure.com_function()(q, v)
         self.spatial = not figure.planar
+        self._spin: dict[str, ca.SX] = {}
         self.heading = self.yaw(self.bodies[0]) if self.spatial else ca.SX(0.0)
         com, com_velocity = self.horizontal(self.com), self.horizontal(self.com_velocity)
         self.values: dict[str, ca.SX] = {"t": t, "time": time, "pi": ca.SX(math.pi), "com_x": com[0],
@@ -62,10 +63,24 @@ class Sensors:
         return ca.reshape(self.body_rotation[:, self.bodies.index(body)], 3, 3).T  # stored row-major
 
     def angular_velocity(self, body: str) -> ca.SX:
-        """The body's angular velocity in the world: vee(R' R^T)."""
-        R = self.rotation(body)
-        W = ca.mtimes(ca.reshape(self.rate_of(ca.vec(R)), 3, 3), R.T)
-        return ca.vertcat(W[2, 1], W[0, 2], W[1, 0])
+        """The body's angular velocity in the world, down the tree from the root: the parent's plus the joint's
+        own (free and ball joints: v in the body's frame; hinges: the axis times the rate; slides, welds: none)."""
+        if body not in self._spin:
+            b = self.model.bodies[self.bodies.index(body)]
+            parent = self.angular_velocity(b.parent) if b.parent is not None else ca.SX.zeros(3, 1)
+            R, kind = self.rotation(body), b.joint.type
+            if kind in ("free", "ball"):
+                i = self.velocities.index(f"{b.joint_name}_wx")
+                own = ca.mtimes(R, self.v[i:i + 3])
+            elif kind == "revolute":
+                own = ca.mtimes(R, ca.DM(b.joint.axis)) * self.v[self.velocities.index(b.joint_name)]
+            elif kind in ("prismatic", "fixed"):
+                own = ca.SX.zeros(3, 1)
+            else:  # a planar joint: vee(R' R^T) along the motion
+                W = ca.mtimes(ca.reshape(self.rate_of(ca.vec(R)), 3, 3), R.T)
+                return ca.vertcat(W[2, 1], W[0, 2], W[1, 0])
+            self._spin[body] = parent + own
+        return self._spin[body]
 
     def yaw(self, body: str) -> ca.SX:
         r = self.body_rotation[:, self.bodies.index(body)]

@@ -60,6 +60,21 @@ def test_roll_pitch_yaw_and_heading_frame_velocities_of_a_known_pose() -> None:
     assert np.array(f(q, v)).ravel()[10:12] == pytest.approx([0.0, 0.4], abs=1e-12)
 
 
+def test_angular_velocities_down_the_tree_are_the_rate_of_the_rotation() -> None:
+    figure = Figure.of(load_model("humanoid"))
+    plant = ArticulatedPlant(figure, figure.model.ground)
+    q, v = ca.SX.sym("q", figure.nq), ca.SX.sym("v", figure.nv)
+    sensors = Sensors(plant, q, v, ca.SX(0), ca.SX(0), {})
+    chain = ca.Function("chain", [q, v], [ca.horzcat(*[sensors.angular_velocity(b) for b in figure.bodies])])
+    frames = [figure.frame_function(b) for b in figure.bodies]
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        q0 = figure.normalized(figure.neutral_configuration() + rng.normal(0, 0.5, figure.nq))
+        v0 = rng.normal(0, 1.0, figure.nv)
+        exact = np.column_stack([np.array(f(q0, v0)[1]).ravel() for f in frames])  # vee(R' R^T)
+        assert np.array(chain(q0, v0)) == pytest.approx(exact, abs=1e-9)
+
+
 def test_planar_models_read_as_before() -> None:
     f, figure = sensor_function("biped", ["pitch(torso)", "com_vx", "x(torso)"])
     q, v = figure.neutral_configuration(), np.zeros(figure.nv)
