@@ -42,6 +42,7 @@ class Names:
     body: tuple[str, ...] | None = None
     ball: tuple[str, ...] | None = None  # actuated ball joints (all three axes)
     planar: tuple[str, ...] | None = None  # ("planar",) or ("spatial",): which sensors and laws apply
+    parents: tuple[str, ...] | None = None  # "<joint>:<the body it hangs from>" per joint with a parent body
 
 
 _UNKNOWN = Names()
@@ -57,7 +58,8 @@ def model_names(model: Model) -> Names:
     return Names(coordinate=tuple(model.coordinate_names()), joint=tuple(joints),
                  point=tuple(c.name for b in model.bodies for c in b.contacts),
                  body=tuple(b.name for b in model.bodies), ball=tuple(balls),
-                 planar=("planar",) if model.planar else ("spatial",))
+                 planar=("planar",) if model.planar else ("spatial",),
+                 parents=tuple(f"{b.joint_name}:{b.parent}" for b in model.bodies if b.parent is not None))
 
 
 @contextmanager
@@ -296,6 +298,20 @@ class Attitude3D(BaseModel):
     def _spatial(cls, data: Any) -> Any:
         _spatial_only("attitude_3d")
         return data
+
+    @model_validator(mode="after")
+    def _on_the_body(self) -> Attitude3D:
+        """The joint and every compensated joint hang from `body`: their reactions are what it feels."""
+        parents = _names.get().parents
+        if parents is not None:
+            parent = dict(p.split(":", 1) for p in parents)
+            wrong = [j for j in [self.joint, *self.compensate] if parent.get(j) != self.body]
+            if wrong:
+                raise ValueError(f"{', '.join(map(repr, wrong))} {'does' if len(wrong) == 1 else 'do'} not hang from "
+                                 f"{self.body!r}: an attitude_3d law acts on its body through joints whose parent it "
+                                 f"is; joints on {self.body!r}: "
+                                 f"{', '.join(j for j, b in parent.items() if b == self.body) or 'none'}")
+        return self
 
 
 Law = Annotated[PD | Attitude | Thrust | FootPlacement | BallPD | Attitude3D, Field(discriminator="type")]

@@ -170,3 +170,12 @@ def test_a_ball_law_on_a_hinge_a_hinge_law_on_a_ball_and_unknown_bodies_are_erro
     assert "'shoe' is not a body of this model" in found["graph.states.0.laws.0.ball_pd.balance.reference"]
     assert "'neck' at column 5 is not a body of this model" in found["graph.states.1.transitions.0.condition"]
     assert "'hip_q' is not an actuated joint" in found["graph.states.2.laws.10.attitude_3d.compensate"]
+
+
+def test_an_attitude_servo_through_joints_that_do_not_hang_from_its_body_is_an_error() -> None:
+    graph = preset("humanoid_walk")
+    graph["states"][0]["laws"][-1]["body"] = "torso"  # the stance hip and the swing hip hang from the pelvis
+    found = errors({"kind": "control_graph", "model": "humanoid", "graph": graph})
+    assert list(found) == ["graph.states.0.laws.10.attitude_3d"]
+    assert "'hip_r', 'hip_l', 'waist' do not hang from 'torso'" in found["graph.states.0.laws.10.attitude_3d"]
+    assert "joints on 'torso': neck, shoulder_l, shoulder_r" in found["graph.states.0.laws.10.attitude_3d"]
