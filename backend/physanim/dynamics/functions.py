@@ -192,7 +192,8 @@ def contact_acceleration_function(figure: Figure) -> ca.Function:
     """(q, v, a) -> J a + J' v of each contact point, 3 x n_c: zero keeps a stance point at rest."""
     q, v, a = ca.SX.sym("q", figure.nq), ca.SX.sym("v", figure.nv), ca.SX.sym("a", figure.nv)
     velocity = ca.vec(figure.contact_function()(q, v)[1])
-    accel = ca.jtimes(velocity, q, v) + ca.jtimes(velocity, v, a)
+    qdot = v if figure.nq == figure.nv else figure.configuration_rate_function()(q, v)  # ball, free: q' = G(q) v
+    accel = ca.jtimes(velocity, q, qdot) + ca.jtimes(velocity, v, a)
     return ca.Function("contact_acceleration", [q, v, a], [ca.reshape(accel, 3, len(figure.contacts))],
                        ["q", "v", "a"], ["acceleration"], _OPTIONS)
 

@@ -159,3 +159,23 @@ def test_a_quaternion_of_zero_length_names_its_field() -> None:
     with pytest.raises(ValidationError, match="bspline: a spline of control points has no quaternions"):
         task_spec_adapter.validate_python(spec | {"transcription": "bspline"})
     assert task_spec_adapter.validate_python(spec).problem().model.nq == 4
+
+
+def test_contact_acceleration_of_a_figure_with_quaternions_is_the_rate_of_its_contact_velocity() -> None:
+    """J a + J' v with q' = G(q) v (the humanoid: a free root and ball hips): what a stance holds at zero."""
+    from physanim.dynamics import Figure
+    from physanim.models.library import load_model
+
+    figure = Figure.of(load_model("humanoid"))
+    rng = np.random.default_rng(3)
+    q = figure.normalized(figure.neutral_configuration() + 0.3 * rng.standard_normal(figure.nq))
+    v, a = rng.standard_normal(figure.nv), rng.standard_normal(figure.nv)
+    rate = figure.configuration_rate_function()
+
+    def contact_velocity(dt: float) -> np.ndarray:
+        q_t = q + dt * np.asarray(rate(q, v)).ravel()  # along q' = G(q) v (tangent: normalizing is second order)
+        return np.asarray(figure.contact_function()(figure.normalized(q_t), v + dt * a)[1])
+
+    dt = 1e-6
+    numeric = (contact_velocity(dt) - contact_velocity(-dt)) / (2 * dt)
+    np.testing.assert_allclose(np.asarray(figure.contact_acceleration_function()(q, v, a)), numeric, atol=1e-5)
