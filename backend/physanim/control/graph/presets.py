@@ -178,11 +178,13 @@ def _humanoid_state(name: str, stance: str, swing: str, end: dict[str, Any], pha
         "name": name,
         "laws": [
             {"type": "ball_pd", "joint": f"hip_{swing}", "frame": "heading",
-             "target": {"sagittal": f"swing_hip{phase} - cv{phase} * speed",
+             "target": {"sagittal": f"swing_hip{phase} + swing_hip_per_speed * max(speed - base_speed, 0)"
+                                    f" - cv{phase} * speed",
                         "coronal": f"{side} * swing_width", "twist": 0.0},
              "kp": "hip_kp", "kd": "hip_kd",
              "balance": {"cd": f"cd{phase}", "cv": f"cv{phase}", "cd_coronal": "cd_coronal",
-                         "cv_coronal": "cv_coronal", "limit": "balance_limit", "reference": f"foot_{stance}"}},
+                         "cv_coronal": "cv_coronal", "reference": f"foot_{stance}",
+                         "limit": "balance_limit + limit_per_speed * max(speed - base_speed, 0)"}},
             {"type": "pd", "joint": f"knee_{swing}", "target": f"swing_knee{phase}", "kp": "knee_kp",
              "kd": "knee_kd"},
             {"type": "pd", "joint": f"ankle_{swing}", "target": f"swing_ankle{phase}", "kp": "ankle_kp",
@@ -199,7 +201,7 @@ def _humanoid_state(name: str, stance: str, swing: str, end: dict[str, Any], pha
             {"type": "pd", "joint": "elbow_l", "target": "elbow", "kp": "arm_kp", "kd": "arm_kd"},
             {"type": "pd", "joint": "elbow_r", "target": "elbow", "kp": "arm_kp", "kd": "arm_kd"},
             {"type": "attitude_3d", "body": "pelvis", "joint": f"hip_{stance}", "compensate": [f"hip_{swing}", "waist"],
-             "target": {"sagittal": "pelvis_lean"},
+             "target": {"sagittal": "pelvis_lean + lean_per_speed * max(speed - base_speed, 0)"},
              "heading": "clip(heading, -turn_rate * max(t - turn_at, 0), turn_rate * max(t - turn_at, 0))",
              "kp": "pelvis_kp", "kd": "pelvis_kd"},
         ],
@@ -211,8 +213,8 @@ def _humanoid_walk() -> dict[str, Any]:
     states = []
     for k, (stance, swing) in enumerate((("r", "l"), ("l", "r"))):
         a, b, nxt = 2 * k, 2 * k + 1, (2 * k + 2) % 4
-        states.append(_humanoid_state(f"state{a}", stance, swing, {"to": f"state{b}", "condition": "time >= dt0"},
-                                      "0"))
+        timer = {"to": f"state{b}", "condition": "time >= dt0 + dt0_per_speed * max(speed - base_speed, 0)"}
+        states.append(_humanoid_state(f"state{a}", stance, swing, timer, "0"))
         touch = " or ".join(f"contact({p}_{swing}_{e})" for p in ("heel", "toe") for e in ("in", "out"))
         states.append(_humanoid_state(f"state{b}", stance, swing,
                                       {"to": f"state{nxt}", "condition": f"time >= 0.05 and ({touch})"}, "1"))
@@ -232,7 +234,12 @@ def _humanoid_walk() -> dict[str, Any]:
 # walk fell after a 100 N side push from its right (the swing leg, abducted ever further by the coronal feedback,
 # lifted its foot off the floor and never landed), so each plane's feedback is clipped to `balance_limit` 0.4 rad
 # (0.6 and 0.8 still fell); clipped, a 90 degree turn at 0.5 rad/s sped it up to 1.1 m/s and it fell, so the desired
-# heading turns at `turn_rate` 0.3 rad/s. Checked by tests/unit/control/graph/test_humanoid_walk.py.
+# heading turns at `turn_rate` 0.3 rad/s. Faster commands fell (0.7 m/s and up), so above `base_speed` four numbers
+# move with the command, (speed - base_speed) times a slope: the step time, the swing hip's angle, the pelvis's lean
+# and the feedback's clip; the slopes were found by another (1+1) search (200 candidates, each number moved with
+# probability 0.6 by 10 % of its range), scored by walks of 20 s commanded 0.75, 0.9 and 1 m/s from the preset's
+# start: the time before a fall less the speed error. Below base_speed nothing moves; at it the walk is unchanged.
+# Checked by tests/unit/control/graph/test_humanoid_walk.py.
 HUMANOID_WALK_PARAMETERS: dict[str, float] = {
     "speed": 0.6, "heading": 0.0, "turn_at": 0.0, "turn_rate": 0.3, "dt0": 0.289, "swing_hip0": 0.52,
     "swing_hip1": 0.034, "swing_knee0": -1.166, "swing_knee1": -0.113, "swing_ankle0": 0.52, "swing_ankle1": 0.087,
@@ -241,6 +248,9 @@ HUMANOID_WALK_PARAMETERS: dict[str, float] = {
     "hip_kd": 44.202, "knee_kp": 326.494, "knee_kd": 49.965, "ankle_kp": 67.13, "ankle_kd": 6.0,
     "stance_ankle_kp": 58.111, "waist_kp": 500.0, "waist_kd": 50.0, "arm_kp": 50.0, "arm_kd": 5.0, "arm_out": 0.1,
     "elbow": 0.3, "balance_limit": 0.4, "pelvis_lean": -0.004, "pelvis_kp": 776.96, "pelvis_kd": 68.422,
+    # above base_speed, the numbers move with the command (the walk at base_speed is the one searched for above)
+    "base_speed": 0.6, "dt0_per_speed": -0.072, "swing_hip_per_speed": 0.337, "lean_per_speed": -0.538,
+    "limit_per_speed": 0.515,
 }
 
 

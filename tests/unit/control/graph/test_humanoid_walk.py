@@ -71,6 +71,23 @@ def test_it_walks_20_s_at_its_commanded_speed_with_little_drift(walk: dict) -> N
     assert len(strides) > 20, "its legs do not swing"
 
 
+@pytest.mark.parametrize("speed", [0.5, 0.8, 1.0])
+def test_it_walks_at_other_commanded_speeds_within_10_percent(walk: dict, speed: float) -> None:
+    q = walk["case"](speed=speed)  # from the preset's start, standing at 0.6 m/s
+    assert_standing(q)
+    got = float((q[-1, 0] - q[8000, 0]) / (DURATION - 8.0))  # once it has changed its speed
+    assert abs(got - speed) < 0.1 * speed, f"{got:.3f} m/s for {speed} m/s"
+    assert np.abs(q[:, 2]).max() < 0.5, "it drifted sideways"
+
+
+@pytest.mark.parametrize("speed", [0.3, 0.4])
+def test_slow_commands_walk_without_falling_but_slower_than_asked(walk: dict, speed: float) -> None:
+    q = walk["case"](speed=speed)
+    assert_standing(q)
+    got = float((q[-1, 0] - q[8000, 0]) / (DURATION - 8.0))
+    assert 0.5 * speed < got < speed, f"{got:.3f} m/s for {speed} m/s"  # 12-14 % slow: reported, not hidden
+
+
 @pytest.mark.parametrize(("direction", "force"), [("from the left", (0.0, 0.0, PUSH_N)),
                                                   ("from the right", (0.0, 0.0, -PUSH_N)),
                                                   ("from behind", (PUSH_N, 0.0, 0.0))])
