@@ -26,6 +26,7 @@ from physanim.control.graph.schema import (
     BallPD,
     BallTarget,
     FootPlacement,
+    FootPlacement3D,
     Graph,
     State,
     Thrust,
@@ -37,7 +38,7 @@ from physanim.models.schema import Model
 from physanim.simulation import ArticulatedPlant, Layout, Step
 
 LEG_SINE_LIMIT = 0.8  # foot placement: at most asin(0.8) = 53 degrees of leg angle
-AnyLaw = PD | Attitude | Thrust | FootPlacement | BallPD | Attitude3D
+AnyLaw = PD | Attitude | Thrust | FootPlacement | BallPD | Attitude3D | FootPlacement3D
 
 
 @dataclass(frozen=True)
@@ -82,7 +83,8 @@ def parameter_table(graph: Graph, pushes: Sequence[Push] = ()) -> dict[str, floa
 
 
 def _value_fields(law: AnyLaw) -> list[tuple[str, float | str]]:
-    fields = [(n, getattr(law, n)) for n in ("target", "kp", "kd", "force", "speed", "stance_time", "gain")
+    fields = [(n, getattr(law, n)) for n in ("target", "kp", "kd", "force", "speed", "stance_time", "gain",
+                                             "lateral_speed", "width")
               if hasattr(law, n) and not isinstance(getattr(law, n), BallTarget)]
     if isinstance(law, (BallPD, Attitude3D)):
         fields += [(n, getattr(law.target, n)) for n in ("sagittal", "coronal", "twist")]
@@ -111,6 +113,11 @@ def _about(axis: int, angle: ca.SX) -> ca.SX:
     R = ca.SX.eye(3)
     R[i, i], R[j, j], R[i, j], R[j, i] = c, c, -s, s
     return R
+
+
+def _leg_angle(offset: ca.SX, length: ca.SX) -> ca.SX:
+    """The leg's angle from the vertical that puts its foot `offset` out: asin(offset / length), limited."""
+    return ca.asin(ca.fmin(ca.fmax(offset / length, -LEG_SINE_LIMIT), LEG_SINE_LIMIT))
 
 
 def log_rotation(R: ca.SX) -> ca.SX:
@@ -211,6 +218,26 @@ def _state_torques(model: Model, graph: Graph, s: int, sensors: Sensors, p: dict
                     spin = spin - ca.vertcat(0, sensors.values["facing_rate"], 0)
                 omega = ca.mtimes(R.T, spin)
             add_ball(law.joint, f("kp") * error - f("kd") * omega)
+        elif isinstance(law, FootPlacement3D):
+            w = sensors.horizontal(sensors.com_velocity)
+            x_f = w[0] * f("stance_time") / 2 + f("gain") * (w[0] - f("speed"))
+            z_f = f("width") + w[2] * f("stance_time") / 2 + f("gain") * (w[2] - f("lateral_speed"))
+            thigh = body_of[law.joint]
+            leg = sensors.horizontal(sensors.point_position[:, sensors.points.index(law.foot)]
+                                     - sensors.joint_origin(thigh))
+            length = ca.norm_2(leg)
+            forward, sideways = ca.atan2(leg[0], -leg[1]), ca.atan2(leg[2], -leg[1])  # from the downward vertical
+
+            kp, kd = f("kp"), f("kd")
+            swing, side = (kp * (_leg_angle(goal, length) - angle) - kd * sensors.rate_of(angle)
+                           for angle, goal in ((forward, x_f), (sideways, z_f)))
+            turn = sensors.heading - sensors.yaw(thigh)
+            twist = kp * ca.atan2(ca.sin(turn), ca.cos(turn)) - kd * (
+                sensors.rate_of(sensors.yaw(thigh)) - sensors.values["facing_rate"])
+            # about the heading frame's z (forward swing), y (the thigh's yaw) and x (a turn about +x moves the
+            # foot toward -z, hence the sign), then into the world and the thigh's frame
+            world = ca.mtimes(yaw_rotation(sensors.heading), ca.vertcat(-side, twist, swing))
+            add_ball(law.joint, ca.mtimes(sensors.rotation(thigh).T, world))
     for k, law in enumerate(state.laws):
         if isinstance(law, Attitude3D):
             sagittal, coronal, twist = (value(k, n, getattr(law.target, n)) for n in ("sagittal", "coronal", "twist"))

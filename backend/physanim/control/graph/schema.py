@@ -314,7 +314,33 @@ class Attitude3D(BaseModel):
         return self
 
 
-Law = Annotated[PD | Attitude | Thrust | FootPlacement | BallPD | Attitude3D, Field(discriminator="type")]
+class FootPlacement3D(BaseModel):
+    """Raibert's foot placement in both directions through a ball hip (3D models): put the foot x_f = v_x T_s / 2
+    + k (v_x - speed) ahead of the hip and z_f = width + v_z T_s / 2 + k (v_z - lateral_speed) to its right, v the
+    centre of mass's velocity in the heading frame, by servoing the leg's angles (hip to foot, in the heading frame)
+    to asin(x_f / L) forward and asin(z_f / L) sideways, and the thigh's yaw to the heading."""
+
+    model_config = _STRICT
+    type: Literal["foot_placement_3d"]
+    joint: BallJoint
+    foot: Point
+    speed: Value = Field(default=0.0, description="commanded forward speed (m/s)")
+    lateral_speed: Value = Field(default=0.0, description="commanded speed to the right (m/s)")
+    width: Value = Field(default=0.0, description="the foot's offset to the right of the hip at rest (m)")
+    stance_time: Value = Field(default=0.2, description="T_s, the expected stance duration (s)")
+    gain: Value = Field(default=0.05, description="k (s)")
+    kp: Value = Field(default=100.0, description="N m/rad")
+    kd: Value = Field(default=5.0, description="N m s/rad")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _spatial(cls, data: Any) -> Any:
+        _spatial_only("foot_placement_3d")
+        return data
+
+
+Law = Annotated[PD | Attitude | Thrust | FootPlacement | BallPD | Attitude3D | FootPlacement3D,
+                Field(discriminator="type")]
 
 
 class Transition(BaseModel):

@@ -179,3 +179,28 @@ def test_an_attitude_servo_through_joints_that_do_not_hang_from_its_body_is_an_e
     assert list(found) == ["graph.states.0.laws.10.attitude_3d"]
     assert "'hip_r', 'hip_l', 'waist' do not hang from 'torso'" in found["graph.states.0.laws.10.attitude_3d"]
     assert "joints on 'torso': neck, shoulder_l, shoulder_r" in found["graph.states.0.laws.10.attitude_3d"]
+
+
+def test_3d_foot_placement_swings_the_leg_toward_the_raibert_point_in_both_directions() -> None:
+    """Standing straight and moving at (vx, vz) = (1.0, 0.5) m/s: the leg is vertical and not turning, so the first
+    torque is exactly kp asin(x_f / L) about z and -kp asin(z_f / L) about x, in the thigh's frame (its rates: 0)."""
+    kp, T, k, speed, width = 150.0, 0.4, 0.1, 0.6, 0.05
+    law = {"type": "foot_placement_3d", "joint": "hip_l", "foot": "heel_l_in", "speed": speed, "width": width,
+           "stance_time": T, "gain": k, "kp": kp, "kd": 10.0}
+    spec = parse_spec({"kind": "control_graph", "model": "humanoid", "duration": 0.001, "q0": {"root_y": 1.2},
+                       "v0": {"root_vx": 1.0, "root_vz": 0.5},
+                       "graph": {"states": [{"name": "swing", "laws": [law]}]}})
+    result = run(spec)
+    figure = Figure.of(spec.model)
+    u = result.y[0, :figure.nu]
+    torque = np.array([u[list(figure.actuators).index(f"hip_l_{a}")] for a in "xyz"])
+    points = figure.contact_function()(result.x[0, :figure.nq], result.x[0, figure.nq:figure.nq + figure.nv])[0]
+    hip = np.array([0.0, 1.2 - 0.05, -0.1])
+    L = float(np.linalg.norm(np.array(points)[:, list(figure.contacts).index("heel_l_in")] - hip))
+    x_f, z_f = 1.0 * T / 2 + k * (1.0 - speed), width + 0.5 * T / 2 + k * 0.5
+    # the heel sits 6 cm behind and 4 cm inside the ankle: the leg's angles are not zero at rest
+    heel = np.array(points)[:, list(figure.contacts).index("heel_l_in")] - hip
+    forward, sideways = np.arctan2(heel[0], -heel[1]), np.arctan2(heel[2], -heel[1])
+    expected = [-kp * (np.arcsin(z_f / L) - sideways), 0.0, kp * (np.arcsin(x_f / L) - forward)]
+    assert torque == pytest.approx(expected, abs=1e-6)
+    assert torque[2] > 0 and torque[0] < 0  # forward (about +z) and to the right (about -x)
