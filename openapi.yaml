@@ -458,6 +458,7 @@ paths:
       tags:
       - tasks
       summary: Get Task
+      description: One task kind, with its spec's JSON schema.
       operationId: tasks-get
       parameters:
       - name: kind
@@ -473,6 +474,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/TaskKind'
+        '404':
+          description: no task kind of that name
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '422':
           description: Validation Error
           content:
@@ -1426,6 +1433,7 @@ components:
       properties:
         file:
           type: string
+          minLength: 1
           contentMediaType: application/octet-stream
           title: File
           description: an MJCF (.xml) or URDF (.urdf) file, at most 2 MB
@@ -4087,6 +4095,7 @@ components:
           title: Format
         text:
           type: string
+          minLength: 1
           title: Text
           description: the file's text (at most 2 MB); files it includes or meshes are not at hand
         name:
@@ -4221,10 +4230,12 @@ components:
           $ref: '#/components/schemas/SolverReport'
         validity:
           additionalProperties:
-            type: number
+            anyOf:
+            - type: number
+            - type: 'null'
           type: object
           title: Validity
-          description: physical-consistency figures
+          description: 'physical-consistency figures (null: not a number, a figure that could not be computed)'
         checks:
           items:
             $ref: '#/components/schemas/ValidityCheck'
@@ -7028,8 +7039,11 @@ components:
           title: Label
           description: the figure's name in words, its unit suffix dropped
         value:
-          type: number
+          anyOf:
+          - type: number
+          - type: 'null'
           title: Value
+          description: 'null: not a number (a figure that could not be computed; it fails its limit)'
         unit:
           type: string
           title: Unit

@@ -1,15 +1,20 @@
 """Domain errors and request-validation errors become HTTP responses here, and only here."""
 
 import logging
+import re
 from typing import Any
 
 from fastapi import FastAPI, Request
+from fastapi.exception_handlers import http_exception_handler
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import JSONResponse
+from fastapi.responses import JSONResponse, Response
 from redis.exceptions import RedisError
 from sqlalchemy.exc import SQLAlchemyError
+from starlette.exceptions import HTTPException
 
 log = logging.getLogger("physanim.api")
+# FastAPI's 400s for a body it cannot decode
+UNREADABLE_BODY = ("There was an error parsing the body", "Invalid multipart data.")
 
 
 class DomainError(Exception):
@@ -130,6 +135,24 @@ def _field_path(loc: tuple[Any, ...], body: Any) -> list[str | int]:
     return out
 
 
+def contract_methods(app: FastAPI, path: str) -> list[str]:
+    """The methods the app's OpenAPI contract lists for a request path (HEAD with GET, as Starlette serves it); of
+    the templates that match it, the most specific (the fewest parameters), as the router takes them."""
+    table = getattr(app.state, "contract_methods", None)
+    if table is None:
+        table = [(re.compile("^" + re.sub(r"\\{[^/]+?\\}", "[^/]+", re.escape(template)) + "$"),
+                  template.count("{"), {m.upper() for m in operations if m in HTTP_METHODS})
+                 for template, operations in app.openapi().get("paths", {}).items()]
+        app.state.contract_methods = table
+    matched = [(params, listed) for pattern, params, listed in table if pattern.match(path)]
+    fewest = min((params for params, _ in matched), default=0)  # /api/models/file, not /api/models/{name}
+    methods = {m for params, listed in matched if params == fewest for m in listed}
+    return sorted(methods | ({"HEAD"} if "GET" in methods else set()))
+
+
+HTTP_METHODS = ("get", "put", "post", "delete", "options", "head", "patch", "trace")
+
+
 def install_error_handlers(app: FastAPI, kinds: list[str]) -> None:
     @app.exception_handler(DomainError)
     async def _domain(_: Request, err: DomainError) -> JSONResponse:
@@ -153,6 +176,26 @@ def install_error_handlers(app: FastAPI, kinds: list[str]) -> None:
         log.warning("job queue error: %s", err)
         return JSONResponse({"detail": "the job queue (Redis) is unavailable; try again shortly"}, status_code=503,
                             headers={"Retry-After": "5"})
+
+    @app.exception_handler(HTTPException)
+    async def _http(request: Request, err: HTTPException) -> Response:
+        if err.status_code == 405:
+            # Starlette's Allow names the methods of the first route whose path matched (or the studio's static
+            # files', which take every path): a path the contract serves by several methods (GET and POST
+            # /api/models) is answered with all of them, as the contract lists them
+            allowed = contract_methods(request.app, request.url.path)
+            if allowed:
+                return JSONResponse({"detail": f"{request.method} is not a method of this path; it takes "
+                                               f"{', '.join(allowed)}"}, status_code=405,
+                                    headers={"Allow": ", ".join(allowed)})
+        if err.status_code == 400 and err.detail in UNREADABLE_BODY:
+            # FastAPI's words for a body it cannot decode (not UTF-8 JSON, a broken form): a 422 at the body, as
+            # every other bad input is
+            detail = [{"loc": ["body"], "field": "", "msg": "the body cannot be read: it is not JSON text in UTF-8 "
+                                                            "(or not the form this route takes)",
+                       "type": "body_unreadable"}]
+            return JSONResponse({"message": detail[0]["msg"], "detail": detail}, status_code=422)
+        return await http_exception_handler(request, err)
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(_: Request, err: RequestValidationError) -> JSONResponse:

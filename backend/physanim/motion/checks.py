@@ -142,6 +142,7 @@ def judge_one(figure: str, value: float) -> ValidityCheck:
                          passed=passed, meaning=c.meaning, severity=c.severity)
 
 
-def judge(validity: dict[str, float]) -> list[ValidityCheck]:
-    """Every validity figure as a check, in the task's order."""
-    return [judge_one(k, float(v)) for k, v in validity.items()]
+def judge(validity: dict[str, float | None]) -> list[ValidityCheck]:
+    """Every validity figure as a check, in the task's order (None, a figure read back from JSON where it was not
+    a number, is NaN again: it fails its limit)."""
+    return [judge_one(k, math.nan if v is None else float(v)) for k, v in validity.items()]

@@ -61,7 +61,8 @@ class ValidityCheck(BaseModel):
 
     figure: str = Field(description="the key in `validity`")
     label: str = Field(description="the figure's name in words, its unit suffix dropped")
-    value: float
+    value: float | None = Field(description="null: not a number (a figure that could not be computed; it fails its "
+                                            "limit)")
     unit: str = Field(default="", description="the value's unit in words ('' for a count or a pure number)")
     limit: float | None = Field(default=None, description="None: the house has no limit for this figure")
     bad: Literal["above", "below"] | None = Field(default=None, description="which side of `limit` fails")
@@ -175,7 +176,8 @@ class Motion(BaseModel):
     bodies: dict[str, BodyTrack]
     model: DisplayModel
     solver: SolverReport
-    validity: dict[str, float] = Field(default_factory=dict, description="physical-consistency figures")
+    validity: dict[str, float | None] = Field(default_factory=dict, description="physical-consistency figures "
+                                              "(null: not a number, a figure that could not be computed)")
     checks: list[ValidityCheck] = Field(default_factory=list, description="each validity figure with its unit and, "
                                         "where the house has one, its limit and verdict (a succeeded job keeps "
                                         "its status when a check fails; the check says so)")

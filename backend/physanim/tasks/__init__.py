@@ -4,10 +4,10 @@ provides). A new kind is one module and one entry in KINDS below.
 `TaskSpec` is the discriminated union of all specs on `kind`.
 """
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, Field, TypeAdapter
+from pydantic import BaseModel, Field, TypeAdapter, ValidationError
 
 from physanim.control.creatures import CREATURES
 from physanim.models.library import list_models, load_model, stored_model
@@ -48,8 +48,28 @@ __all__ = ["KINDS", "Lookup", "Reference", "Solved", "SpecReferenceError", "Task
 
 
 def parse_spec(data: Any) -> Any:
-    """Validate a spec given as plain data (dict) into its task's spec model."""
-    return task_spec_adapter.validate_python(data)
+    """Validate a spec given as plain data (dict) into its task's spec model. A true or false where the spec takes
+    a number is refused at its field (pydantic's lax mode would read it as 1 or 0; the contract says number)."""
+    spec = task_spec_adapter.validate_python(data)
+    wrong = list(_booleans_as_numbers(data, spec.model_dump(mode="python"), ()))
+    if wrong:
+        raise ValidationError.from_exception_data("spec", [
+            {"type": "float_type", "loc": (spec.kind, *path), "input": value} for path, value in wrong])
+    return spec
+
+
+def _booleans_as_numbers(raw: Any, parsed: Any, path: tuple[str | int, ...]) -> Iterator[tuple[tuple, bool]]:
+    """Where the raw data holds a bool and the parsed spec, at the same path, a number."""
+    if isinstance(raw, bool):
+        if isinstance(parsed, int | float) and not isinstance(parsed, bool):
+            yield path, raw
+    elif isinstance(raw, dict) and isinstance(parsed, dict):
+        for k, v in raw.items():
+            if k in parsed:
+                yield from _booleans_as_numbers(v, parsed[k], (*path, k))
+    elif isinstance(raw, list) and isinstance(parsed, list | tuple) and len(raw) == len(parsed):
+        for i, (v, w) in enumerate(zip(raw, parsed, strict=True)):
+            yield from _booleans_as_numbers(v, w, (*path, i))
 
 
 def model_of(spec: Any) -> Model | None:

@@ -35,7 +35,8 @@ class ModelImport(BaseModel):
     """A model file to import (docs/models.md says what carries over)."""
 
     format: Literal["mjcf", "urdf"]
-    text: str = Field(description="the file's text (at most 2 MB); files it includes or meshes are not at hand")
+    text: str = Field(min_length=1, description="the file's text (at most 2 MB); files it includes or meshes are "
+                      "not at hand")
     name: Name | None = Field(default=None, description="the name to store it under; default the file's")
     contacts: dict[Name, list[Point]] | None = Field(
         default=None, description="contact points by body name, in the imported body's frame (m); default the "
@@ -72,7 +73,8 @@ def import_model(store: StoreDep, body: ModelImport) -> ModelImported:
     422: {"model": ValidationErrorPublic, "description": "the file cannot be imported: where and why"}})
 def import_model_file(
         store: StoreDep,
-        file: Annotated[UploadFile, File(description="an MJCF (.xml) or URDF (.urdf) file, at most 2 MB")],
+        file: Annotated[UploadFile, File(description="an MJCF (.xml) or URDF (.urdf) file, at most 2 MB",
+                                         json_schema_extra={"minLength": 1})],
         format: Annotated[Literal["mjcf", "urdf"] | None, Form(  # noqa: A002 (the form field's name)
             description="default: urdf for a .urdf file, else mjcf")] = None,
         name: Annotated[Name | None, Form(description="default: the file's model name")] = None,

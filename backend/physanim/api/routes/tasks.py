@@ -6,6 +6,7 @@ from fastapi import APIRouter
 from pydantic import BaseModel
 
 from physanim.api.errors import NotFound
+from physanim.api.schemas import ErrorPublic
 from physanim.tasks import KINDS
 
 router = APIRouter(prefix="/tasks", tags=["tasks"])
@@ -30,8 +31,10 @@ def list_tasks() -> list[TaskKind]:
     return [_kind(kind) for kind in KINDS]
 
 
-@router.get("/{kind}", response_model=TaskKind, operation_id="tasks-get")
+@router.get("/{kind}", response_model=TaskKind, operation_id="tasks-get",
+            responses={404: {"model": ErrorPublic, "description": "no task kind of that name"}})
 def get_task(kind: str) -> TaskKind:
+    """One task kind, with its spec's JSON schema."""
     if kind not in KINDS:
         raise NotFound(f"no task kind {kind!r}; known kinds: {', '.join(KINDS)}")
     return _kind(kind)
