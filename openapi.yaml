@@ -2474,6 +2474,84 @@ components:
         hip (v = com_vx),
 
         servoing the leg''s world angle (from the hip to the foot) through `joint`.'
+    FootPlacement3D:
+      properties:
+        type:
+          type: string
+          const: foot_placement_3d
+          title: Type
+        joint:
+          type: string
+          title: Joint
+        foot:
+          type: string
+          title: Foot
+        speed:
+          anyOf:
+          - type: number
+          - type: string
+          title: Speed
+          description: commanded forward speed (m/s)
+          default: 0.0
+        lateral_speed:
+          anyOf:
+          - type: number
+          - type: string
+          title: Lateral Speed
+          description: commanded speed to the right (m/s)
+          default: 0.0
+        width:
+          anyOf:
+          - type: number
+          - type: string
+          title: Width
+          description: the foot's offset to the right of the hip at rest (m)
+          default: 0.0
+        stance_time:
+          anyOf:
+          - type: number
+          - type: string
+          title: Stance Time
+          description: T_s, the expected stance duration (s)
+          default: 0.2
+        gain:
+          anyOf:
+          - type: number
+          - type: string
+          title: Gain
+          description: k (s)
+          default: 0.05
+        kp:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kp
+          description: N m/rad
+          default: 100.0
+        kd:
+          anyOf:
+          - type: number
+          - type: string
+          title: Kd
+          description: N m s/rad
+          default: 5.0
+      additionalProperties: false
+      type: object
+      required:
+      - type
+      - joint
+      - foot
+      title: FootPlacement3D
+      description: 'Raibert''s foot placement in both directions through a ball hip (3D models): put the
+        foot x_f = v_x T_s / 2
+
+        + k (v_x - speed) ahead of the hip and z_f = width + v_z T_s / 2 + k (v_z - lateral_speed) to
+        its right, v the
+
+        centre of mass''s velocity in the heading frame, by servoing the leg''s angles (hip to foot, in
+        the heading frame)
+
+        to asin(x_f / L) forward and asin(z_f / L) sideways, and the thigh''s yaw to the heading.'
     Formation:
       properties:
         type:
@@ -6289,6 +6367,7 @@ components:
             - $ref: '#/components/schemas/FootPlacement'
             - $ref: '#/components/schemas/BallPD'
             - $ref: '#/components/schemas/Attitude3D'
+            - $ref: '#/components/schemas/FootPlacement3D'
             discriminator:
               propertyName: type
               mapping:
@@ -6296,6 +6375,7 @@ components:
                 attitude_3d: '#/components/schemas/Attitude3D'
                 ball_pd: '#/components/schemas/BallPD'
                 foot_placement: '#/components/schemas/FootPlacement'
+                foot_placement_3d: '#/components/schemas/FootPlacement3D'
                 pd: '#/components/schemas/PD'
                 thrust: '#/components/schemas/Thrust'
           type: array
