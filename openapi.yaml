@@ -524,6 +524,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ModelImported'
+        '401':
+          description: no API key where the server needs one, or a key it does not know
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '409':
           description: the name is taken
           content:
@@ -542,6 +548,9 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ValidationErrorPublic'
+      security:
+      - HTTPBearer: []
+      - APIKeyHeader: []
   /api/models/file:
     post:
       tags:
@@ -563,6 +572,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ModelImported'
+        '401':
+          description: no API key where the server needs one, or a key it does not know
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorPublic'
         '409':
           description: the name is taken
           content:
@@ -581,6 +596,9 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ValidationErrorPublic'
+      security:
+      - HTTPBearer: []
+      - APIKeyHeader: []
   /api/models/{name}:
     get:
       tags:

@@ -16,6 +16,9 @@ from support import wait_for_job as wait_for
 from physanim.jobs.store import JobStore
 
 ADMIN = "admin-key-for-the-isolation-test"
+ARM = """<mujoco model="arm"><worldbody><body name="upper" pos="0 0 1.5">
+  <joint name="shoulder" type="hinge" axis="0 1 0"/><geom type="capsule" fromto="0 0 0 0 0 -0.5" size="0.03" mass="1"/>
+</body></worldbody></mujoco>"""
 PARTICLE = {"kind": "particle"}
 
 
@@ -89,6 +92,13 @@ def test_submissions_over_the_owners_rate_are_429_with_retry_after(server_factor
         assert "4 submissions a minute" in over.json()["detail"]
         assert client.post("/api/jobs", json=PARTICLE, headers=keyed(other)).status_code == 202  # her own bucket
         assert client.get("/api/health").status_code == 200
+        # storing a model is a write every owner sees: it needs a key here too; reading models stays public
+        arm = {"format": "mjcf", "text": ARM, "name": "keyed_arm"}
+        assert client.post("/api/models", json=arm).status_code == 401
+        upload = client.post("/api/models/file", files={"file": ("arm.xml", ARM.encode(), "application/xml")})
+        assert upload.status_code == 401 and "needs an API key" in upload.json()["detail"]
+        assert client.post("/api/models", json=arm, headers=keyed(other)).status_code == 201
+        assert client.get("/api/models/keyed_arm").status_code == 200
 
 
 def test_serving_a_public_address_open_is_refused() -> None:

@@ -8,6 +8,7 @@ from fastapi.responses import Response
 from pydantic import BaseModel, Field
 
 from physanim.api import stored_models
+from physanim.api.auth import PrincipalDep
 from physanim.api.deps import StoreDep
 from physanim.api.schemas import ErrorPublic, ValidationErrorPublic
 from physanim.models import Model, to_mjcf
@@ -17,6 +18,9 @@ from physanim.models.schema import Name
 
 router = APIRouter(prefix="/models", tags=["models"])
 NOT_FOUND = {404: {"model": ErrorPublic, "description": "no built-in or stored model of that name"}}
+# storing a model is a write every owner then sees: on a server that requires keys it needs one (reads stay public)
+KEYED = {401: {"model": ErrorPublic, "description": "no API key where the server needs one, or a key it does not "
+                                                     "know"}}
 Point = tuple[float, float, float]
 
 
@@ -57,10 +61,11 @@ def list_all_models(store: StoreDep) -> list[ModelSummary]:
 
 
 @router.post("", status_code=201, response_model=ModelImported, operation_id="models-import", responses={
+    **KEYED,
     409: {"model": ErrorPublic, "description": "the name is taken"},
     413: {"model": ErrorPublic, "description": "the file is over 2 MB"},
     422: {"model": ValidationErrorPublic, "description": "the file cannot be imported: where and why"}})
-def import_model(store: StoreDep, body: ModelImport) -> ModelImported:
+def import_model(store: StoreDep, _who: PrincipalDep, body: ModelImport) -> ModelImported:
     """Import an MJCF or URDF file and store the model under its name, usable by name in every task."""
     model, warnings = stored_models.import_and_store(store, body.format, body.text, name=body.name,
                                                      contacts=_lists(body.contacts))
@@ -68,11 +73,13 @@ def import_model(store: StoreDep, body: ModelImport) -> ModelImported:
 
 
 @router.post("/file", status_code=201, response_model=ModelImported, operation_id="models-import-file", responses={
+    **KEYED,
     409: {"model": ErrorPublic, "description": "the name is taken"},
     413: {"model": ErrorPublic, "description": "the file is over 2 MB"},
     422: {"model": ValidationErrorPublic, "description": "the file cannot be imported: where and why"}})
 def import_model_file(
         store: StoreDep,
+        _who: PrincipalDep,
         file: Annotated[UploadFile, File(description="an MJCF (.xml) or URDF (.urdf) file, at most 2 MB",
                                          json_schema_extra={"minLength": 1})],
         format: Annotated[Literal["mjcf", "urdf"] | None, Form(  # noqa: A002 (the form field's name)
