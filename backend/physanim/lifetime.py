@@ -56,3 +56,28 @@ def kill_group(pid: int) -> bool:
         return True
     except ProcessLookupError:
         return False
+
+
+def kill_tree(pid: int) -> None:
+    """SIGKILL to `pid` and every process below it (read off /proc: a compiler's cc1 and as, which stay in the
+    job's process group so that a cancel of the job still reaches them)."""
+    children: dict[int, list[int]] = {}
+    for entry in os.listdir("/proc") if os.path.isdir("/proc") else ():
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat", "rb") as f:
+                stat = f.read()
+        except OSError:  # gone meanwhile
+            continue
+        fields = stat[stat.rfind(b")") + 2:].split()  # after "pid (comm) ": state, ppid, ...
+        children.setdefault(int(fields[1]), []).append(int(entry))
+    tree, k = [pid], 0
+    while k < len(tree):
+        tree += children.get(tree[k], [])
+        k += 1
+    for p in tree:
+        try:
+            os.kill(p, signal.SIGKILL)
+        except ProcessLookupError:
+            pass

@@ -4,10 +4,16 @@ The key is the SHA-256 of the generated C source plus compiler and flags: the sa
 always finds its shared library again, in any process, and a changed model or algorithm gets a
 new one. Without a compiler (or with PHYSANIM_NO_COMPILE=1) the Function is returned as is and
 runs in CasADi's virtual machine: slower, same numbers.
+
+Compilation is bounded in time (PHYSANIM_COMPILE_TIMEOUT_S, 120 s): a compiler still running then is
+killed with everything it started, the Function runs interpreted, and a marker beside the library
+says so, so no later process waits for that source again (an inline 64-body model once held a job
+slot for 234 s compiling).
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import logging
 import os
@@ -19,11 +25,14 @@ from pathlib import Path
 import casadi as ca
 
 from physanim import cache
+from physanim.lifetime import kill_tree
 
 log = logging.getLogger(__name__)
 
 CACHE_ENV = "PHYSANIM_CACHE_DIR"
 NO_COMPILE_ENV = "PHYSANIM_NO_COMPILE"
+TIMEOUT_ENV = "PHYSANIM_COMPILE_TIMEOUT_S"
+DEFAULT_TIMEOUT_S = 120.0
 DEFAULT_FLAGS = ("-O2", "-fno-math-errno")  # errno-free sqrt/sin keep the code vectorizable and short
 LOADED = 512  # compiled functions kept loaded per process
 
@@ -64,12 +73,34 @@ def compile_function(
                       size=LOADED)
 
 
+def compile_timeout_s() -> float:
+    """How long one compilation may take before the interpreter serves instead ($PHYSANIM_COMPILE_TIMEOUT_S)."""
+    try:
+        value = float(os.environ.get(TIMEOUT_ENV, DEFAULT_TIMEOUT_S))
+    except ValueError:
+        return DEFAULT_TIMEOUT_S
+    return value if value > 0 else DEFAULT_TIMEOUT_S
+
+
+def too_slow_marker(library: Path) -> Path:
+    """Written when compiling `library` ran out of time: later processes use the interpreter at once."""
+    return library.with_name(library.name + ".too-slow")
+
+
 def _load(f: ca.Function, cc: str, flags: tuple[str, ...], source: str, library: Path) -> ca.Function:
     """The library built if it is not on disk yet, and loaded; f itself when either fails."""
     name = f.name()
     if not library.exists():
+        if too_slow_marker(library).exists():
+            return f
         try:
             _build(cc, flags, source, library)
+        except subprocess.TimeoutExpired:
+            log.warning("compiling %s took over %g s; it runs interpreted (slower, the same numbers)", name,
+                        compile_timeout_s())
+            with contextlib.suppress(OSError):
+                too_slow_marker(library).write_text(f"compiling took over {compile_timeout_s():g} s\n")
+            return f
         except (OSError, subprocess.CalledProcessError) as error:
             detail = getattr(error, "stderr", "") or error
             log.warning("compiling %s failed, using the interpreter: %s", name, detail)
@@ -88,6 +119,14 @@ def _build(cc: str, flags: tuple[str, ...], source: str, library: Path) -> None:
     with tempfile.TemporaryDirectory(dir=library.parent) as tmp:
         c_file, so_file = Path(tmp) / "f.c", Path(tmp) / library.name
         c_file.write_text(source)
-        subprocess.run([cc, *flags, "-shared", "-fPIC", "-o", str(so_file), str(c_file), "-lm"],
-                       check=True, capture_output=True, text=True, timeout=600)
+        process = subprocess.Popen([cc, *flags, "-shared", "-fPIC", "-o", str(so_file), str(c_file), "-lm"],
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            out, err = process.communicate(timeout=compile_timeout_s())
+        except subprocess.TimeoutExpired:
+            kill_tree(process.pid)  # the compiler and what it runs (cc1, as), which would compile on
+            process.communicate()
+            raise
+        if process.returncode != 0:
+            raise subprocess.CalledProcessError(process.returncode, cc, out, err)
         os.replace(so_file, library)  # atomic: a concurrent job sees no library or a whole one

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -198,3 +200,28 @@ def test_one_compiled_rollout_serves_every_step_length() -> None:
     assert len(cache.store("simulation.rollouts")) >= 1
     assert open_loop_rollout(plant_of(m)) is open_loop_rollout(plant_of(m))
     assert abs(coarse.q[-1, 0] - fine.q[-1, 0]) < 1e-6  # RK4: both near the exact swing
+
+
+def test_a_compilation_past_its_time_limit_is_killed_and_the_interpreter_serves(tmp_path,
+                                                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    """A stand-in compiler that starts a child (as gcc starts cc1) and never finishes: past
+    PHYSANIM_COMPILE_TIMEOUT_S both are killed, the Function runs interpreted, and a marker keeps later
+    processes from waiting for the same source again."""
+    record = tmp_path / "runs"
+    cc = tmp_path / "stuck-cc"
+    cc.write_text(f'#!/bin/sh\nsleep 300 &\necho "$$ $!" >> {record}\nwait\n')
+    cc.chmod(0o755)
+    monkeypatch.setenv("CC", str(cc))
+    monkeypatch.setenv(compiling.TIMEOUT_ENV, "1")
+    cache.store("dynamics.compiled").clear()
+    step = open_loop_step(plant_of(load_model("pendulum"))).function
+    assert compiling.compile_function(step, directory=tmp_path) is step  # the interpreter serves
+    (driver, child), = (map(int, line.split()) for line in record.read_text().splitlines())
+    for pid in (driver, child):  # neither compiles on (a zombie, not yet reaped by init, counts as gone)
+        stat = Path(f"/proc/{pid}/stat")
+        assert not stat.exists() or stat.read_text().split(")")[1].split()[0] == "Z", pid
+    assert [p.name.endswith(".too-slow") for p in tmp_path.glob("open_loop_step_*")] == [True]
+    cache.store("dynamics.compiled").clear()  # a later process: it does not try again
+    assert compiling.compile_function(step, directory=tmp_path) is step
+    assert len(record.read_text().splitlines()) == 1
+    cache.store("dynamics.compiled").clear()
