@@ -179,3 +179,37 @@ def test_contact_acceleration_of_a_figure_with_quaternions_is_the_rate_of_its_co
     dt = 1e-6
     numeric = (contact_velocity(dt) - contact_velocity(-dt)) / (2 * dt)
     np.testing.assert_allclose(np.asarray(figure.contact_acceleration_function()(q, v, a)), numeric, atol=1e-5)
+
+
+CORNERS = [(sx * 0.2, -0.05, sz * 0.1) for sx in (-1, 1) for sz in (-1, 1)]
+BRICK = {"name": "brick", "gravity": [0.0, -9.81, 0.0],
+         "bodies": [{"name": "brick", "joint": {"name": "root", "type": "free"}, "mass": 3.0,
+                     "inertia": [0.01, 0.04, 0.04],
+                     "contacts": [{"name": f"c{k}", "position": list(p)} for k, p in enumerate(CORNERS)]}]}
+
+
+@pytest.mark.parametrize("transcription", ["hermite_simpson", "finite_differences"])
+def test_a_brick_resting_on_four_corners_is_held_by_six_rows_and_shares_its_weight(transcription: str) -> None:
+    """3D contact on a free body: a rigid link flat on four points loses six freedoms, so it is held by six
+    rows per node (twelve would repeat each other); turned about the vertical, it stays put, and with the
+    contact forces' squares as the cost each corner carries a quarter of its weight."""
+    model = Model.model_validate(BRICK)
+    yaw = 0.4
+    q0 = [0.1, 0.05, -0.2, np.cos(yaw / 2), 0.0, np.sin(yaw / 2), 0.0]
+    problem = Problem.model_validate({
+        "model": BRICK, "phases": [{"name": "rest", "contacts": [f"c{k}" for k in range(4)], "steps": 6,
+                                    "duration": 0.5}],
+        "constraints": [{"type": "pose", "at": "start", "q": dict(zip(model.coordinate_names(), q0, strict=True)),
+                         "v": {n: 0.0 for n in model.velocity_names()}}],
+        "objectives": [{"type": "contact_force_squared"}]})
+    solution = engine.solve(problem, transcription=transcription)
+    assert solution.result.status == "succeeded"
+    assert np.max(np.abs(solution.q - np.array(q0))) < 1e-9
+    np.testing.assert_allclose(solution.force[:, :, 1], 3.0 * 9.81 / 4, atol=1e-6)
+    np.testing.assert_allclose(solution.force[:, :, [0, 2]], 0.0, atol=1e-6)
+    holding = {"hermite_simpson": ("contact_acceleration",), "finite_differences": ("contact_height", "contact_slip")}
+    rows = sum(solution.block(name).size for name in holding[transcription])
+    nodes = len(solution.transcribed.nodes)
+    held = sum(1 for n in solution.transcribed.nodes if n.pinned)
+    assert rows == 6 * (nodes if transcription == "hermite_simpson" else held) - (
+        0 if transcription == "hermite_simpson" else 3)  # finite differences: no slip rows at the first held node

@@ -227,9 +227,32 @@ def tangential_axes(figure: Figure) -> tuple[int, ...]:
 
 def force_layout(figure: Figure, points: list[str]) -> list[tuple[str, int]]:
     """The components of contact force (and of contact kinematics) used for these points:
-    (point, world axis): the normal (y) at every point, the tangential ones once per group."""
-    return [(p, 1) for p in points] + [(g[0], axis) for g in tangential_groups(figure, points)
-                                       for axis in tangential_axes(figure)]
+    (point, world axis): the normal (y) at every point, the tangential ones once per group.
+
+    In 3D, the points held on one rigid link are held by as many rows as the link loses freedoms, no
+    more (repeated rows stall IPOPT): the first point in all three axes, the second in y and in the
+    tangential axis across the line between them (the one along which they are nearer, in the link's
+    frame), the first point off that line in y; the others follow (a foot flat on four points: 6 rows)."""
+    if figure.model.planar:
+        return [(p, 1) for p in points] + [(g[0], axis) for g in tangential_groups(figure, points)
+                                           for axis in tangential_axes(figure)]
+    sites = {c.name: c for c in figure.articulation.contacts}
+    by_link: dict[int, list[str]] = {}
+    for p in points:
+        by_link.setdefault(sites[p].link, []).append(p)
+    out: list[tuple[str, int]] = []
+    for group in by_link.values():
+        first = np.asarray(sites[group[0]].point)
+        out += [(group[0], 1), (group[0], 0), (group[0], 2)]
+        if len(group) == 1:
+            continue
+        line = np.asarray(sites[group[1]].point) - first
+        out += [(group[1], 1), (group[1], 0 if abs(line[0]) < abs(line[2]) else 2)]
+        for p in group[2:]:
+            if np.linalg.norm(np.cross(line, np.asarray(sites[p].point) - first)) > 1e-9:
+                out.append((p, 1))
+                break
+    return out
 
 
 def edges_per_point(figure: Figure) -> int:

@@ -34,6 +34,7 @@ from physanim.spacetime.transcription.base import (
     Variables,
     contact_forces,
     edges_per_point,
+    force_layout,
     nodes_of_variables,
     tangential_axes,
     tangential_groups,
@@ -143,6 +144,8 @@ def _pinned(contacts: list[str], in_contact: list[list[str]], soft: list[bool]) 
 def _hold_contacts(rows: Rows, figure: Figure, nodes: list[Node]) -> None:
     """Height 0 at every held node; the tangential position of each rigid group fixed from the node
     after the one where its first point was first held (that node chooses the landing spot)."""
+    if not figure.model.planar:
+        return _hold_contacts_3d(rows, figure, nodes)
     anchor: dict[str, int] = {}
     for k, n in enumerate(nodes):
         position = figure.contact_function()(n.q, ca.SX.zeros(figure.nv))[0] if n.pinned else None
@@ -157,6 +160,26 @@ def _hold_contacts(rows: Rows, figure: Figure, nodes: list[Node]) -> None:
             ref = figure.contact_function()(nodes[anchor[point]].q, ca.SX.zeros(figure.nv))[0]
             for axis in tangential_axes(figure):
                 rows.add("contact_slip", position[axis, i] - ref[axis, i], node=k, labels=[f"{point}.{'xyz'[axis]}"])
+        anchor = {c: anchor.get(c, k) for c in n.pinned}
+
+
+def _hold_contacts_3d(rows: Rows, figure: Figure, nodes: list[Node]) -> None:
+    """In 3D, a link's held points by as many rows as it loses freedoms (`force_layout`: a foot flat on four
+    points, six rows, not twelve): the normal components at height 0, the tangential ones where they were
+    at the node after the point was first held."""
+    anchor: dict[str, int] = {}
+    for k, n in enumerate(nodes):
+        if not n.pinned:
+            anchor = {}
+            continue
+        position = figure.contact_function()(n.q, ca.SX.zeros(figure.nv))[0]
+        for point, axis in force_layout(figure, list(n.pinned)):
+            i, label = figure.contacts.index(point), [f"{point}.{'xyz'[axis]}"]
+            if axis == 1:
+                rows.add("contact_height", position[1, i], node=k, labels=[point])
+            elif point in anchor:
+                ref = figure.contact_function()(nodes[anchor[point]].q, ca.SX.zeros(figure.nv))[0]
+                rows.add("contact_slip", position[axis, i] - ref[axis, i], node=k, labels=label)
         anchor = {c: anchor.get(c, k) for c in n.pinned}
 
 

@@ -108,7 +108,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
                 impulse_at += size
             assemble.add_junction(rows, figure, nodes, column, impulse)
         hold_contacts(rows, figure, nodes, column, per_phase[i], contacts[i], contacts[i - 1] if i > 0 else [],
-                      i in impacts, level=problem.contact_height == "zero")
+                      i in impacts, level=problem.contact_height == "zero", placed=i == 0 and start_given(problem))
         start, column = start + T[i], column + per_phase[i]
 
     if manifold.curved:
@@ -155,6 +155,14 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     )
 
 
+def start_given(problem: Problem) -> bool:
+    """Whether a (hard) pose constraint gives the whole start state, every coordinate and velocity: then the
+    first stance's points are where it puts them, and rows placing them there would repeat its rows."""
+    coordinates, velocities = set(problem.model.coordinate_names()), set(problem.model.velocity_names())
+    return any(c.type == "pose" and c.at == "start" and not c.elastic and set(c.q) == coordinates
+               and set(c.v) == velocities for c in problem.constraints)
+
+
 def _collocate_curved(rows: Rows, figure: Figure, manifold: Manifold, Q: ca.SX, V: ca.SX, A: ca.SX, h: ca.SX,
                       k0: int, km: int, k1: int) -> None:
     """One interval's defects with quaternions. Flat coordinates and free joints' positions as in the flat
@@ -190,7 +198,7 @@ def _collocate_curved(rows: Rows, figure: Figure, manifold: Manifold, Q: ca.SX, 
 def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, count: int, points: list[str],
                   before: list[str], impact: bool, *, level: bool = True,
                   held_by: Literal["acceleration", "position"] = "acceleration", give: float = 0.0,
-                  anchors: dict[str, ca.SX] | None = None) -> None:
+                  anchors: dict[str, ca.SX] | None = None, placed: bool = False) -> None:
     """Arriving points at height 0 (`level`; else where the poses put them, and the first phase's
     points carried on from the start state, at rest from the second node on); at rest after
     touchdown: after an impact every stance point, after a soft landing the arriving ones
@@ -213,12 +221,14 @@ def hold_contacts(rows: Rows, figure: Figure, nodes: list[Node], column: int, co
     first = nodes[column]
     position, velocity = figure.contact_function()(first.q, first.v)
     arriving = [c for c in points if c not in before]
-    for point in arriving if level else []:
+    if not figure.model.planar:  # a rigid link's points: the heights of three of them (force_layout)
+        arriving = [c for c, axis in force_layout(figure, arriving) if axis == 1]
+    for point in arriving if level and not placed else []:
         rows.add("contact_height", position[1, figure.contacts.index(point)], node=column, labels=[point])
     at_rest = force_layout(figure, points) if impact or settle else (
         [(c, 1) for c in arriving] + [(g[0], axis) for g in tangential_groups(figure, points) if set(g) <= set(arriving)
                                       for axis in tangential_axes(figure)])
-    for point, axis in at_rest:
+    for point, axis in at_rest if not placed else []:
         rows.add("touchdown_velocity", velocity[axis, figure.contacts.index(point)], node=column,
                  labels=[f"{point}.{'xyz'[axis]}"])
     layout = force_layout(figure, points)
