@@ -52,7 +52,11 @@ export function createSpecForm(el, { onEdit, resources = {} }) {
       default: {
         const text = isNumberList(node) ? (value ?? []).join(', ') : show(value);
         const mode = isNumeric(node) ? 'inputmode="decimal"' : '';
-        const placeholder = node.nullable ? 'placeholder="none"' : '';
+        // a field the spec leaves out shows the default that then applies (inside a group given only in part, too)
+        const fallback = value === undefined && node.hasDefault && node.default != null
+          ? (Array.isArray(node.default) ? node.default.join(', ') : show(node.default)) : '';
+        const placeholder = fallback ? `placeholder="${esc(fallback)}"` : node.nullable ? 'placeholder="none"'
+          : node.type === 'numtext' ? 'placeholder="a number or a name"' : '';
         return `<input type="text" ${common} ${mode} ${placeholder} value="${esc(text)}" autocomplete="off">`;
       }
     }

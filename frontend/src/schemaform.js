@@ -5,6 +5,7 @@
 //
 // Node: {key, label, description, unit, type, nullable, required, hasDefault, default, ...}
 //   number | integer: min, max, minExclusive, maxExclusive
+//   numtext: a number or a name/expression (one text field; the number's bounds as for number)
 //   enum: options          const: value          object: fields [node], values (node | null)
 //   array: items (node), prefix ([node] for a tuple), minItems, maxItems
 // Paths are dotted ("target.x", "phases.1.duration"), as the server's 422s and the Motion's
@@ -75,6 +76,12 @@ function build(root, raw, key, depth) {
     node.nullable = some.length < branches.length;
     const coords = coordinateMap(root, key, node.description, some);
     if (coords) return { ...node, ...coords, unit: '' };
+    // A number or a name (a constraint's `at`: seconds or an event) or an expression (a law's gain): one text
+    // field, read as a number when it reads as one.
+    const number = some.find((b) => b.type === 'number' || b.type === 'integer');
+    if (some.length === 2 && number && some.some((b) => b.type === 'string')) {
+      return { ...node, type: 'numtext', ...bounds(number), unit: unitOf(node.description) };
+    }
     const variants = some.length > 1 && depth <= MAX_DEPTH ? variantsOf(root, s, some, depth) : null;
     if (variants) return { ...node, type: 'variant', ...variants };
     // A model by name or inline: a picker of names, with the inline model as JSON text.
@@ -204,6 +211,7 @@ export function defaultValue(node) {
     case 'boolean': return false;
     case 'string': return '';
     case 'number':
+    case 'numtext':
     case 'integer': return numberInside(node);
     case 'object': {
       const out = {};
@@ -251,6 +259,11 @@ export function parseField(node, text) {
       return { value: v };
     }
     case 'string': return { value: String(text) };
+    case 'numtext': { // a number when the text reads as one, else the text (a name, an expression)
+      if (t === '') return { error: 'enter a number or a name' };
+      const v = Number(t);
+      return { value: Number.isFinite(v) ? v : t };
+    }
     case 'array': { // a list of numbers typed as "1, 2.5, 3"
       if (t === '') return { value: [] };
       const parts = t.split(/[\s,;]+/).filter(Boolean);

@@ -2,7 +2,7 @@
 // text read back, and the server's 422 details placed on the fields the form shows.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { childNode, defaultSpec, formModel, hasField, nodeAt, parseField, placeErrors, unitOf } from '../src/schemaform.js';
+import { childNode, defaultSpec, defaultValue, formModel, hasField, nodeAt, parseField, placeErrors, unitOf } from '../src/schemaform.js';
 import { HOP_SCHEMA, PARTICLE_SCHEMA } from './fixtures.js';
 
 test('the particle schema becomes one field per property, with bounds and units', () => {
@@ -134,4 +134,20 @@ test('references that point nowhere or loop are refused with a sentence', () => 
   while (node.type === 'object') { node = node.fields[0]; depth++; }
   assert.equal(node.type, 'json');
   assert.ok(depth > 3);
+});
+
+test('a number-or-name field (a constraint\'s `at`, a law\'s gain) is one text field read as a number when it is one', () => {
+  const schema = { type: 'object', properties: {
+    at: { anyOf: [{ type: 'string', minLength: 1, maxLength: 80 }, { type: 'number', minimum: 0, maximum: 10000 }], description: 'time (s) or an event' },
+    kp: { anyOf: [{ type: 'number' }, { type: 'string' }], default: 300 },
+  } };
+  const m = formModel(schema);
+  const at = m.fields.find((f) => f.key === 'at');
+  assert.deepEqual([at.type, at.min, at.max], ['numtext', 0, 10000]);
+  assert.deepEqual(parseField(at, ' 0.5 '), { value: 0.5 });
+  assert.deepEqual(parseField(at, 'touchdown'), { value: 'touchdown' });
+  assert.ok(parseField(at, '').error);
+  const kp = m.fields.find((f) => f.key === 'kp');
+  assert.deepEqual([kp.type, defaultValue(kp)], ['numtext', 300]);
+  assert.deepEqual(parseField(kp, 'kp_gain * 2'), { value: 'kp_gain * 2' });
 });

@@ -107,6 +107,9 @@ def test_a_spacetime_constraint_added_and_removed(page: Page, empty_server, cons
     page.wait_for_function(f"physanim.state.spec.constraints.length === {len(before) + 1}")
     added = state(page, "spec.constraints").pop()
     assert added["type"] == "point" and added["point"] == [0.0, 0.0, 0.0], added
+    # the point's places are labelled as the server names them (x, y, z), not 0, 1, 2
+    point = page.locator(f'[data-field="constraints.{len(before)}.point"]')
+    assert point.locator("label").all_inner_texts()[-3:] == ["x", "y", "z"]
     # The pose constraints' q rows are the pendulum's hinge, with its value.
     expect(page.get_by_label("constraints.1.q.hinge", exact=True)).to_have_value("3.14159")
     shot = artifacts / "form-spacetime-constraints.png"
@@ -114,6 +117,14 @@ def test_a_spacetime_constraint_added_and_removed(page: Page, empty_server, cons
     page.get_by_label(f"remove item {len(before) + 1} of constraints", exact=True).click()
     page.wait_for_function(f"physanim.state.spec.constraints.length === {len(before)}")
     assert state(page, "spec.constraints") == before
+    # `at` (seconds or an event's name) is one text field: a number typed is a number, a name a name
+    at = page.get_by_label("constraints.1.at", exact=True)
+    assert at.evaluate("e => e.tagName") == "INPUT"
+    expect(at).to_have_value("end")
+    commit_field(page, at, "1.5")
+    page.wait_for_function("physanim.state.spec.constraints[1].at === 1.5")
+    commit_field(page, page.get_by_label("constraints.1.at", exact=True), "end")
+    page.wait_for_function("physanim.state.spec.constraints[1].at === 'end'")
     assert not unexpected(console_errors)
 
 
