@@ -213,3 +213,31 @@ def test_a_brick_resting_on_four_corners_is_held_by_six_rows_and_shares_its_weig
     held = sum(1 for n in solution.transcribed.nodes if n.pinned)
     assert rows == 6 * (nodes if transcription == "hermite_simpson" else held) - (
         0 if transcription == "hermite_simpson" else 3)  # finite differences: no slip rows at the first held node
+
+
+def test_rotations_carry_across_phases_and_close_a_periodic_motion() -> None:
+    """Two phases meet with the rotation continuous (three rows, not the quaternion's four): the isotropic
+    turn split in two is still the exact cubic. Then out to the target and back, periodic in the rotation
+    (q and -q alike) and its velocity: it ends as it started."""
+    inertia = 0.2
+    phases = [{"name": "out", "steps": 8, "duration": T / 2}, {"name": "back", "steps": 8, "duration": T / 2}]
+    split = Problem.model_validate({**turn([inertia] * 3, 16).model_dump(), "phases": phases})
+    solution = engine.solve(split, transcription="hermite_simpson")
+    assert solution.result.status == "succeeded"
+    assert solution.result.objective == pytest.approx(12 * inertia**2 * THETA**2 / T**3, abs=1e-9)
+    assert "continuity" in [b.name for b in solution.transcribed.nlp.blocks]
+    assert solution.block("continuity").size == 6  # a rotation's 3 rows and its velocity's 3
+    periodic = Problem.model_validate({
+        "model": rotor([0.1, 0.2, 0.3]), "phases": phases,
+        "constraints": [{"type": "pose", "at": "start", "q": dict(zip(BALL, [1.0, 0.0, 0.0, 0.0], strict=True))},
+                        {"type": "pose", "at": "out.end", "q": dict(zip(BALL, TARGET.tolist(), strict=True))},
+                        {"type": "periodic", "coordinates": BALL}]})
+    for transcription in ("hermite_simpson", "finite_differences"):
+        solution = engine.solve(periodic, transcription=transcription)
+        assert solution.result.status == "succeeded"
+        assert unit_error(solution.q) < 1e-9
+        assert angle(solution.q[-1], solution.q[0]) < 1e-9
+        middle = int(np.argmin(np.abs(solution.t - T / 2)))
+        assert angle(solution.q[middle], TARGET) < 1e-9
+        if transcription == "hermite_simpson":  # (finite differences hold their one-sided end velocities equal)
+            assert np.max(np.abs(solution.v[-1] - solution.v[0])) < 1e-9
