@@ -76,3 +76,17 @@ export function violationMarks(violated) {
     title: `violated at t = ${time.toFixed(3)} s: ${names.join(', ')}`,
   }));
 }
+
+// The handles whose constraint the result violates: handle name -> "missed: tip_up y by 2 at t = 1.000 s".
+// A violation is named by its constraint's label, then the row ("tip_up y"); a handle carries that label.
+export function violatedHandles(handles, violated) {
+  const out = new Map();
+  for (const h of handles ?? []) {
+    const label = h.label || h.name;
+    const mine = (violated ?? []).filter((v) => v?.name === label || String(v?.name ?? '').startsWith(`${label} `));
+    if (!mine.length) continue;
+    const rows = mine.map((v) => `${v.name} by ${num(v.size)}${v.time == null ? '' : ` at t = ${v.time.toFixed(3)} s`}`);
+    out.set(h.name, `missed: ${rows.join(', ')}`);
+  }
+  return out;
+}

@@ -7,6 +7,7 @@ import * as THREE from 'three';
 import { TransformControls } from 'three/addons/controls/TransformControls.js';
 import { CSS2DObject } from 'three/addons/renderers/CSS2DRenderer.js';
 import { getPath } from './specpath.js';
+import { VIOLATION_COLOR, violatedHandles } from './checks.js';
 
 const AXES = ['x', 'y', 'z'];
 const COLORS = ['#5fd38d', '#ffb454', '#6cb6ff', '#f47c7c', '#c79bff'];
@@ -43,6 +44,7 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
   let gizmo = null; // made when the first handle is selected: building it is a third of the page's start-up
 
   let handles = [];           // the Motion's handle descriptions
+  let missed = new Map();     // handle name -> what the result missed there (its constraint violated), in words
   const markers = new Map();  // name -> marker group
   let selected = null;
   let dragStart = null;
@@ -53,7 +55,9 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
     const m = markers.get(name);
     if (!h || !m) return;
     const values = Object.keys(h.bind).map((axis) => `${h.bind[axis]} = ${m.position[axis].toFixed(3)}`);
-    m.userData.labelDiv.textContent = `${h.label || h.name}  ${values.join(', ')}`;
+    const miss = missed.get(name);
+    m.userData.labelDiv.textContent = `${h.label || h.name}  ${values.join(', ')}${miss ? `  ${miss}` : ''}`;
+    m.userData.labelDiv.classList.toggle('violated', Boolean(miss));
   }
 
   function select(name) {
@@ -85,8 +89,11 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
     requestRender();
   }
 
-  function setHandles(list = []) {
-    const key = JSON.stringify(list.map((h) => [h.name, h.label, h.bind]));
+  // violated: the Motion's violated constraints; a handle whose constraint is among them is drawn red, and its
+  // label says by how much and when (why a solve failed, where it failed)
+  function setHandles(list = [], violated = []) {
+    missed = violatedHandles(list, violated);
+    const key = JSON.stringify(list.map((h) => [h.name, h.label, h.bind, missed.has(h.name)]));
     handles = list;
     if (key !== layoutKey) {
       layoutKey = key;
@@ -99,7 +106,7 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
       markers.clear();
       const size = Math.min(Math.max(viewport.sceneRadius * 0.06, 0.02), 0.3);
       list.forEach((h, i) => {
-        const m = makeMarker(h, COLORS[i % COLORS.length], size);
+        const m = makeMarker(h, missed.has(h.name) ? VIOLATION_COLOR : COLORS[i % COLORS.length], size);
         markers.set(h.name, m);
         root.add(m);
       });
@@ -178,5 +185,6 @@ export function createHandles({ viewport, bus, getSpec, commit }) {
     get selected() { return selected; },
     get dragging() { return Boolean(gizmo?.dragging); },
     positions: () => Object.fromEntries([...markers].map(([n, m]) => [n, m.position.toArray()])),
+    missed: () => Object.fromEntries(missed),
   };
 }

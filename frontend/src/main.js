@@ -152,6 +152,7 @@ window.physanim = {
   project: (xyz) => viewport.project(xyz),
   gizmoArrow: (axis = 'X') => { const w = handles.gizmoArrowWorld(axis); return w && viewport.project(w); },
   handlePositions: () => handles.positions(),
+  handlesMissed: () => handles.missed(),
   selectHandle: (name) => handles.select(name),
   bodyPosition: (name) => viewport.bodies?.children.find((o) => o.userData.body === name)?.getWorldPosition(new Vector3()).toArray() ?? null,
   solve: () => session.solveFromPanel(),

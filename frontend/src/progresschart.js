@@ -15,6 +15,18 @@ export function progressColumns(events) {
   return [its, its.map((i) => num(byIteration.get(i).objective, false)), its.map((i) => num(byIteration.get(i).constraint_violation, true))];
 }
 
+// The violation axis's range: whole decades around the positive values, never empty or reaching 0 (uPlot's log
+// axis split an empty or denormal range into an array too long to make, "Invalid array length", when every
+// violation of an elastic solve was 0 or a solver reported 1e-320).
+export function logRange(min, max) {
+  const FLOOR = 1e-16;
+  const top = Number.isFinite(max) && max > 0 ? Math.max(max, FLOOR) : 1;
+  const bottom = Number.isFinite(min) && min > 0 ? Math.max(min, FLOOR) : Math.min(top, 1e-12);
+  const lo = 10 ** Math.floor(Math.log10(Math.min(bottom, top)));
+  const hi = Math.max(10 ** Math.ceil(Math.log10(top)), lo * 10);
+  return [lo, hi];
+}
+
 export function createProgressChart(el) {
   let events = [];
   let chart = null;
@@ -26,7 +38,7 @@ export function createProgressChart(el) {
       width, height: 110,
       legend: { show: true, live: false },
       cursor: { show: false },
-      scales: { x: { time: false }, v: { distr: 3 } },
+      scales: { x: { time: false }, v: { distr: 3, range: (u, min, max) => logRange(min, max) } },
       axes: [
         { ...AXIS, size: 22 },
         { ...AXIS, scale: 'y', size: 44 },

@@ -326,7 +326,7 @@ export function createSession({ bus, commands, settings, viewport }) {
     state.motion = motion;
     state.motionJobId = job.id;
     showCompare();
-    ui.handles.setHandles(motion.handles ?? []);
+    ui.handles.setHandles(motion.handles ?? [], motion.violated_constraints ?? []);
     ui.timeline.setMotion(motion);
     showSpec(state.spec);
     setWindow(state.window); // kept while it lies in the new motion (a window re-solve keeps the times)

@@ -2,7 +2,7 @@
 // tail for a succeeded motion that fails one, and violated constraints as timeline marks.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { failedSentence, failedChecks, limitText, rowClass, validityRows, violationMarks, warnedChecks } from '../src/checks.js';
+import { failedSentence, failedChecks, limitText, rowClass, validityRows, violationMarks, warnedChecks, violatedHandles } from '../src/checks.js';
 import { verdict } from '../src/jobs.js';
 
 const failing = {
@@ -54,4 +54,13 @@ test('violated constraints with a time become red marks, one per instant', () =>
   assert.deepEqual(marks.map((m) => [m.time, m.kind]), [[0.5, 'violation'], [1.0, 'violation']]);
   assert.match(marks[0].title, /C x by 1, D x by 2\.00e-4/);
   assert.equal(marks[1].label, 'B x by 1.85');
+});
+
+test("a handle whose constraint the result violates is named with what it missed, by how much and when", () => {
+  const handles = [{ name: 'tip_up_1', label: 'tip_up' }, { name: 'com_2', label: 'com' }, { name: 'tip_3', label: 'tip' }];
+  const violated = [{ name: 'tip_up y', time: 1.0, size: 2.0 }, { name: 'tip_up x', time: 1.0, size: 0.5 }, { name: 'weak[3] bounds', time: null, size: 1 }];
+  const missed = violatedHandles(handles, violated);
+  assert.deepEqual([...missed.keys()], ['tip_up_1']); // not 'tip', whose label only begins the same letters
+  assert.equal(missed.get('tip_up_1'), 'missed: tip_up y by 2 at t = 1.000 s, tip_up x by 0.5 at t = 1.000 s');
+  assert.equal(violatedHandles(handles, []).size, 0);
 });

@@ -1,7 +1,7 @@
 // The pure parts of the panels: progress events -> chart columns, job run times, plot series.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { progressColumns } from '../src/progresschart.js';
+import { logRange, progressColumns } from '../src/progresschart.js';
 import { objectiveText, runTime } from '../src/history.js';
 import { resampled, splitSeries } from '../src/plots.js';
 
@@ -34,4 +34,11 @@ test('series split into applied forces, contact forces and coordinates; another 
   assert.deepEqual(s.coordinates, m.coordinates);
   const other = { times: [0, 2], forces: { knee: [0, 4] } };
   assert.deepEqual(resampled(m.times, other, { knee: other.forces.knee, missing: undefined }), { knee: [0, 2, 4] });
+});
+
+test("the violation axis spans whole decades and is never empty, zero or denormal", () => {
+  assert.deepEqual(logRange(3e-7, 0.2), [1e-7, 1]);
+  assert.deepEqual(logRange(null, null), [1e-12, 1]); // every violation 0 (not drawn): still a range
+  assert.deepEqual(logRange(1e-320, 1e-320), [1e-16, 1e-15]); // a denormal is floored
+  assert.deepEqual(logRange(0.5, 0.5), [0.1, 1]);
 });

@@ -57,7 +57,7 @@ def console_errors(page):
             errors.append(f"console: {m.text}" + (f" [{url}]" if url else ""))
 
     page.on("console", on_console)
-    page.on("pageerror", lambda e: errors.append(f"pageerror: {e}"))
+    page.on("pageerror", lambda e: errors.append(f"pageerror: {e} {getattr(e, 'stack', '')}"))
     return errors
 
 

@@ -1,6 +1,7 @@
 """Results a newcomer can read: each validity figure with the server's unit, limit and colour, a succeeded
 motion that fails a check says so in red (in the Results tab and the status strip), and an infeasible
-result's violated constraints are red ticks on the timeline that seek to their time."""
+result's violated constraints are red ticks on the timeline that seek to their time, and a missed target is
+red in the scene, its label saying what it missed."""
 
 import json
 
@@ -90,4 +91,40 @@ def test_violated_constraints_are_ticks_on_the_timeline_that_seek(page: Page, ph
     page.locator("#timeline .time-mark.violation[title*='B x']").click()
     assert abs(state(page, "time") - violated["B x"]) < 1e-9
     page.screenshot(path=str(artifacts / "violated-constraint-ticks.png"))
+    assert unexpected(console_errors) == []
+
+
+# The pendulum cannot lift its tip to the top with 2 % of its torque: the point constraint is elastic, so the
+# solve ends infeasible with that constraint missed at the end (30 steps, a fraction of a second).
+MISSED_POINT = {
+    "kind": "spacetime", "model": "pendulum", "phases": [{"name": "swing", "duration": 1.0, "steps": 30}],
+    "constraints": [{"type": "pose", "name": "hanging", "at": "start", "q": {"hinge": 0.0}, "v": {"hinge": 0.0}},
+                    {"type": "point", "name": "tip_up", "body": "rod", "point": [0, -1.0, 0], "at": "end",
+                     "position": {"x": 0.0, "y": 1.0}, "elastic": True},
+                    {"type": "torque_limits", "scale": 0.02}],
+    "objectives": [{"type": "torque_squared"}],
+}
+
+
+def test_a_missed_target_is_red_in_the_scene_with_what_it_missed(page: Page, physanim_server, console_errors,
+                                                                  artifacts) -> None:
+    page.goto("/?autosolve=0")
+    page.wait_for_function("window.physanim?.state?.ready === true")
+    page.get_by_label("task kind").select_option("spacetime")
+    page.get_by_role("tab", name="JSON").click()
+    page.locator(".spec-text").fill(json.dumps(MISSED_POINT))
+    page.get_by_role("button", name="Solve", exact=True).click()
+    page.wait_for_function("() => { const s = physanim.state; return s.jobId && s.motionJobId === s.jobId; }",
+                           timeout=60_000)
+    assert state(page, "job.status") == "infeasible"
+    violated = state(page, "motion.violated_constraints")
+    assert [v["name"] for v in violated] == ["tip_up y"] and violated[0]["time"] == 1.0, violated
+    missed = page.evaluate("physanim.handlesMissed()")
+    (name, words), = missed.items()
+    assert name.startswith("tip_up") and words.startswith("missed: tip_up y by ") and "t = 1.000 s" in words
+    label = page.locator(".handle-label.violated")
+    expect(label).to_have_count(1)
+    expect(label).to_contain_text("missed: tip_up y")
+    assert label.evaluate("e => getComputedStyle(e).backgroundColor") == "rgb(255, 77, 79)"  # VIOLATION_COLOR
+    page.screenshot(path=str(artifacts / "missed-target-in-scene.png"))
     assert unexpected(console_errors) == []
