@@ -45,10 +45,11 @@ def wait_for_new_motion(page: Page, previous_job_id: str | None, timeout: int = 
     return page.evaluate("physanim.state.job")
 
 
-def solve_in_page(page: Page, spec: dict, ready: str, timeout: int = SOLVE_TIMEOUT_MS) -> tuple[dict, dict]:
+def solve_in_page(page: Page, spec: dict, ready: str = "true", timeout: int = SOLVE_TIMEOUT_MS,
+                  status: str = "succeeded") -> tuple[dict, dict]:
     """As a person does: open the studio, pick the spec's kind, type the spec into the JSON tab and press
     Solve; wait until the page plays that job's result and `ready` (JS over s = physanim.state) holds.
-    Returns the job (asserted succeeded) and the motion."""
+    Returns the job (asserted to end in `status`) and the motion."""
     page.goto("/?autosolve=0")
     page.wait_for_function("window.physanim?.state?.ready === true")
     page.get_by_label("task kind").select_option(spec["kind"])
@@ -58,7 +59,7 @@ def solve_in_page(page: Page, spec: dict, ready: str, timeout: int = SOLVE_TIMEO
     page.wait_for_function(f"() => {{ const s = physanim.state; return s.jobId && s.motionJobId === s.jobId && "
                            f"({ready}); }}", timeout=timeout)
     job = state(page, "job")
-    assert job["status"] == "succeeded", job
+    assert job["status"] == status, job
     return job, state(page, "motion")
 
 

@@ -67,16 +67,8 @@ def test_a_failing_check_is_red_and_said_and_passing_ones_are_not(page: Page, ph
 
 def test_violated_constraints_are_ticks_on_the_timeline_that_seek(page: Page, physanim_server, console_errors,
                                                                   artifacts) -> None:
-    page.goto("/?autosolve=0")
-    page.wait_for_function("window.physanim?.state?.ready === true")
-    page.get_by_label("task kind").select_option("spacetime")
-    page.get_by_role("tab", name="JSON").click()
-    page.locator(".spec-text").fill(json.dumps(INFEASIBLE))
-    page.get_by_role("button", name="Solve", exact=True).click()
-    page.wait_for_function("() => { const s = physanim.state; return s.jobId && s.motionJobId === s.jobId; }",
-                           timeout=60_000)
-    assert state(page, "job.status") == "infeasible"
-    violated = {v["name"]: v["time"] for v in state(page, "motion.violated_constraints")}
+    _, motion = solve_in_page(page, INFEASIBLE, status="infeasible")
+    violated = {v["name"]: v["time"] for v in motion["violated_constraints"]}
     assert set(violated) == {"B x", "C x"}, violated
 
     ticks = page.locator("#timeline .mark-track .time-mark.violation")
@@ -108,16 +100,8 @@ MISSED_POINT = {
 
 def test_a_missed_target_is_red_in_the_scene_with_what_it_missed(page: Page, physanim_server, console_errors,
                                                                   artifacts) -> None:
-    page.goto("/?autosolve=0")
-    page.wait_for_function("window.physanim?.state?.ready === true")
-    page.get_by_label("task kind").select_option("spacetime")
-    page.get_by_role("tab", name="JSON").click()
-    page.locator(".spec-text").fill(json.dumps(MISSED_POINT))
-    page.get_by_role("button", name="Solve", exact=True).click()
-    page.wait_for_function("() => { const s = physanim.state; return s.jobId && s.motionJobId === s.jobId; }",
-                           timeout=60_000)
-    assert state(page, "job.status") == "infeasible"
-    violated = state(page, "motion.violated_constraints")
+    _, motion = solve_in_page(page, MISSED_POINT, status="infeasible")
+    violated = motion["violated_constraints"]
     assert [v["name"] for v in violated] == ["tip_up y"] and violated[0]["time"] == 1.0, violated
     missed = page.evaluate("physanim.handlesMissed()")
     (name, words), = missed.items()
