@@ -229,7 +229,8 @@ def main() -> None:
     parser.add_argument("--clients", type=int, default=20)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--engines", default="embedded,rq", help="comma-separated: embedded, rq")
-    parser.add_argument("--paces", default="0,0.5", help="comma-separated seconds between a client's requests")
+    parser.add_argument("--paces", default="0,0.5", help="comma-separated seconds between a client's requests "
+                        "('' : only the short job's wait behind long ones)")
     args = parser.parse_args()
     import psycopg
 
@@ -258,8 +259,8 @@ def main() -> None:
                 continue
             env = {**env, **keyed}
             with tempfile.TemporaryDirectory() as directory:
-                idle_start = start_start_latency(engine, env, Path(directory))
-            for pace in map(float, args.paces.split(",")):
+                idle_start = start_start_latency(engine, env, Path(directory)) if args.paces else None
+            for pace in map(float, filter(None, args.paces.split(","))):
                 with tempfile.TemporaryDirectory() as directory:
                     row = run(engine, env, args.jobs, args.clients, args.workers, Path(directory), pace_s=pace)
                 row["idle_start_ms"] = idle_start
