@@ -254,11 +254,120 @@ HUMANOID_WALK_PARAMETERS: dict[str, float] = {
 }
 
 
+def _humanoid_points(side: str) -> list[str]:
+    return [f"{p}_{side}_{e}" for p in ("heel", "toe") for e in ("in", "out")]
+
+
+def _humanoid_touch(side: str) -> str:
+    return " or ".join(f"contact({p})" for p in _humanoid_points(side))
+
+
+def _humanoid_off(side: str) -> str:
+    return " and ".join(f"not contact({p})" for p in _humanoid_points(side))
+
+
+def _humanoid_upper() -> list[dict[str, Any]]:
+    """Waist held straight; each arm swings against the leg on its own side (its thigh's pitch times
+    `arm_swing`), elbows bent: the arms take up some of the legs' yaw and pitch reactions on the torso."""
+    return [{"type": "ball_pd", "joint": "waist", "kp": "waist_kp", "kd": "waist_kd"},
+            *({"type": "ball_pd", "joint": f"shoulder_{s}",
+               "target": {"sagittal": f"-arm_swing * pitch(thigh_{s})", "coronal": f"{c}arm_out"},
+               "kp": "arm_kp", "kd": "arm_kd"} for s, c in (("l", "-"), ("r", ""))),
+            *({"type": "pd", "joint": f"elbow_{s}", "target": "elbow", "kp": "arm_kp", "kd": "arm_kd"}
+              for s in ("l", "r"))]
+
+
+def _humanoid_idle_leg(side: str, other: str, knee: str) -> list[dict[str, Any]]:
+    """The idle leg's thigh mirrors the other thigh about the vertical (its pitch, heading frame), as biped_run's
+    does about the torso: one leg sweeps forward as the other sweeps back."""
+    return [{"type": "ball_pd", "joint": f"hip_{side}", "frame": "heading",
+             "target": {"sagittal": f"-pitch(thigh_{other}) + swing_hip"}, "kp": "swing_hip_kp",
+             "kd": "swing_hip_kd"},
+            {"type": "pd", "joint": f"knee_{side}", "target": knee, "kp": "swing_knee_kp", "kd": "swing_knee_kd"},
+            {"type": "pd", "joint": f"ankle_{side}", "target": 0.0, "kp": "ankle_kp", "kd": "ankle_kd"}]
+
+
+def _humanoid_run_flight(nxt: str, other: str) -> dict[str, Any]:
+    """Flight before the `nxt` leg lands: placed by foot_placement_3d (Raibert, both directions; `width` out to
+    the midline from its hip), knee nearly straight, foot level; the `other` leg tucked."""
+    width = "-foot_in" if nxt == "r" else "foot_in"  # +z is the model's right: toward the midline
+    return {
+        "name": f"flight_{nxt}",
+        "laws": [{"type": "foot_placement_3d", "joint": f"hip_{nxt}", "foot": f"heel_{nxt}_in", "speed": "speed",
+                  "width": width, "stance_time": "last_stance * stance_scale", "gain": "placement_gain",
+                  "kp": "place_kp", "kd": "place_kd"},
+                 {"type": "pd", "joint": f"knee_{nxt}", "target": "land_knee", "kp": "swing_knee_kp",
+                  "kd": "swing_knee_kd"},
+                 {"type": "pd", "joint": f"ankle_{nxt}", "frame": "world", "target": "land_foot", "kp": "ankle_kp",
+                  "kd": "ankle_kd"},
+                 *_humanoid_idle_leg(other, nxt, "tuck_knee"), *_humanoid_upper()],
+        "transitions": [{"to": f"stance_{nxt}", "condition": _humanoid_touch(nxt), "set": {"stance_start": "t"}}],
+    }
+
+
+def _humanoid_run_stance(side: str, other: str, thrust: bool) -> dict[str, Any]:
+    """Stance on `side`, compression (`stance_X`, until com_vy >= 0 after min_compression) or thrust (`thrust_X`,
+    until the knee is back at thrust_end or the foot is off): the stance hip servoes the pelvis (attitude_3d:
+    lean `run_lean`, yaw to `heading`) taking off the idle hip's and the waist's torques; the knee is a spring
+    about stance_knee, then extends toward thrust_knee with the ankle pushing off."""
+    leg = "thrust" if thrust else "stance"
+    end = {"set": {"last_stance": "t - stance_start"}}
+    pushed = {"to": f"flight_{other}", "condition": f"angle(knee_{side}) >= thrust_end or ({_humanoid_off(side)})",
+              **end}
+    liftoff = {"to": f"flight_{other}", "condition": f"time >= min_compression and {_humanoid_off(side)}", **end}
+    bottom = {"to": f"thrust_{side}", "condition": "com_vy >= 0 and time >= min_compression"}
+    return {
+        "name": f"{leg}_{side}",
+        "laws": [{"type": "pd", "joint": f"knee_{side}", "target": f"{leg}_knee", "kp": f"{leg}_knee_kp",
+                  "kd": f"{leg}_knee_kd"},
+                 {"type": "pd", "joint": f"ankle_{side}", "target": f"{leg}_ankle", "kp": f"{leg}_ankle_kp",
+                  "kd": "ankle_kd"},
+                 *_humanoid_idle_leg(other, side, "land_knee" if thrust else "tuck_knee"), *_humanoid_upper(),
+                 {"type": "attitude_3d", "body": "pelvis", "joint": f"hip_{side}",
+                  "compensate": [f"hip_{other}", "waist"],
+                  "target": {"sagittal": "run_lean"}, "heading": "heading", "kp": "pelvis_kp", "kd": "pelvis_kd"}],
+        "transitions": [pushed] if thrust else [liftoff, bottom],
+    }
+
+
+def _humanoid_run() -> dict[str, Any]:
+    states = []
+    for side, other in (("r", "l"), ("l", "r")):
+        states += [_humanoid_run_flight(side, other), _humanoid_run_stance(side, other, False),
+                   _humanoid_run_stance(side, other, True)]
+    return {"parameters": HUMANOID_RUN_PARAMETERS.copy(), "memory": {"stance_start": 0.0, "last_stance": 0.2},
+            "initial": "flight_r", "states": states}
+
+
+# Found by a search (tmp scripts, recorded here), from hand-set numbers (which fell at 0.6 s): a (1+1) random search
+# (seeded; each number moved with probability 0.3 by 10 % of its range) over the 32 numbers below, scored by 6 s and
+# 10 s runs from the flying start by the time before a fall (the pelvis below 0.7 m, or its pitch or roll beyond 0.7
+# rad), 1500 runs, found only a hop in place (it survived, at -0.3 m/s), so the score's clock was also stopped when the
+# pelvis fell 1 m behind (or ran 1 m ahead of) a ghost at the commanded speed; then a seeded CMA-ES (pycma, popsize
+# 12, the numbers scaled to their ranges, sigma 0.15) commanded 2 m/s: 40 generations of 8 s runs (a 3 s run first;
+# only its survivors ran 8 s), scored by that time less the speed error over the second half, the lateral drift and
+# the yaw, plus the share of time in the air (up to 0.3); then 17 generations of 20 s runs (sigma 0.06), the score
+# also less the share of strides without a flight or with a duty factor from 0.45 up. About 1200 runs in all; the
+# numbers are the best one's rounded (and checked again rounded). Checked by
+# tests/unit/control/graph/test_humanoid_run.py.
+HUMANOID_RUN_PARAMETERS: dict[str, float] = {
+    "speed": 2.0, "heading": 0.0, "stance_scale": 0.296, "placement_gain": 0.24, "foot_in": 0.0, "place_kp": 1480.7,
+    "place_kd": 145.9, "land_knee": -0.408, "land_foot": 0.076, "swing_hip": 0.03, "swing_hip_kp": 313.0,
+    "swing_hip_kd": 65.087, "tuck_knee": -1.135, "swing_knee_kp": 54.33, "swing_knee_kd": 14.77, "ankle_kp": 129.5,
+    "ankle_kd": 1.676, "run_lean": 0.115, "pelvis_kp": 1971.1, "pelvis_kd": 164.8, "min_compression": 0.023,
+    "stance_knee": -0.132, "stance_knee_kp": 1043.6, "stance_knee_kd": 31.715, "stance_ankle": 0.219,
+    "stance_ankle_kp": 588.0, "thrust_knee": -0.26, "thrust_knee_kp": 1554.4, "thrust_knee_kd": 29.624,
+    "thrust_end": -0.175, "thrust_ankle": -0.335, "thrust_ankle_kp": 394.3, "arm_swing": 1.248, "elbow": 1.059,
+    "waist_kp": 500.0, "waist_kd": 50.0, "arm_kp": 50.0, "arm_kd": 5.0, "arm_out": 0.1,
+}
+
+
 PRESETS: dict[str, tuple[str, dict[str, Any]]] = {  # name: (the model it is written for, the graph)
     "raibert_hopper": ("raibert_hopper", _HOPPER),
     "simbicon_walk": ("biped", _simbicon()),
     "biped_run": ("biped", _run()),
     "humanoid_walk": ("humanoid", _humanoid_walk()),
+    "humanoid_run": ("humanoid", _humanoid_run()),
 }
 
 
@@ -273,6 +382,11 @@ INITIAL_STATES: dict[str, dict[str, dict[str, float]]] = {
                          "knee_l": -0.6},
                   "v0": {"base_x": 1.5}},
     "humanoid_walk": {"q0": {"root_y": 0.965}, "v0": {"root_vx": 0.6}},
+    # in flight at the run's speed, the pelvis 1 m up, the right thigh 0.25 rad forward (knee -0.3) to land, the
+    # left 0.3 rad back (knee -1): rotations about z as unit quaternions (cos, sin of the half angle)
+    "humanoid_run": {"q0": {"root_y": 1.0, "hip_r_qw": 0.9922, "hip_r_qz": 0.1247, "knee_r": -0.3,
+                            "hip_l_qw": 0.9888, "hip_l_qz": -0.1494, "knee_l": -1.0},
+                     "v0": {"root_vx": 2.0}},
 }
 
 
