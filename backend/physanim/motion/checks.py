@@ -53,6 +53,12 @@ LIMITS: tuple[Limit, ...] = (
           "a passive figure's energy drifted by more than 1e-6 of its scale: the step is too long to trust"),
     Limit("energy_balance_error_relative", "relative", 1e-6, "above",
           "energy and the work done disagree by more than 1e-6 of their scale: the step is too long to trust"),
+    # simulation/validity.contact_energy_validity: at most 0 in the continuous dynamics (the ground's damping and
+    # friction only take); measured on the house's drops at 1 ms RK4: hopper 0, humanoid 2e-5, biped from 0.3 m
+    # 0.005 (tests/unit/simulation/test_contact_energy.py); a blown-up run 3e7 and beyond. 0.05: ten times the worst
+    Limit("energy_gain_beyond_work_relative", "relative", 0.05, "above",
+          "the figure gained energy nothing put in (more than 5 % of its scale) on the ground: the simulation "
+          "blew up, or the step is too long for the ground's stiffness"),
     # tests/unit/tasks/test_examples.py: the squat's feet flat on the ground explain it all, < 1e-8
     Limit("unexplained_base_force_N", "N", 1e-8, "above",
           "the motion needs a force at its base that no contact explains: something unseen holds it"),

@@ -14,6 +14,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import casadi as ca
 import numpy as np
 
@@ -48,6 +50,37 @@ def energy_validity(figure: Figure, q: np.ndarray, v: np.ndarray, tau: np.ndarra
     scale = max(float(kinetic.max()), float(np.ptp(potential)), float(np.abs(work).max()), 1e-12)
     name = "energy_drift" if not np.any(tau) and not np.any(damping) else "energy_balance_error"
     return {f"{name}_J": error, f"{name}_relative": error / scale}
+
+
+def contact_energy_validity(figure: Figure, q: np.ndarray, v: np.ndarray, tau: np.ndarray, dt: float,
+                            ground: GroundContact) -> dict[str, float]:
+    """Energy the figure gained beyond the work put in, on the spring-damper ground: the largest
+    [E(t) + S(t)] - [E(0) + S(0)] - W(t) along the motion, where S is the energy in the ground's springs
+    (k depth^2 / 2 per point in the floor) and W the work of the actuators and joint dampers (trapezoidal
+    rule). The ground's damping and friction only take energy, and its push is never a pull (a pulling
+    spring-damper force is cut to 0 while the point leaves, when k depth d(depth)/dt < 0): so this is at most 0
+    in the continuous dynamics, and what is above 0 is the integrator's gain. A blown-up simulation gains
+    without bound; relative: divided by a scale the start and the work set (the larger of the starting kinetic
+    energy, the figure's weight lifted 1 m and the most work put in), not by the motion's own extremes, which a
+    blow-up inflates with its gain."""
+    with np.errstate(over="ignore", invalid="ignore"):  # a blown-up run overflows: its gain is then infinite
+        kinetic, potential = (np.array(e).ravel() for e in figure.energy_function().map(len(q))(q.T, v.T))
+        heights = np.array(figure.contact_function().map(len(q))(q.T, v.T)[0])[1].reshape(len(figure.contacts), -1)
+        springs = 0.5 * ground.stiffness * (np.maximum(-heights, 0.0) ** 2).sum(axis=0)
+        damping = np.array(figure.articulation.damping)
+        power_damping = -0.5 * (damping * v[1:] ** 2 + damping * v[:-1] ** 2).sum(axis=1)
+        step_work = dt * ((tau * 0.5 * (v[1:] + v[:-1])).sum(axis=1) + power_damping)
+        work = np.r_[0.0, np.cumsum(step_work)]
+        total = kinetic + potential + springs
+        excess = total - total[0] - work
+    # past the range of a float (a blown-up run): the largest float, which a Motion can carry (inf it cannot)
+    gain = float(max(0.0, np.max(excess))) if np.all(np.isfinite(excess)) else sys.float_info.max
+    weight = figure.total_mass * float(np.linalg.norm(figure.model.gravity))
+    with np.errstate(over="ignore", invalid="ignore"):
+        put_in = np.abs(np.cumsum(dt * (tau * 0.5 * (v[1:] + v[:-1])).sum(axis=1)))  # the actuators' work alone
+    put_in = put_in[np.isfinite(put_in)]
+    scale = max(float(kinetic[0]), weight * 1.0, float(put_in.max()) if put_in.size else 0.0, 1e-12)
+    return {"energy_gain_beyond_work_J": gain, "energy_gain_beyond_work_relative": gain / scale}
 
 
 def max_penetration(figure: Figure, q: np.ndarray) -> float:

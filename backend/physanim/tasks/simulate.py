@@ -26,7 +26,13 @@ from physanim.models.fields import ModelRef, StateGiven, check_names, checked_in
 from physanim.motion.build import articulated_motion, contact_series, recorded, step_report
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation import simulate
-from physanim.simulation.validity import blown_up, energy_validity, inside_floor, max_penetration
+from physanim.simulation.validity import (
+    blown_up,
+    contact_energy_validity,
+    energy_validity,
+    inside_floor,
+    max_penetration,
+)
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
 from physanim.tasks.fields import Samples, check_result_size
 
@@ -96,8 +102,11 @@ def solve(spec: SimulateSpec, *, report: ReportFn = no_report, should_stop: Stop
     validity: dict[str, float] = {}
     if run.contact_names:
         validity["max_penetration_m"] = max_penetration(figure, run.q)
+    tau = figure.generalized_forces(controls[:run.steps])
     if run.steps and not np.any(run.contact_forces):  # the ground switches on at touchdown: no energy figure then
-        validity |= energy_validity(figure, run.q, run.v, figure.generalized_forces(controls[:run.steps]), dt)
+        validity |= energy_validity(figure, run.q, run.v, tau, dt)
+    elif run.steps:  # on the ground: the energy it gained beyond the work put in (a blow-up gains without bound)
+        validity |= contact_energy_validity(figure, run.q, run.v, tau, dt, spec.ground or spec.model.ground)
     keep = recorded(run.steps, spec.output_every)
     applied = figure.actuator_forces(spec.controls.at(figure.actuators, run.times[keep]) if spec.controls
                                      else np.zeros((len(keep), figure.nu)))
