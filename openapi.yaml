@@ -1644,7 +1644,7 @@ components:
         graph:
           $ref: '#/components/schemas/Graph'
           description: 'the graph inline, or a preset''s name: raibert_hopper, simbicon_walk, biped_run,
-            humanoid_walk'
+            humanoid_walk, humanoid_run'
         parameters:
           additionalProperties:
             type: number
@@ -1669,6 +1669,7 @@ components:
           - type: 'null'
           title: Q0
           description: initial coordinates (m, rad); default the preset's own (biped_run), else neutral
+          x-coordinates: q
         v0:
           anyOf:
           - additionalProperties:
@@ -1680,6 +1681,7 @@ components:
           - type: 'null'
           title: V0
           description: initial velocities (m/s, rad/s); default the preset's own (biped_run), else zero
+          x-coordinates: v
         pushes:
           items:
             $ref: '#/components/schemas/PushSpec'
@@ -2020,6 +2022,7 @@ components:
           type: object
           title: Q0
           description: initial coordinates by name (others zero)
+          x-coordinates: q
         controller:
           type: string
           enum:
@@ -3190,6 +3193,7 @@ components:
           title: Q0
           description: initial coordinates of the force-given DOFs (as simulate's q0); motion-given DOFs
             start on their trajectory
+          x-coordinates: q
         v0:
           anyOf:
           - additionalProperties:
@@ -3201,6 +3205,7 @@ components:
           - type: 'null'
           title: V0
           description: initial velocities of the force-given DOFs (m/s, rad/s)
+          x-coordinates: v
         dt:
           type: number
           maximum: 0.1
@@ -5222,6 +5227,7 @@ components:
           type: object
           title: Offsets
           description: coordinate -> q(end) - q(start) (m or rad)
+          x-coordinates: q
       additionalProperties: false
       type: object
       required:
@@ -5409,6 +5415,7 @@ components:
           type: object
           title: Q
           description: coordinate name -> value (rad or m)
+          x-coordinates: q
         v:
           additionalProperties:
             type: number
@@ -5417,6 +5424,7 @@ components:
           type: object
           title: V
           description: velocity name -> value (rad/s or m/s)
+          x-coordinates: v
       additionalProperties: false
       type: object
       required:
@@ -5977,6 +5985,7 @@ components:
           title: Q0
           description: 'initial coordinates (m, rad; quaternions [w, x, y, z]): a mapping coordinate name
             -> value (others neutral) or one value per coordinate; default the neutral configuration'
+          x-coordinates: q
         v0:
           anyOf:
           - additionalProperties:
@@ -5989,6 +5998,7 @@ components:
           title: V0
           description: 'initial velocities (m/s, rad/s): a mapping velocity name -> value (others zero)
             or one value per velocity; default at rest'
+          x-coordinates: v
         duration:
           type: number
           exclusiveMinimum: 0.0
@@ -7214,6 +7224,7 @@ components:
           type: object
           title: Limits
           description: velocity name -> max speed
+          x-coordinates: v
       additionalProperties: false
       type: object
       required:

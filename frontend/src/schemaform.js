@@ -74,7 +74,7 @@ function build(root, raw, key, depth) {
     const branches = union.map((b) => deref(root, b));
     const some = branches.filter((b) => !isNull(b));
     node.nullable = some.length < branches.length;
-    const coords = coordinateMap(root, key, node.description, some);
+    const coords = coordinateMap(root, s['x-coordinates'], some);
     if (coords) return { ...node, ...coords, unit: '' };
     // A number or a name (a constraint's `at`: seconds or an event) or an expression (a law's gain): one text
     // field, read as a number when it reads as one.
@@ -114,7 +114,7 @@ function build(root, raw, key, depth) {
       const required = new Set(s.required ?? []);
       const fields = Object.entries(s.properties ?? {}).map(([k, v]) => ({ ...build(root, v, k, depth + 1), required: required.has(k) }));
       const extra = s.additionalProperties;
-      const coords = fields.length === 0 && coordinateMap(root, key, node.description, [s]);
+      const coords = fields.length === 0 && coordinateMap(root, s['x-coordinates'], [s]);
       if (coords) return { ...node, ...coords, unit: '' };
       const values = extra && typeof extra === 'object' ? build(root, extra, '*', depth + 1) : null;
       if (fields.length === 0 && !values) return { ...node, type: 'json' };
@@ -136,19 +136,18 @@ function build(root, raw, key, depth) {
 }
 
 // A map of numbers by coordinate name (q0, v0, a pose's q and v), perhaps also accepted as a
-// list of numbers: the form shows one row per coordinate of the spec's model. Known by its key
-// (or a description that says coordinates / velocities) and its shape.
-const COORDINATE_KEYS = new Set(['q0', 'v0', 'q', 'v', 'qd0', 'pose']);
+// list of numbers: the form shows one row per coordinate of the spec's model. The server declares
+// it (`x-coordinates`: "q" for coordinates, "v" for velocities; models/fields.py), so a world
+// axis map ("position": {"x": 0.4}) is never taken for one by its name or description.
 const isNumberSchema = (b) => b?.type === 'number' || b?.type === 'integer';
-function coordinateMap(root, key, description, branches) {
-  const named = COORDINATE_KEYS.has(key) || /\b(coordinates?|velocit(y|ies))\b/i.test(description);
-  if (!named) return null;
+function coordinateMap(root, declared, branches) {
+  if (declared !== 'q' && declared !== 'v') return null;
   const dict = branches.find((b) => b.type === 'object' && !b.properties && isNumberSchema(deref(root, b.additionalProperties)));
   const others = branches.filter((b) => b !== dict);
   if (!dict || !others.every((b) => b.type === 'array' && isNumberSchema(deref(root, b.items)))) return null;
   const values = deref(root, dict.additionalProperties);
   return {
-    type: 'coords', rate: /^(v|qd)/.test(key) || /^\s*(initial )?velocit/i.test(description),
+    type: 'coords', rate: declared === 'v',
     acceptsList: others.length > 0, values: { key: '*', label: '*', description: '', nullable: false, hasDefault: false, type: values.type, ...bounds(values) },
   };
 }

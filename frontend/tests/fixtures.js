@@ -29,7 +29,7 @@ export const HOP_SCHEMA = {
     Key: {
       properties: {
         time: { description: 's', minimum: 0, title: 'Time', type: 'number' },
-        pose: { additionalProperties: { type: 'number' }, description: 'coordinate -> value (rad)', title: 'Pose', type: 'object' },
+        pose: { additionalProperties: { type: 'number' }, description: 'coordinate -> value (rad)', title: 'Pose', type: 'object', 'x-coordinates': 'q' },
       },
       required: ['time'],
       title: 'Key',

@@ -20,19 +20,19 @@ const HOPPER = {
     c('neck_wx', 'angle', 'rad/s', -10, 10), c('neck_wy', 'angle', 'rad/s', -10, 10), c('neck_wz', 'angle', 'rad/s', -10, 10)],
 };
 
-const Q0 = { anyOf: [{ additionalProperties: { type: 'number' }, type: 'object' }, { items: { type: 'number' }, type: 'array' }, { type: 'null' }], default: null, description: 'initial coordinates (m, rad)' };
+const Q0 = { anyOf: [{ additionalProperties: { type: 'number' }, type: 'object' }, { items: { type: 'number' }, type: 'array' }, { type: 'null' }], default: null, description: 'initial coordinates (m, rad)', 'x-coordinates': 'q' };
 const SCHEMA = {
   type: 'object', required: ['kind'],
   properties: {
     kind: { const: 'demo' },
     model: { anyOf: [{ type: 'string' }, { $ref: '#/$defs/Model' }], default: 'hopper' },
     q0: Q0,
-    v0: { ...Q0, description: 'initial velocities (m/s, rad/s)' },
+    v0: { ...Q0, description: 'initial velocities (m/s, rad/s)', 'x-coordinates': 'v' },
     constraints: { type: 'array', items: { discriminator: { propertyName: 'type' }, oneOf: [{ $ref: '#/$defs/Pose' }, { $ref: '#/$defs/Point' }] } },
   },
   $defs: {
     Model: { type: 'object', properties: { bodies: { type: 'array', items: { type: 'object' } } } },
-    Pose: { type: 'object', required: ['type', 'at'], properties: { type: { const: 'pose' }, at: { type: 'string', default: 'start' }, q: { type: 'object', additionalProperties: { type: 'number', minimum: -10, maximum: 10 } } } },
+    Pose: { type: 'object', required: ['type', 'at'], properties: { type: { const: 'pose' }, at: { type: 'string', default: 'start' }, q: { type: 'object', additionalProperties: { type: 'number', minimum: -10, maximum: 10 }, 'x-coordinates': 'q' } } },
     Point: { type: 'object', required: ['type', 'body'], properties: { type: { const: 'point' }, name: { type: 'string' }, body: { type: 'string' }, point: { type: 'array', prefixItems: [{ type: 'number' }, { type: 'number' }, { type: 'number' }], default: [0, 0, 0] } } },
   },
 };
@@ -75,6 +75,9 @@ test('q0, v0 and a pose dict are coordinate maps; a discriminated union is shape
   const m = formModel(SCHEMA);
   assert.deepEqual([nodeAt(m, 'q0').type, nodeAt(m, 'q0').rate, nodeAt(m, 'q0').acceptsList, nodeAt(m, 'q0').nullable], ['coords', false, true, true]);
   assert.equal(nodeAt(m, 'v0').rate, true);
+  // a map the server does not declare as coordinates is not taken for one by its name or description
+  const axes = formModel({ type: 'object', properties: { q0: { ...Q0, 'x-coordinates': undefined }, position: { type: 'object', additionalProperties: { type: 'number' }, description: 'world axis -> coordinate (m)' } } });
+  assert.deepEqual([nodeAt(axes, 'q0').type, nodeAt(axes, 'position').type], ['json', 'object']);
   assert.equal(nodeAt(m, 'model').type, 'modelref');
   const c = nodeAt(m, 'constraints').items;
   assert.equal(c.type, 'variant');

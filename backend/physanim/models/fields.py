@@ -18,6 +18,10 @@ from physanim.models.library import list_models, load_model, stored_model
 from physanim.models.schema import Model
 
 StateGiven = dict[str, float] | list[float] | None
+# A JSON-schema extension on a field keyed by the model's coordinates ("q") or velocities ("v"): the studio draws
+# it as one row per coordinate the server declares (GET /api/models/{name}/coordinates), never by its name
+COORDINATES: dict[str, Any] = {"x-coordinates": "q"}
+VELOCITIES: dict[str, Any] = {"x-coordinates": "v"}
 
 
 def _resolve_model(value: Any) -> Any:

@@ -21,6 +21,7 @@ from typing import Annotated, ClassVar, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from physanim.models.components import components
+from physanim.models.fields import COORDINATES, VELOCITIES
 
 Axis = Literal["x", "y", "z"]
 AXES: dict[str, int] = {"x": 0, "y": 1, "z": 2}
@@ -71,8 +72,10 @@ class PoseConstraint(Declared):
     type: Literal["pose"]
     elastic: bool = Field(default=False, description="may be violated at a cost (then reported as infeasible)")
     at: Event
-    q: dict[str, Finite] = Field(default_factory=dict, description="coordinate name -> value (rad or m)")
-    v: dict[str, Finite] = Field(default_factory=dict, description="velocity name -> value (rad/s or m/s)")
+    q: dict[str, Finite] = Field(default_factory=dict, json_schema_extra=COORDINATES,
+                                 description="coordinate name -> value (rad or m)")
+    v: dict[str, Finite] = Field(default_factory=dict, json_schema_extra=VELOCITIES,
+                                 description="velocity name -> value (rad/s or m/s)")
 
     def values(self) -> list[float]:
         return [self.q[k] for k in sorted(self.q)] + [self.v[k] for k in sorted(self.v)]
@@ -122,7 +125,8 @@ class VelocityLimits(Declared):
 
     VALUES: ClassVar[tuple[str, ...]] = ("limits",)
     type: Literal["velocity_limits"]
-    limits: dict[str, Annotated[float, Field(gt=0.0, le=1e4)]] = Field(description="velocity name -> max speed")
+    limits: dict[str, Annotated[float, Field(gt=0.0, le=1e4)]] = Field(json_schema_extra=VELOCITIES,
+                                                                       description="velocity name -> max speed")
 
     def values(self) -> list[float]:
         return [self.limits[k] for k in sorted(self.limits)]
@@ -194,7 +198,8 @@ class Periodic(Declared):
     type: Literal["periodic"]
     coordinates: list[str] | None = Field(default=None, description="default: all coordinates")
     velocities: bool = Field(default=True, description="also v(end) = v(start)")
-    offsets: dict[str, Finite] = Field(default_factory=dict, description="coordinate -> q(end) - q(start) (m or rad)")
+    offsets: dict[str, Finite] = Field(default_factory=dict, json_schema_extra=COORDINATES,
+                                       description="coordinate -> q(end) - q(start) (m or rad)")
 
     def values(self) -> list[float]:
         return [self.offsets.get(c, 0.0) for c in self.coordinates or []]

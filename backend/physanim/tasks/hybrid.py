@@ -14,7 +14,16 @@ from pydantic import Field, ValidationInfo, field_validator, model_validator
 from physanim.dynamics import Figure
 from physanim.limits import step_count
 from physanim.models import GroundContact
-from physanim.models.fields import ModelRef, StateGiven, check_names, checked_initial_state, configuration, velocity
+from physanim.models.fields import (
+    COORDINATES,
+    VELOCITIES,
+    ModelRef,
+    StateGiven,
+    check_names,
+    checked_initial_state,
+    configuration,
+    velocity,
+)
 from physanim.motion.build import articulated_motion, contact_series, recorded, step_report
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.settings import get_settings
@@ -40,9 +49,11 @@ class HybridSpec(SpecBase):
     force: dict[str, list[float]] = Field(default_factory=dict, description="force-given DOFs: name -> "
                                           "generalized force per sample time (N or N m), piecewise linear; DOFs "
                                           "named in neither are force-given with zero force")
-    q0: StateGiven = Field(default=None, description="initial coordinates of the force-given DOFs (as simulate's "
+    q0: StateGiven = Field(default=None, json_schema_extra=COORDINATES,
+                           description="initial coordinates of the force-given DOFs (as simulate's "
                            "q0); motion-given DOFs start on their trajectory")
-    v0: StateGiven = Field(default=None, description="initial velocities of the force-given DOFs (m/s, rad/s)")
+    v0: StateGiven = Field(default=None, json_schema_extra=VELOCITIES,
+                           description="initial velocities of the force-given DOFs (m/s, rad/s)")
     dt: float = Field(default=0.001, gt=0, le=0.1, description="time step (s)")
     integrator: Literal["rk4", "euler"] = Field(default="rk4", description="classical RK4 or semi-implicit Euler")
     contact: bool = Field(default=True, description="the ground plane y = 0 pushes on the model's contact points")

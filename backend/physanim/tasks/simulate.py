@@ -22,7 +22,16 @@ from physanim.limits import (
 )
 from physanim.models import GroundContact
 from physanim.models.checks import FieldErrors
-from physanim.models.fields import ModelRef, StateGiven, check_names, checked_initial_state, configuration, velocity
+from physanim.models.fields import (
+    COORDINATES,
+    VELOCITIES,
+    ModelRef,
+    StateGiven,
+    check_names,
+    checked_initial_state,
+    configuration,
+    velocity,
+)
 from physanim.motion.build import articulated_motion, contact_series, recorded, step_report
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.simulation import simulate
@@ -46,10 +55,12 @@ class SimulateSpec(SpecBase):
     kind: Literal["simulate"]
     model: ModelRef = Field(default="double_pendulum", validate_default=True,
                             description="a built-in model's name (GET /api/models) or a whole model inline")
-    q0: StateGiven = Field(default=None, description="initial coordinates (m, rad; quaternions [w, x, y, z]): "
+    q0: StateGiven = Field(default=None, json_schema_extra=COORDINATES,
+                           description="initial coordinates (m, rad; quaternions [w, x, y, z]): "
                            "a mapping coordinate name -> value (others neutral) or one value per coordinate; "
                            "default the neutral configuration")
-    v0: StateGiven = Field(default=None, description="initial velocities (m/s, rad/s): a mapping velocity name -> "
+    v0: StateGiven = Field(default=None, json_schema_extra=VELOCITIES,
+                           description="initial velocities (m/s, rad/s): a mapping velocity name -> "
                            "value (others zero) or one value per velocity; default at rest")
     duration: DurationLimit = Field(default=2.0, gt=0, description="simulated time (s)")
     dt: float = Field(default=0.001, gt=0, le=0.1, description="time step (s)")

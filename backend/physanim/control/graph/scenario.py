@@ -22,7 +22,7 @@ from physanim.dynamics.figure import Figure
 from physanim.limits import DurationLimit, dt_within_step_limit
 from physanim.models import GroundContact, Model, list_models, load_model
 from physanim.models.checks import FieldErrors
-from physanim.models.fields import ModelRef, checked_initial_state, configuration, velocity
+from physanim.models.fields import COORDINATES, VELOCITIES, ModelRef, checked_initial_state, configuration, velocity
 from physanim.models.library import stored_model
 from physanim.motion import GraphEdge, GraphSwitch, GraphTrace, Handle, Motion, SolverReport
 from physanim.motion.build import articulated_motion, contact_series, recorded
@@ -64,9 +64,11 @@ class GraphScenario(BaseModel):
     parameters: dict[str, float] = Field(default_factory=dict, description="override graph numbers by name "
                                          "(see solver_state.parameters of a result for all the names)")
     initial_state: str | None = Field(default=None, description="the state at t = 0; default the graph's initial")
-    q0: dict[str, float] | list[float] | None = Field(default=None, description="initial coordinates (m, rad); "
+    q0: dict[str, float] | list[float] | None = Field(default=None, json_schema_extra=COORDINATES,
+                                                      description="initial coordinates (m, rad); "
                                                       "default the preset's own (biped_run), else neutral")
-    v0: dict[str, float] | list[float] | None = Field(default=None, description="initial velocities (m/s, rad/s); "
+    v0: dict[str, float] | list[float] | None = Field(default=None, json_schema_extra=VELOCITIES,
+                                                      description="initial velocities (m/s, rad/s); "
                                                       "default the preset's own (biped_run), else zero")
     pushes: list[PushSpec] = Field(default_factory=list, max_length=16)
     duration: DurationLimit = Field(default=5.0, gt=0, description="simulated time (s)")

@@ -19,7 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 from physanim.control.paths import Interpolation, KeyframedPath
 from physanim.limits import DurationLimit, dt_within_step_limit
 from physanim.models.components import components
-from physanim.models.fields import ModelRef
+from physanim.models.fields import COORDINATES, ModelRef
 from physanim.motion.capture import MotionCapture
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
@@ -134,7 +134,8 @@ class Figure(BaseModel):
     model: ModelRef = Field(description="a built-in or stored (imported) model's name, or a whole model inline")
     origin: Vec3 = Field(default=(0.0, 0.0, 0.0), description="where its root joints sit in the world (m); models "
                                                               "with a floating base are placed by q0 instead")
-    q0: dict[str, float] = Field(default_factory=dict, description="initial coordinates by name (others zero)")
+    q0: dict[str, float] = Field(default_factory=dict, json_schema_extra=COORDINATES,
+                                 description="initial coordinates by name (others zero)")
     controller: Literal["computed_torque", "pd", "cartesian", "lqr", "none"] = Field(
         default="computed_torque", description="lqr: replays `reference` on any figure (floating base, "
         "underactuated, in contact): the iLQR nominal of the simulation and time-varying LQR gains about it")
