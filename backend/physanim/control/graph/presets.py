@@ -22,6 +22,7 @@ numbers came from a search (see docs/control_graph.md, "The run"); it needs a fl
 from __future__ import annotations
 
 import copy
+import math
 from typing import Any
 
 _HOPPER: dict[str, Any] = {
@@ -339,26 +340,30 @@ def _humanoid_run() -> dict[str, Any]:
             "initial": "flight_r", "states": states}
 
 
-# Found by a search (tmp scripts, recorded here), from hand-set numbers (which fell at 0.6 s): a (1+1) random search
-# (seeded; each number moved with probability 0.3 by 10 % of its range) over the 32 numbers below, scored by 6 s and
-# 10 s runs from the flying start by the time before a fall (the pelvis below 0.7 m, or its pitch or roll beyond 0.7
-# rad), 1500 runs, found only a hop in place (it survived, at -0.3 m/s), so the score's clock was also stopped when the
-# pelvis fell 1 m behind (or ran 1 m ahead of) a ghost at the commanded speed; then a seeded CMA-ES (pycma, popsize
-# 12, the numbers scaled to their ranges, sigma 0.15) commanded 2 m/s: 40 generations of 8 s runs (a 3 s run first;
-# only its survivors ran 8 s), scored by that time less the speed error over the second half, the lateral drift and
-# the yaw, plus the share of time in the air (up to 0.3); then 17 generations of 20 s runs (sigma 0.06), the score
-# also less the share of strides without a flight or with a duty factor from 0.45 up. About 1200 runs in all; the
-# numbers are the best one's rounded (and checked again rounded). Checked by
-# tests/unit/control/graph/test_humanoid_run.py.
+# Found by a search (tmp scripts, recorded here), from hand-set numbers (which fell at 0.6 s), over the 32 numbers
+# below within ranges (the gains' and angles' plausible spans); every run 1 ms RK4 from the flying start, a fall being
+# the pelvis below 0.7 m or its pitch or roll beyond 0.7 rad. (1) A seeded (1+1) random search (each number moved
+# with probability 0.3 by 10 % of its range), 6 s and 10 s runs scored by the time before a fall: about 1000 runs
+# found only a hop in place (it survived, at -0.3 m/s), so (2) the score's clock also stops when the pelvis is 1 m
+# behind (or ahead of) a ghost running at the commanded speed, and the search became a seeded CMA-ES (pycma, popsize
+# 12, the numbers scaled to their ranges): 2 m/s, sigma 0.15, 8 s runs (a 3 s run first; only survivors ran on),
+# scored by the time before the fall or the ghost, then less the speed error over the second half, the lateral drift
+# and the yaw, plus the share of time in the air (up to 0.3); 20 s runs from there on (sigma 0.06-0.08), the score
+# also less the share of strides without a flight or with a duty factor from 0.45 up: at 2 m/s, 2.5 m/s (each start
+# at its speed) and 3 m/s. The best at 3 m/s fell when its numbers were rounded to 3 decimals, so (3) a last CMA-ES
+# (sigma 0.05, 10 generations) scored the mean over commands 2.85, 3 and 3.15 m/s from the same 3 m/s start. About
+# 3000 runs in all. The numbers are its best's, rounded as written here and checked again so (and by
+# tests/unit/control/graph/test_humanoid_run.py).
 HUMANOID_RUN_PARAMETERS: dict[str, float] = {
-    "speed": 2.0, "heading": 0.0, "stance_scale": 0.296, "placement_gain": 0.24, "foot_in": 0.0, "place_kp": 1480.7,
-    "place_kd": 145.9, "land_knee": -0.408, "land_foot": 0.076, "swing_hip": 0.03, "swing_hip_kp": 313.0,
-    "swing_hip_kd": 65.087, "tuck_knee": -1.135, "swing_knee_kp": 54.33, "swing_knee_kd": 14.77, "ankle_kp": 129.5,
-    "ankle_kd": 1.676, "run_lean": 0.115, "pelvis_kp": 1971.1, "pelvis_kd": 164.8, "min_compression": 0.023,
-    "stance_knee": -0.132, "stance_knee_kp": 1043.6, "stance_knee_kd": 31.715, "stance_ankle": 0.219,
-    "stance_ankle_kp": 588.0, "thrust_knee": -0.26, "thrust_knee_kp": 1554.4, "thrust_knee_kd": 29.624,
-    "thrust_end": -0.175, "thrust_ankle": -0.335, "thrust_ankle_kp": 394.3, "arm_swing": 1.248, "elbow": 1.059,
-    "waist_kp": 500.0, "waist_kd": 50.0, "arm_kp": 50.0, "arm_kd": 5.0, "arm_out": 0.1,
+    "speed": 3.0, "heading": 0.0, "stance_scale": 0.397, "placement_gain": 0.267, "foot_in": 0.007,
+    "place_kp": 1340.9, "place_kd": 126.2, "land_knee": -0.495, "land_foot": 0.298, "swing_hip": 0.078,
+    "swing_hip_kp": 269.7, "swing_hip_kd": 70.686, "tuck_knee": -0.963, "swing_knee_kp": 161.4,
+    "swing_knee_kd": 8.51, "ankle_kp": 94.805, "ankle_kd": 4.383, "run_lean": -0.073, "pelvis_kp": 1840.6,
+    "pelvis_kd": 163.9, "min_compression": 0.055, "stance_knee": -0.033, "stance_knee_kp": 1018.0,
+    "stance_knee_kd": 12.543, "stance_ankle": 0.206, "stance_ankle_kp": 599.1, "thrust_knee": -0.232,
+    "thrust_knee_kp": 1621.5, "thrust_knee_kd": 24.759, "thrust_end": -0.036, "thrust_ankle": -0.614,
+    "thrust_ankle_kp": 594.3, "arm_swing": 0.609, "elbow": 1.31, "waist_kp": 500.0, "waist_kd": 50.0, "arm_kp": 50.0,
+    "arm_kd": 5.0, "arm_out": 0.1,
 }
 
 
@@ -384,9 +389,9 @@ INITIAL_STATES: dict[str, dict[str, dict[str, float]]] = {
     "humanoid_walk": {"q0": {"root_y": 0.965}, "v0": {"root_vx": 0.6}},
     # in flight at the run's speed, the pelvis 1 m up, the right thigh 0.25 rad forward (knee -0.3) to land, the
     # left 0.3 rad back (knee -1): rotations about z as unit quaternions (cos, sin of the half angle)
-    "humanoid_run": {"q0": {"root_y": 1.0, "hip_r_qw": 0.9922, "hip_r_qz": 0.1247, "knee_r": -0.3,
-                            "hip_l_qw": 0.9888, "hip_l_qz": -0.1494, "knee_l": -1.0},
-                     "v0": {"root_vx": 2.0}},
+    "humanoid_run": {"q0": {"root_y": 1.0, "hip_r_qw": math.cos(0.125), "hip_r_qz": math.sin(0.125), "knee_r": -0.3,
+                            "hip_l_qw": math.cos(-0.15), "hip_l_qz": math.sin(-0.15), "knee_l": -1.0},
+                     "v0": {"root_vx": 3.0}},
 }
 
 
