@@ -82,6 +82,13 @@ def test_violated_constraints_are_ticks_on_the_timeline_that_seek(page: Page, ph
     assert abs(state(page, "time") - violated["C x"]) < 1e-9
     page.locator("#timeline .time-mark.violation[title*='B x']").click()
     assert abs(state(page, "time") - violated["B x"]) < 1e-9
+    # each missed pose is a ghost of the figure in the pose asked, in the scene
+    assert {g["name"] for g in motion["ghosts"]} == {"missed_B", "missed_C"}
+    page.evaluate("physanim.seek(0.5)")
+    drawn = page.evaluate("""() => { const g = physanim.viewport.scene.getObjectByName('ghost:missed_C');
+        if (!g) return null; let x = null; g.traverse(o => { if (o.isMesh && x === null)
+        x = o.parent.getWorldPosition(new o.position.constructor()).x; }); return { visible: g.visible, x }; }""")
+    assert drawn is not None and drawn["visible"] and abs(drawn["x"] - -1.0) < 1e-6, drawn
     page.screenshot(path=str(artifacts / "violated-constraint-ticks.png"))
     assert unexpected(console_errors) == []
 

@@ -13,11 +13,13 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
+from physanim.dynamics import Figure
 from physanim.models.checks import FieldErrors
 from physanim.models.fields import inline_if_stored
 from physanim.models.library import UnknownModelError, load_model
 from physanim.models.schema import Model
-from physanim.motion import Handle
+from physanim.motion import Ghost, Handle, Motion
+from physanim.motion.build import figure_ghost
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.settings import get_settings
 from physanim.spacetime import solve as engine
@@ -269,8 +271,33 @@ def solve(spec: SpacetimeSpec, *, report: ReportFn = no_report, should_stop: Sto
         validity["resimulated_end_error"] = float(np.max(np.abs(replay.q[-1] - solution.q[-1])))
     except (ValueError, RuntimeError):
         pass
-    return Solved(solution_motion(solution, kind="spacetime", handles=_handles(spec), validity=validity),
-                  solution.warm_start())
+    motion = solution_motion(solution, kind="spacetime", handles=_handles(spec), validity=validity)
+    motion.ghosts += _missed_poses(spec, motion)
+    return Solved(motion, solution.warm_start())
+
+
+def _missed_poses(spec: SpacetimeSpec, motion: Motion) -> list[Ghost]:
+    """Each pose constraint the result violates, as a ghost of the figure in that pose (the motion's own
+    configuration at the violation's time, with the coordinates the constraint gives set to its values),
+    held still, so a person sees the pose that was asked beside the one reached."""
+    figure = Figure.of(spec.problem().model)
+    times = np.asarray(motion.times)
+    ghosts = []
+    for c in spec.constraints:
+        if c.type != "pose" or not c.q:
+            continue
+        label = c.label()
+        missed = [v for v in motion.violated_constraints if v.name.startswith(f"{label} ") and v.time is not None]
+        if not missed:
+            continue
+        at = missed[0].time
+        k = int(np.argmin(np.abs(times - at)))
+        q = np.array([motion.coordinates[name][k] for name in figure.coordinates])
+        for name, value in c.q.items():
+            q[figure.coordinates.index(name)] = value
+        ghosts.append(figure_ghost(f"missed_{label}", f"missed pose {label} at t = {at:.3f} s", figure,
+                                   np.tile(q, (len(times), 1))))
+    return ghosts
 
 
 KIND = TaskKind("spacetime", SpacetimeSpec, solve, prepare=prepare, resolve=resolve, warm_start=WarmStart)

@@ -77,3 +77,27 @@ def test_a_given_guess_is_where_the_solver_starts() -> None:
     assert middle({**SWING, "guess": guess}) == pytest.approx(middle(SWING), abs=1e-6)  # same optimum
     with pytest.raises(ValidationError, match="has 2 values for 3 times"):
         tasks.parse_spec({**SWING, "guess": {"times": [0.0, 0.75, 1.5], "q": {"hinge": [0.0, 1.0]}}})
+
+
+def test_a_missed_pose_is_a_ghost_of_the_figure_in_the_pose_asked() -> None:
+    """From rest at 0 to 2 m at rest through -1 m at rest half-way, with at most 2 N: the poses at 0.5 s and at
+    the end are missed (IPOPT reports the problem infeasible); each is a still ghost in its pose."""
+    model = {"name": "particle", "planar": True, "actuators": [{"name": "f", "joint": "x"}],
+             "bodies": [{"name": "particle", "joint": {"name": "x", "type": "prismatic", "axis": [1, 0, 0]},
+                         "mass": 1.0}]}
+    spec = {"kind": "spacetime", "model": model, "phases": [{"name": "move", "steps": 30, "duration": 1.0}],
+            "constraints": [{"type": "pose", "name": "A", "at": "start", "q": {"x": 0.0}, "v": {"x": 0.0}},
+                            {"type": "pose", "name": "B", "at": "end", "q": {"x": 2.0}, "v": {"x": 0.0}},
+                            {"type": "torque_limits", "name": "weak", "limits": {"f": [-2.0, 2.0]}},
+                            {"type": "pose", "name": "C", "at": 0.5, "q": {"x": -1.0}, "v": {"x": 0.0}}],
+            "objectives": [{"type": "torque_squared"}], "transcription": "finite_differences"}
+    motion = tasks.solve(tasks.parse_spec(spec)).motion
+    assert motion.solver.status == "infeasible"
+    ghosts = {g.name: g for g in motion.ghosts}
+    assert set(ghosts) == {"missed_B", "missed_C"}  # A was met: no ghost
+    for name, x, at in (("missed_B", 2.0, "1.000"), ("missed_C", -1.0, "0.500")):
+        g = ghosts[name]
+        assert g.coordinates["x"] == [x] * len(motion.times) and f"t = {at} s" in g.label
+        assert g.bodies["particle"].position[0][0] == pytest.approx(x)
+    reached = motion.coordinates["x"][len(motion.times) // 2]
+    assert abs(reached - -1.0) > 0.5  # the motion itself is far from the pose the ghost shows
