@@ -350,20 +350,20 @@ def _humanoid_run() -> dict[str, Any]:
 # scored by the time before the fall or the ghost, then less the speed error over the second half, the lateral drift
 # and the yaw, plus the share of time in the air (up to 0.3); 20 s runs from there on (sigma 0.06-0.08), the score
 # also less the share of strides without a flight or with a duty factor from 0.45 up: at 2 m/s, 2.5 m/s (each start
-# at its speed) and 3 m/s. The best at 3 m/s fell when its numbers were rounded to 3 decimals, so (3) a last CMA-ES
-# (sigma 0.05, 10 generations) scored the mean over commands 2.85, 3 and 3.15 m/s from the same 3 m/s start. About
-# 3000 runs in all. The numbers are its best's, rounded as written here and checked again so (and by
-# tests/unit/control/graph/test_humanoid_run.py).
+# at its speed) and 3 m/s. The best at 3 m/s fell when its numbers were rounded to 3 decimals, and its start 1 cm
+# lower, so (3) a CMA-ES (sigma 0.04, 10 candidates a generation, 18 generations) scored each candidate, its numbers
+# rounded as written here, by the mean over six 20 s runs: commands 2.9, 3 and 3.1 m/s and starts 5 mm lower or
+# higher, at 2.95 or 3.05 m/s. About 4000 runs in all. Checked by tests/unit/control/graph/test_humanoid_run.py.
 HUMANOID_RUN_PARAMETERS: dict[str, float] = {
-    "speed": 3.0, "heading": 0.0, "stance_scale": 0.397, "placement_gain": 0.267, "foot_in": 0.007,
-    "place_kp": 1340.9, "place_kd": 126.2, "land_knee": -0.495, "land_foot": 0.298, "swing_hip": 0.078,
-    "swing_hip_kp": 269.7, "swing_hip_kd": 70.686, "tuck_knee": -0.963, "swing_knee_kp": 161.4,
-    "swing_knee_kd": 8.51, "ankle_kp": 94.805, "ankle_kd": 4.383, "run_lean": -0.073, "pelvis_kp": 1840.6,
-    "pelvis_kd": 163.9, "min_compression": 0.055, "stance_knee": -0.033, "stance_knee_kp": 1018.0,
-    "stance_knee_kd": 12.543, "stance_ankle": 0.206, "stance_ankle_kp": 599.1, "thrust_knee": -0.232,
-    "thrust_knee_kp": 1621.5, "thrust_knee_kd": 24.759, "thrust_end": -0.036, "thrust_ankle": -0.614,
-    "thrust_ankle_kp": 594.3, "arm_swing": 0.609, "elbow": 1.31, "waist_kp": 500.0, "waist_kd": 50.0, "arm_kp": 50.0,
-    "arm_kd": 5.0, "arm_out": 0.1,
+    "speed": 3.0, "heading": 0.0, "stance_scale": 0.396, "placement_gain": 0.251, "foot_in": 0.005,
+    "place_kp": 1324.8, "place_kd": 130.6, "land_knee": -0.498, "land_foot": 0.298, "swing_hip": 0.157,
+    "swing_hip_kp": 251.1, "swing_hip_kd": 72.183, "tuck_knee": -0.931, "swing_knee_kp": 161.8,
+    "swing_knee_kd": 8.667, "ankle_kp": 98.788, "ankle_kd": 4.441, "run_lean": -0.068, "pelvis_kp": 1744.9,
+    "pelvis_kd": 169.9, "min_compression": 0.058, "stance_knee": -0.105, "stance_knee_kp": 996.5,
+    "stance_knee_kd": 12.805, "stance_ankle": 0.198, "stance_ankle_kp": 588.6, "thrust_knee": -0.251,
+    "thrust_knee_kp": 1726.3, "thrust_knee_kd": 20.625, "thrust_end": -0.024, "thrust_ankle": -0.573,
+    "thrust_ankle_kp": 566.2, "arm_swing": 0.625, "elbow": 1.142, "waist_kp": 500.0, "waist_kd": 50.0,
+    "arm_kp": 50.0, "arm_kd": 5.0, "arm_out": 0.1,
 }
 
 

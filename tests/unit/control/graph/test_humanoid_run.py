@@ -26,7 +26,15 @@ def running() -> dict:
     names, p0 = parameter_vector(spec)
     result = run(spec, parameters=p0)
     assert result.status == "succeeded", result.message
-    return {"spec": spec, "result": result, "speed": p0[names.index("speed")]}
+
+    def commanded(speed: float) -> np.ndarray:
+        p = p0.copy()
+        p[names.index("speed")] = speed
+        other = run(spec, parameters=p)
+        assert other.status == "succeeded", other.message
+        return other.x[:, :spec.model.nq]
+
+    return {"spec": spec, "result": result, "speed": p0[names.index("speed")], "commanded": commanded}
 
 
 def loaded(spec, result) -> dict[str, np.ndarray]:  # noqa: ANN001
@@ -50,11 +58,14 @@ def strides(on: np.ndarray, air: np.ndarray, start: int) -> tuple[np.ndarray, np
     return np.array(duty), np.array(flights)
 
 
-def test_it_runs_20_s_without_falling(running: dict) -> None:
-    q = running["result"].x[:, :running["spec"].model.nq]
+def assert_standing(q: np.ndarray) -> None:
     _, pitch, roll = Rotation.from_quat(np.column_stack([q[:, 4:7], q[:, 3]])).as_euler("YZX").T
     assert q[:, 1].min() > FALLEN_HEIGHT, f"the pelvis sank to {q[:, 1].min():.2f} m: it fell"
     assert np.abs(pitch).max() < FALLEN_TILT and np.abs(roll).max() < FALLEN_TILT, "the pelvis tipped over"
+
+
+def test_it_runs_20_s_without_falling(running: dict) -> None:
+    assert_standing(running["result"].x[:, :running["spec"].model.nq])
 
 
 def test_it_runs_at_its_commanded_speed_within_10_percent(running: dict) -> None:
@@ -72,3 +83,12 @@ def test_every_stride_has_a_flight_and_each_foot_a_duty_factor_below_one_half(ru
         missing = int((flights == 0).sum())
         assert flights.min() >= 1, f"foot {side}: {missing} of {len(flights)} strides without a flight"
         assert duty.max() < 0.5, f"foot {side}: duty factor up to {duty.max():.2f} (mean {duty.mean():.2f})"
+
+
+@pytest.mark.parametrize("speed", [2.5, 2.7, 3.1])
+def test_other_commands_from_the_same_start_run_within_10_percent(running: dict, speed: float) -> None:
+    q = running["commanded"](speed)  # the numbers were searched at 2.9-3.1 m/s; 3.2 m/s falls
+    assert_standing(q)
+    k = int(SETTLED / DT)
+    got = float((q[-1, 0] - q[k, 0]) / (DURATION - SETTLED))
+    assert abs(got - speed) < 0.1 * speed, f"{got:.3f} m/s for {speed} m/s"
