@@ -27,6 +27,7 @@ from physanim.lifetime import kill_group
 from physanim.settings import Settings
 
 log = logging.getLogger(__name__)
+QUEUE_READ_S = 1.0  # the queue read this often at least (a job queued by another process of the same store)
 PRELOAD = ["casadi", "numpy", "scipy.sparse.linalg", "physanim.tasks", "physanim.jobs.runner"]
 
 
@@ -54,6 +55,10 @@ class EmbeddedEngine:
         self._conn: Any = None
         self._running: dict[str, _Running] = {}
         self._last_start: dict[str | None, int] = {}  # owner -> the number of its last start (the owners' turns)
+        # the queue is read when something changed (a submit, a job's end, a cancel), else once a second: with a
+        # batch job in the general slot the reserved one stays free, and the loop wakes every 20 ms
+        self._queue_changed = True
+        self._queue_read_at = 0.0
         self._lock = threading.Lock()
         self._wake = threading.Event()
         self._stopping = threading.Event()
@@ -98,6 +103,7 @@ class EmbeddedEngine:
 
     # -- requests from the API
     def submit(self, job_id: str) -> None:
+        self._queue_changed = True
         self._wake.set()
 
     def cancel(self, job_id: str) -> bool:
@@ -152,6 +158,10 @@ class EmbeddedEngine:
             running = [Running(r.owner, r.priority, r.reserved) for r in self._running.values()]
         if len(running) >= general + reserved or self._stopping.is_set():
             return
+        now = time.monotonic()
+        if not self._queue_changed and now - self._queue_read_at < QUEUE_READ_S:
+            return
+        self._queue_changed, self._queue_read_at = False, now
         queued = {q.id: q for q in self.store.queue()}
         for start in next_starts(list(queued.values()), running, general=general, reserved=reserved,
                                  last_start=self._last_start):
@@ -185,6 +195,7 @@ class EmbeddedEngine:
             elif kind == "exit":
                 with self._lock:
                     self._running.pop(job_id, None)
+                self._queue_changed = True  # a slot came free
                 self._ended(job_id, value, run)
 
     def _enforce_limits(self) -> None:
@@ -232,6 +243,7 @@ class EmbeddedEngine:
         with self._lock:
             running = list(self._running.items())
             self._running.clear()
+        self._queue_changed = True
         for _, run in running:
             if run.pid is not None:
                 self._signal(run.pid, signal.SIGKILL)

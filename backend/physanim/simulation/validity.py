@@ -43,9 +43,7 @@ def energy_validity(figure: Figure, q: np.ndarray, v: np.ndarray, tau: np.ndarra
     kinetic, potential = (np.array(e).ravel() for e in figure.energy_function().map(len(q))(q.T, v.T))
     energy = kinetic + potential
     damping = np.array(figure.articulation.damping)
-    power_damping = -0.5 * (damping * v[1:] ** 2 + damping * v[:-1] ** 2).sum(axis=1)
-    step_work = dt * ((tau * 0.5 * (v[1:] + v[:-1])).sum(axis=1) + power_damping)
-    work = np.r_[0.0, np.cumsum(step_work)]
+    work = _work(figure, v, tau, dt)
     error = float(np.max(np.abs(energy - energy[0] - work)))
     scale = max(float(kinetic.max()), float(np.ptp(potential)), float(np.abs(work).max()), 1e-12)
     name = "energy_drift" if not np.any(tau) and not np.any(damping) else "energy_balance_error"
@@ -67,10 +65,7 @@ def contact_energy_validity(figure: Figure, q: np.ndarray, v: np.ndarray, tau: n
         kinetic, potential = (np.array(e).ravel() for e in figure.energy_function().map(len(q))(q.T, v.T))
         heights = np.array(figure.contact_function().map(len(q))(q.T, v.T)[0])[1].reshape(len(figure.contacts), -1)
         springs = 0.5 * ground.stiffness * (np.maximum(-heights, 0.0) ** 2).sum(axis=0)
-        damping = np.array(figure.articulation.damping)
-        power_damping = -0.5 * (damping * v[1:] ** 2 + damping * v[:-1] ** 2).sum(axis=1)
-        step_work = dt * ((tau * 0.5 * (v[1:] + v[:-1])).sum(axis=1) + power_damping)
-        work = np.r_[0.0, np.cumsum(step_work)]
+        work = _work(figure, v, tau, dt)
         total = kinetic + potential + springs
         excess = total - total[0] - work
     # past the range of a float (a blown-up run): the largest float, which a Motion can carry (inf it cannot)
@@ -81,6 +76,13 @@ def contact_energy_validity(figure: Figure, q: np.ndarray, v: np.ndarray, tau: n
     put_in = put_in[np.isfinite(put_in)]
     scale = max(float(kinetic[0]), weight * 1.0, float(put_in.max()) if put_in.size else 0.0, 1e-12)
     return {"energy_gain_beyond_work_J": gain, "energy_gain_beyond_work_relative": gain / scale}
+
+
+def _work(figure: Figure, v: np.ndarray, tau: np.ndarray, dt: float) -> np.ndarray:
+    """The work of the actuators (tau held over each step) and the joint dampers up to each sample (trapezoidal)."""
+    damping = np.array(figure.articulation.damping)
+    power_damping = -0.5 * (damping * v[1:] ** 2 + damping * v[:-1] ** 2).sum(axis=1)
+    return np.r_[0.0, np.cumsum(dt * ((tau * 0.5 * (v[1:] + v[:-1])).sum(axis=1) + power_damping))]
 
 
 def max_penetration(figure: Figure, q: np.ndarray) -> float:
