@@ -9,7 +9,7 @@ them (the others neutral, or at rest), given as a list has one value per name.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BeforeValidator, PlainSerializer, ValidationInfo
@@ -22,6 +22,28 @@ StateGiven = dict[str, float] | list[float] | None
 # it as one row per coordinate the server declares (GET /api/models/{name}/coordinates), never by its name
 COORDINATES: dict[str, Any] = {"x-coordinates": "q"}
 VELOCITIES: dict[str, Any] = {"x-coordinates": "v"}
+
+SeriesLayout = Literal["samples", "columns", "keyframes"]
+
+
+def time_series(layout: SeriesLayout, *, motion: Literal["coordinates", "forces"], times: str | None = None,
+           qualified_by: str | None = None, min_samples: int = 1) -> dict[str, Any]:
+    """A JSON-schema extension on a field that holds signals over time, so the studio's curve editor finds them
+    from the schema (never by a field's name) and edits their points in time and value:
+
+    - "samples": the field is `{times: [...], values: {name: [one per time]}}` (tasks/fields.py Samples);
+    - "columns": the field is `{name: [one per time]}` on the times of the sibling field `times`;
+    - "keyframes": the field is `{name: {keyframes: [{time, value: [...]}], ...}}` (control/paths.py).
+
+    `motion`: the group of the Motion ("coordinates" or "forces") whose series of that name shows what the signal
+    did; `qualified_by`: the field of the object holding this one whose value prefixes that name ("arm.shoulder");
+    `min_samples`: the fewest points the task accepts (a point deleted below it is refused on the page)."""
+    out: dict[str, Any] = {"layout": layout, "motion": motion, "min_samples": min_samples}
+    if times is not None:
+        out["times"] = times
+    if qualified_by is not None:
+        out["qualified_by"] = qualified_by
+    return {"x-series": out}
 
 
 def _resolve_model(value: Any) -> Any:

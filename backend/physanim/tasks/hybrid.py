@@ -22,6 +22,7 @@ from physanim.models.fields import (
     check_names,
     checked_initial_state,
     configuration,
+    time_series,
     velocity,
 )
 from physanim.motion.build import articulated_motion, contact_series, recorded, step_report
@@ -31,6 +32,11 @@ from physanim.simulation import plant_of
 from physanim.simulation.hybrid import simulate_hybrid
 from physanim.tasks.base import Solved, SpecBase, TaskKind, with_examples
 from physanim.tasks.fields import check_result_size
+
+# the given motions and forces are columns on the spec's `times`: the studio's curve editor moves a sample's time in
+# all of them, and adds or deletes a sample in all of them
+SERIES_MOTION = time_series("columns", times="times", motion="coordinates", min_samples=2)
+SERIES_FORCE = time_series("columns", times="times", motion="forces", min_samples=2)
 
 
 class HybridSpec(SpecBase):
@@ -44,9 +50,11 @@ class HybridSpec(SpecBase):
                             description="a built-in model's name (GET /api/models) or a whole model inline")
     times: list[float] = Field(min_length=2, description="sample times (s) of the given motions and forces, "
                                "strictly increasing; the motion runs from the first to the last")
-    motion: dict[str, list[float]] = Field(default_factory=dict, description="motion-given DOFs: name -> "
+    motion: dict[str, list[float]] = Field(default_factory=dict, json_schema_extra=SERIES_MOTION,
+                                           description="motion-given DOFs: name -> "
                                            "position per sample time (m or rad), followed along a cubic spline")
-    force: dict[str, list[float]] = Field(default_factory=dict, description="force-given DOFs: name -> "
+    force: dict[str, list[float]] = Field(default_factory=dict, json_schema_extra=SERIES_FORCE,
+                                          description="force-given DOFs: name -> "
                                           "generalized force per sample time (N or N m), piecewise linear; DOFs "
                                           "named in neither are force-given with zero force")
     q0: StateGiven = Field(default=None, json_schema_extra=COORDINATES,

@@ -19,7 +19,7 @@ from physanim.dynamics import Figure
 from physanim.dynamics.contact_split import contact_kinematics, contact_wrenches, split_contacts, unexplained_forces
 from physanim.dynamics.sampled import finite_differences, generalized_velocities, spline_derivatives
 from physanim.models.components import components
-from physanim.models.fields import ModelRef, check_names
+from physanim.models.fields import ModelRef, check_names, time_series
 from physanim.motion import SolverReport
 from physanim.motion.build import articulated_motion, contact_series
 from physanim.motion.capture import MotionCapture
@@ -40,7 +40,8 @@ class InverseSpec(SpecBase):
     kind: Literal["inverse"]
     model: ModelRef = Field(default="double_pendulum", validate_default=True,
                             description="a built-in model's name (GET /api/models) or a whole model inline")
-    trajectory: Samples = Field(description="the motion: sample times (s) and, per coordinate name, its values "
+    trajectory: Samples = Field(json_schema_extra=time_series("samples", motion="coordinates", min_samples=3),
+                                description="the motion: sample times (s) and, per coordinate name, its values "
                                 "(m, rad; quaternion components); coordinates not named stay neutral. Or a BVH "
                                 "clip, {\"bvh\": text, \"mapping\": {BVH joint: model joint}}, whose frames "
                                 "become the samples (the job keeps those)")

@@ -30,6 +30,7 @@ from physanim.models.fields import (
     check_names,
     checked_initial_state,
     configuration,
+    time_series,
     velocity,
 )
 from physanim.motion.build import articulated_motion, contact_series, recorded, step_report
@@ -68,7 +69,8 @@ class SimulateSpec(SpecBase):
     contact: bool = Field(default=True, description="the ground plane y = 0 pushes on the model's contact points")
     ground: GroundContact | None = Field(default=None, description="ground stiffness, damping and friction; "
                                          "default the model's own")
-    controls: Samples | None = Field(default=None, description="actuator controls over time: times (s) and "
+    controls: Samples | None = Field(default=None, json_schema_extra=time_series("samples", motion="forces"),
+                                     description="actuator controls over time: times (s) and "
                                      "values per actuator name (N m or N, before the gear); none: unactuated")
     output_every: int | None = Field(default=None, ge=1, le=1_000_000, description="keep every k-th step in the "
                                      "Motion (and the last); default: at most 2001 samples")

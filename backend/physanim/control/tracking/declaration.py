@@ -19,7 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 from physanim.control.paths import Interpolation, KeyframedPath
 from physanim.limits import DurationLimit, dt_within_step_limit
 from physanim.models.components import components
-from physanim.models.fields import COORDINATES, ModelRef
+from physanim.models.fields import COORDINATES, ModelRef, time_series
 from physanim.motion.capture import MotionCapture
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
@@ -141,7 +141,8 @@ class Figure(BaseModel):
         "underactuated, in contact): the iLQR nominal of the simulation and time-varying LQR gains about it")
     gains: Gains = Field(default_factory=lambda: Gains(kp=400.0, kd=40.0))
     gravity_compensation: bool = Field(default=True, description="pd and cartesian: add g(q) to the servo")
-    joints: dict[str, KeyframedPath] | None = Field(default=None, description="reference per coordinate (one value "
+    joints: dict[str, KeyframedPath] | None = Field(default=None, json_schema_extra=time_series(
+        "keyframes", motion="coordinates", qualified_by="name"), description="reference per coordinate (one value "
                                                                               "per keyframe); others hold q0")
     reference: MotionReference | None = Field(default=None, description="joint trajectories to track: samples, "
                                               "a job's id, or a BVH clip {bvh, mapping, scale, interpolation}")
