@@ -72,7 +72,10 @@ const task = createTaskPanel($('task'), {
   loadPresets: () => api.graphs(),
 });
 // A control graph's picture; its edits replace the spec (a preset's name becomes its data).
-const graphView = createGraphView($('graph'), { bus, getSpec: () => state.spec, commit: (spec, label) => commands.execute(replaceSpec(store, spec, label)) });
+const graphView = createGraphView($('graph'), {
+  bus, getSpec: () => state.spec, commit: (spec, label) => commands.execute(replaceSpec(store, spec, label)),
+  getSchema: () => session.schemaOf('control_graph'),
+});
 // A sensor-actuator network's picture; an edit makes the spec run the network with that number changed.
 const networkView = createNetworkView($('network'), {
   bus, getSpec: () => state.spec, commit: (spec, label) => commands.execute(replaceSpec(store, spec, label)),
