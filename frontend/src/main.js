@@ -13,6 +13,7 @@ import { createJobsPanel } from './jobs.js';
 import { createHistory } from './history.js';
 import { createTaskPanel } from './taskpanel.js';
 import { createPosePanel } from './posepanel.js';
+import { createConstraintPanel } from './constraintpanel.js';
 import { createGui } from './gui.js';
 import { RESULT_FORMATS, createExporters } from './exporters.js';
 import { createSession } from './session.js';
@@ -81,6 +82,12 @@ const networkView = createNetworkView($('network'), {
   bus, getSpec: () => state.spec, commit: (spec, label) => commands.execute(replaceSpec(store, spec, label)),
 });
 const poses = createPosePanel($('poses'), { bus, viewport, onCommit: edit });
+// A spec's constraint list (spacetime): listed, selected, removed, and new ones placed in the scene.
+const constraints = createConstraintPanel($('constraints'), {
+  bus, viewport, handles, poses, getSpec: () => state.spec, getMotion: () => state.motion, getTime: () => state.time,
+  formOf: (kind) => session.formOf(kind), commit: (list, label) => edit({ constraints: list }, label),
+  seek: (t) => { timeline.pause(); timeline.setTime(t); }, pause: () => timeline.pause(),
+});
 const exporters = createExporters({ viewport, getMotion: () => state.motion, getJobId: () => state.motionJobId });
 const failed = (what) => (err) => jobs.showError({ code: 'export', message: `${what}: ${err.message}` });
 const gui = createGui($('gui'), {
@@ -151,7 +158,7 @@ session.start();
 
 // A small hook for tests and the console. Screen points are CSS pixels in page coordinates.
 window.physanim = {
-  state, bus, commands, settings, viewport, session, jobHistory, graphView, networkView, skin, ghosts, plots, keys, sideTabs, timeline,
+  state, bus, commands, settings, viewport, session, jobHistory, graphView, networkView, skin, ghosts, plots, keys, sideTabs, timeline, constraints, poses,
   project: (xyz) => viewport.project(xyz),
   gizmoArrow: (axis = 'X') => { const w = handles.gizmoArrowWorld(axis); return w && viewport.project(w); },
   handlePositions: () => handles.positions(),

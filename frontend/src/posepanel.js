@@ -1,4 +1,5 @@
-// Pose a keyframe with joint sliders, where the spec has keyframe poses (poses.js). Moving a
+// Pose a keyframe with joint sliders, where the spec has keyframe poses or pose constraints
+// (poses.js; the constraints panel picks one with choose(path)). Moving a
 // slider previews the pose in the scene (when the server describes the model's joints:
 // kinematics.js); releasing it commits one command that sets that coordinate in the spec, and
 // the task is solved again.
@@ -79,6 +80,16 @@ export function createPosePanel(el, { viewport, onCommit }) {
       poses = findPoses(model, spec);
       if (sliding) stale = true; else draw();
     },
+    // Show the sliders of the pose at this spec path (a pose constraint's "constraints.2.q").
+    choose(path) {
+      const i = poses.findIndex((p) => p.path === path);
+      if (i < 0 || i === chosen) return i >= 0;
+      chosen = i;
+      viewport.setPosePreview?.(null);
+      if (!sliding) draw();
+      return true;
+    },
     get poses() { return poses; },
+    get chosen() { return poses[chosen]?.path ?? null; },
   };
 }
