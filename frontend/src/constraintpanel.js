@@ -151,7 +151,8 @@ export function createConstraintPanel(el, { bus, viewport, handles, poses, getSp
       edit(withConstraint(spec.constraints, c), `add ${c.name}`, c.name);
       seek(c.at);
     } else if (mode === 'obstacle') {
-      const at = ray.intersectPlane(new THREE.Plane(new THREE.Vector3(0, 1, 0), 0), new THREE.Vector3());
+      const floor = viewport.scene.getObjectByName('ground')?.position.y ?? 0; // the floor as drawn (lowered under a figure below y = 0)
+      const at = ray.intersectPlane(new THREE.Plane(new THREE.Vector3(0, 1, 0), -floor), new THREE.Vector3());
       if (!at) { message = 'Not on the floor: click lower in the view (Esc cancels).'; draw(); return; }
       const c = obstacleConstraint(schema, { spec, x: at.x });
       mode = null;

@@ -2,9 +2,12 @@
 // as JSON, so tests/browser/test_frontend_logic.py can compare them with the server's code.
 //   node page_logic.mjs unpack MOTION.packed          -> the Motion the page reads
 //   node page_logic.mjs poses MODEL.json SAMPLES.json -> [{body: {position, quaternion}}] per q
+//   node page_logic.mjs constraints SCHEMA.json SPEC.json MOTION.json -> the constraints the panel places
 import { readFileSync } from 'node:fs';
 import { unpackMotion } from '../../frontend/src/packed.js';
 import { bodyPoses, coordinateNames } from '../../frontend/src/kinematics.js';
+import { formModel } from '../../frontend/src/schemaform.js';
+import { constraintSchema, obstacleConstraint, pointConstraint, poseConstraint } from '../../frontend/src/constraintedit.js';
 
 const [command, ...files] = process.argv.slice(2);
 if (command === 'unpack') {
@@ -15,6 +18,15 @@ if (command === 'unpack') {
   const samples = JSON.parse(readFileSync(files[1], 'utf8'));
   const names = coordinateNames(model);
   process.stdout.write(JSON.stringify({ names, poses: samples.map((q) => bodyPoses(model, Object.fromEntries(names.map((n, i) => [n, q[i]])))) }));
+} else if (command === 'constraints') {
+  const [schema, spec, motion] = files.map((f) => JSON.parse(readFileSync(f, 'utf8')));
+  const shapes = constraintSchema(formModel(schema));
+  const [body] = Object.keys(motion.bodies);
+  process.stdout.write(JSON.stringify({
+    pose: poseConstraint(shapes, { spec, motion, time: 0.52 }),
+    point: pointConstraint(shapes, { spec, motion, time: 0.52, body, offset: [0.01, -0.02, 0.03], world: [0.1, 0.2, 0.3] }),
+    obstacle: obstacleConstraint(shapes, { spec, x: 0.4 }),
+  }));
 } else {
   process.stderr.write(`unknown command ${command}\n`);
   process.exit(2);

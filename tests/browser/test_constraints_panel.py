@@ -12,8 +12,9 @@ from studio_page import solve_in_page, state, unexpected, wait_for_new_motion
 
 # Small: 20 steps of a 1 m pendulum swung up in 2 s (a knot every 0.1 s).
 SWING_UP = {"kind": "spacetime", "model": "pendulum", "phases": [{"name": "swing", "steps": 20, "duration": 2.0}],
-            "constraints": [{"type": "pose", "name": "hanging", "at": "start", "q": {"hinge": 0.0}, "v": {"hinge": 0.0}},
-                            {"type": "pose", "name": "up", "at": "end", "q": {"hinge": 3.14159}, "v": {"hinge": 0.0}}]}
+            "constraints": [
+                {"type": "pose", "name": "hanging", "at": "start", "q": {"hinge": 0.0}, "v": {"hinge": 0.0}},
+                {"type": "pose", "name": "up", "at": "end", "q": {"hinge": 3.14159}, "v": {"hinge": 0.0}}]}
 T = 1.0
 ROWS = "#constraints .constraint-row"
 RACE = ("409",)  # a superseded job that had just finished answers its cancel with 409

@@ -101,3 +101,38 @@ def test_the_page_preloads_every_module_it_starts_with():
     assert {p for p in preloaded if p.startswith("/src/")} == sources
     for href in preloaded:
         assert (FRONTEND / href.lstrip("/")).is_file(), href
+
+
+@pytest.mark.parametrize("name", ["pendulum", "hopper"])
+def test_the_constraints_the_panel_places_are_valid_to_the_server(node, tmp_path, name):
+    """The constraints panel builds a pose, a point target and an obstacle from the server's own spec
+    schema (GET /api/tasks serves model_json_schema()); the server's validation takes all three, and
+    each holds what the panel says: the figure's whole pose at the nearest knot, the body point clicked
+    on the axes it moves along."""
+    from physanim.tasks.spacetime import SpacetimeSpec
+
+    model = load_model(name)
+    names = model.coordinate_names()
+    times = np.linspace(0.0, 1.0, 11)
+    rng = np.random.default_rng(3)
+    q = np.array([random_configuration(model, rng) for _ in range(2)])
+    samples = q[0] + np.outer(times, q[1] - q[0])  # a straight line between two configurations
+    poses = body_poses(model, samples)
+    motion = {"kind": "spacetime", "times": times.tolist(),
+              "coordinates": {n: samples[:, i].tolist() for i, n in enumerate(names)},
+              "bodies": {b: {"position": p.tolist(), "quaternion": r.tolist()} for b, (p, r) in poses.items()}}
+    start = {n: float(samples[0, i]) for i, n in enumerate(names)}
+    spec = {"kind": "spacetime", "model": name, "phases": [{"name": "all", "steps": 10, "duration": 1.0}],
+            "constraints": [{"type": "pose", "at": "start", "q": start}]}
+    for k, data in enumerate((SpacetimeSpec.model_json_schema(), spec, motion)):
+        (tmp_path / f"{k}.json").write_text(json.dumps(data))
+    placed = run_page(node, "constraints", *(str(tmp_path / f"{k}.json") for k in range(3)))
+    checked = SpacetimeSpec.model_validate({**spec, "constraints": [*spec["constraints"], *placed.values()]})
+    pose, point, obstacle = checked.constraints[1:]
+    assert pose.at == 0.5 and list(pose.q) == names  # 0.52 s: the knot at 0.5 s
+    assert np.allclose(list(pose.q.values()), samples[5], atol=1e-4)
+    assert point.body == next(iter(motion["bodies"])) and point.point == (0.01, -0.02, 0.03) and point.at == 0.5
+    assert set(point.position) <= {"x", "y", "z"} and point.position
+    if model.planar:
+        assert "z" not in point.position  # a planar figure's point never leaves its plane
+    assert (obstacle.x_min, obstacle.x_max, obstacle.height) == (0.3, 0.5, 0.1)
