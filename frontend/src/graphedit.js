@@ -130,3 +130,250 @@ export async function loadPreset(name, cache, fetchFn = fetch) {
   cache.set(name, body);
   return body;
 }
+
+// --- the graph's structure: states, transitions and laws added, removed, renamed -------------
+// Each edit returns {spec, label} (the new spec, the command's name), or throws a Refusal that
+// says in words why the result would not be a graph the server runs (it checks the rest, with
+// a 422 naming the field).
+
+export class Refusal extends Error {}
+
+export const STATE_NAME = /^[A-Za-z_][A-Za-z_0-9]*$/;
+const MAX = { states: 64, laws: 64, transitions: 32 }; // as the server's schema bounds them
+
+// The spec with its graph as data (a preset expanded) and a copy of that graph to change.
+function editable(spec, preset) {
+  let expanded;
+  try { expanded = expandGraph(spec, preset); } catch (err) { throw new Refusal(err.message); }
+  const graph = structuredClone(expanded.graph);
+  if (!graph || typeof graph !== 'object' || !Array.isArray(graph.states)) throw new Refusal('the spec has no graph to edit');
+  return { spec: { ...expanded, graph }, graph };
+}
+
+function stateOf(graph, name) {
+  const state = graph.states.find((s) => s.name === name);
+  if (!state) throw new Refusal(`the graph has no state ${name}`);
+  state.laws ??= [];
+  state.transitions ??= [];
+  return state;
+}
+
+// The state at t = 0: the spec's initial_state, else the graph's initial, else its first.
+export function initialState(spec, graph) {
+  return spec?.initial_state ?? graph?.initial ?? graph?.states?.[0]?.name ?? null;
+}
+
+// A state name the graph does not have yet: base, base_2, base_3, ...
+export function freshName(graph, base = 'state') {
+  const taken = new Set((graph?.states ?? []).map((s) => s.name));
+  if (!taken.has(base)) return base;
+  for (let k = 2; ; k += 1) if (!taken.has(`${base}_${k}`)) return `${base}_${k}`;
+}
+
+function checkName(graph, name, except = null) {
+  if (!name) throw new Refusal('a state needs a name');
+  if (name.length > 64 || !STATE_NAME.test(name)) {
+    throw new Refusal(`"${name}" is not a state name: a letter or _ first, then letters, digits or _ (at most 64)`);
+  }
+  if (name !== except && graph.states.some((s) => s.name === name)) throw new Refusal(`there is a state ${name} already`);
+}
+
+// A new state, with no laws (every joint limp) and no transitions out, at the end of the list.
+export function addState(spec, preset, name = '') {
+  const { spec: out, graph } = editable(spec, preset);
+  const wanted = String(name ?? '').trim() || freshName(graph);
+  checkName(graph, wanted);
+  if (graph.states.length >= MAX.states) throw new Refusal(`a graph has at most ${MAX.states} states`);
+  graph.states.push({ name: wanted, laws: [], transitions: [] });
+  return { spec: out, label: `add state ${wanted}`, name: wanted };
+}
+
+// The state and every transition into it; refused for the state the run starts in (and the only one).
+export function removeState(spec, preset, name) {
+  const { spec: out, graph } = editable(spec, preset);
+  stateOf(graph, name);
+  if (graph.states.length === 1) throw new Refusal(`${name} is the graph's only state: a graph has at least one`);
+  if (initialState(out, graph) === name) {
+    throw new Refusal(`${name} is the initial state (the run starts in it): make another state initial first`);
+  }
+  graph.states = graph.states.filter((s) => s.name !== name);
+  let cut = 0;
+  for (const s of graph.states) {
+    const kept = (s.transitions ?? []).filter((t) => t.to !== name);
+    cut += (s.transitions ?? []).length - kept.length;
+    s.transitions = kept;
+  }
+  const also = cut ? ` and ${cut} transition${cut === 1 ? '' : 's'} into it` : '';
+  return { spec: out, label: `remove state ${name}${also}`, removedTransitions: cut };
+}
+
+// The state renamed, and every transition to it, the graph's initial and the spec's initial_state with it.
+export function renameState(spec, preset, from, to) {
+  const { spec: out, graph } = editable(spec, preset);
+  const state = stateOf(graph, from);
+  const name = String(to ?? '').trim();
+  if (name === from) throw new Refusal(`the state is called ${from} already`);
+  checkName(graph, name, from);
+  state.name = name;
+  for (const s of graph.states) for (const t of s.transitions ?? []) if (t.to === from) t.to = name;
+  if (graph.initial === from) graph.initial = name;
+  if (out.initial_state === from) out.initial_state = name;
+  return { spec: out, label: `rename state ${from} to ${name}`, name };
+}
+
+// The state the run starts in: the spec's initial_state when it gives one, else the graph's.
+export function makeInitial(spec, preset, name) {
+  const { spec: out, graph } = editable(spec, preset);
+  stateOf(graph, name);
+  if (initialState(out, graph) === name) throw new Refusal(`${name} is the initial state already`);
+  if (out.initial_state != null) out.initial_state = name; else graph.initial = name;
+  return { spec: out, label: `start in ${name}` };
+}
+
+// A transition from `from` to `to` when `condition` holds (the house's expression language,
+// checked by the server): tried after the state's others, or before them with first.
+export function addTransition(spec, preset, from, to, condition, { first = false } = {}) {
+  const { spec: out, graph } = editable(spec, preset);
+  const state = stateOf(graph, from);
+  if (!to || !graph.states.some((s) => s.name === to)) {
+    throw new Refusal(`a transition to nothing: ${to ? `${to} is not a state` : 'pick the state it goes to'}; states: ${graph.states.map((s) => s.name).join(', ')}`);
+  }
+  const cond = String(condition ?? '').trim();
+  if (!cond) throw new Refusal(`a transition ${from} → ${to} needs a condition, e.g. time >= 0.2 or contact(foot)`);
+  if (cond.length > 500) throw new Refusal('a condition has at most 500 characters');
+  if (state.transitions.length >= MAX.transitions) throw new Refusal(`a state has at most ${MAX.transitions} transitions`);
+  const t = { to, condition: cond };
+  if (first) state.transitions.unshift(t); else state.transitions.push(t);
+  return { spec: out, label: `add transition ${from} → ${to}`, index: first ? 0 : state.transitions.length - 1 };
+}
+
+// The k-th transition out of a state.
+export function removeTransition(spec, preset, from, k) {
+  const { spec: out, graph } = editable(spec, preset);
+  const state = stateOf(graph, from);
+  const t = state.transitions[k];
+  if (!t) throw new Refusal(`${from} has no transition ${k + 1}`);
+  state.transitions.splice(k, 1);
+  return { spec: out, label: `remove transition ${from} → ${t.to}` };
+}
+
+export function addLaw(spec, preset, stateName, law) {
+  const { spec: out, graph } = editable(spec, preset);
+  const state = stateOf(graph, stateName);
+  if (!law?.type) throw new Refusal('pick the type of law to add');
+  if (state.laws.length >= MAX.laws) throw new Refusal(`a state has at most ${MAX.laws} laws`);
+  state.laws.push(structuredClone(law));
+  return { spec: out, label: `add ${lawTitle(law)} in ${stateName}`, index: state.laws.length - 1 };
+}
+
+export function removeLaw(spec, preset, stateName, j) {
+  const { spec: out, graph } = editable(spec, preset);
+  const state = stateOf(graph, stateName);
+  const law = state.laws[j];
+  if (!law) throw new Refusal(`${stateName} has no law ${j + 1}`);
+  state.laws.splice(j, 1);
+  return { spec: out, label: `remove ${lawTitle(law)} from ${stateName}` };
+}
+
+// --- new laws from the server's schema --------------------------------------------------------
+// The law types a state may hold are the schema's (State.laws, a union keyed by `type`); a new
+// law gets every number its schema gives a default for (so its editor shows them), 0 for a
+// required number without one, and for its required names (joint, body, foot) the model's.
+
+// Which of the model's names a law's name field takes. The schema says only "a string" here;
+// the server checks it against the model (schema.py's Joint, BallJoint, BodyName, Point).
+const BALL_LAWS = new Set(['ball_pd', 'attitude_3d', 'foot_placement_3d']);
+export function nameKind(type, key) {
+  if (key === 'joint') return BALL_LAWS.has(type) ? 'ball' : 'joint';
+  if (key === 'body' || key === 'reference') return 'body';
+  if (key === 'foot') return 'point';
+  return null;
+}
+
+// What a model's names are, as the server's model_names (schema.py) reads them: actuated 1-DOF
+// joints, actuated ball joints (all three axes), contact points, bodies and each joint's parent body.
+export function modelNames(model) {
+  const bodies = model?.bodies ?? [];
+  const actuators = model?.actuators ?? [];
+  const actuated = new Set(actuators.map((a) => a.joint));
+  const axes = new Set(actuators.map((a) => `${a.joint}:${a.dof ?? 0}`));
+  const jointName = (b) => b.joint?.name ?? b.name;
+  const oneDof = (b) => ['revolute', 'prismatic'].includes(b.joint?.type);
+  return {
+    joint: bodies.filter((b) => oneDof(b) && actuated.has(jointName(b))).map(jointName),
+    ball: bodies.filter((b) => b.joint?.type === 'ball' && [0, 1, 2].every((k) => axes.has(`${jointName(b)}:${k}`))).map(jointName),
+    point: bodies.flatMap((b) => (b.contacts ?? []).map((c) => c.name)),
+    body: bodies.map((b) => b.name),
+    parent: Object.fromEntries(bodies.filter((b) => b.parent != null).map((b) => [jointName(b), b.parent])),
+  };
+}
+
+// Without the model at hand: the names the graph's own laws and conditions use.
+export function namesInGraph(graph) {
+  const out = { joint: new Set(), ball: new Set(), point: new Set(), body: new Set(), parent: {} };
+  for (const s of graph?.states ?? []) {
+    for (const law of s.laws ?? []) {
+      for (const key of ['joint', 'body', 'foot']) {
+        const kind = nameKind(law.type, key);
+        if (typeof law[key] === 'string' && kind) out[kind].add(law[key]);
+      }
+      if (law.balance?.reference) out.body.add(law.balance.reference);
+      if (law.body && law.joint) out.parent[law.joint] = law.body;
+    }
+    for (const t of s.transitions ?? []) {
+      for (const m of String(t.condition ?? '').matchAll(/\b(contact|force|px|pvx|height|pz|pvz)\(\s*([A-Za-z_][A-Za-z_0-9.]*)\s*\)/g)) out.point.add(m[2]);
+    }
+  }
+  return { joint: [...out.joint], ball: [...out.ball], point: [...out.point], body: [...out.body], parent: out.parent };
+}
+
+const refName = (ref) => String(ref ?? '').split('/').pop();
+const isNumberish = (p) => p?.type === 'number' || p?.type === 'integer'
+  || (Array.isArray(p?.anyOf) && p.anyOf.some((a) => a.type === 'number'));
+
+// The law types of the spec schema (a control_graph task's spec_schema), in its order, each
+// {type, title, description, law, missing}: the new law it makes for a state holding `laws`,
+// or `missing`, the words saying which name the model lacks for it (a planar model has no ball joints).
+export function lawChoices(schema, names, laws = []) {
+  const defs = schema?.$defs ?? {};
+  const items = defs.State?.properties?.laws?.items;
+  const order = (items?.oneOf ?? []).map((o) => refName(o.$ref));
+  const rank = (ref) => { const i = order.indexOf(refName(ref)); return i < 0 ? order.length : i; };
+  const mapping = Object.entries(items?.discriminator?.mapping ?? {}).sort(([, a], [, b]) => rank(a) - rank(b));
+  const driven = new Set(laws.map((l) => l.joint));
+  return mapping.map(([type, ref]) => {
+    const def = defs[refName(ref)] ?? {};
+    const required = new Set(def.required ?? []);
+    const law = { type };
+    let missing = null;
+    const props = Object.entries(def.properties ?? {});
+    props.sort(([a], [b]) => (b === 'joint') - (a === 'joint')); // the joint first: an attitude's body is its parent
+    for (const [key, prop] of props) {
+      if (key === 'type') continue;
+      const kind = nameKind(type, key);
+      if (kind) {
+        if (!required.has(key)) continue;
+        let pool = names?.[kind] ?? [];
+        if (key === 'body' && law.joint && names?.parent?.[law.joint]) pool = [names.parent[law.joint], ...pool];
+        if (key === 'joint' && 'body' in (def.properties ?? {})) pool = pool.filter((j) => names?.parent?.[j]);
+        const pick = pool.find((n) => key !== 'joint' || !driven.has(n)) ?? pool[0];
+        if (pick === undefined) { missing ??= `the model has no ${{ joint: 'actuated joint', ball: 'actuated ball joint', point: 'contact point', body: 'body' }[kind]} for its ${key}`; continue; }
+        law[key] = pick;
+      } else if (isNumberish(prop)) {
+        if (typeof prop.default === 'number') law[key] = prop.default;
+        else if (required.has(key)) law[key] = 0;
+      }
+    }
+    // joint before body in the law's text, as the presets write them
+    const ordered = law.body !== undefined ? { type, body: law.body, ...law } : law;
+    return { type, title: def.title ?? type, description: def.description ?? '', law: ordered, missing };
+  });
+}
+
+// The names a law's name field may take: the model's of its kind (the current one first if it is not among them).
+export function nameChoices(names, type, key, current) {
+  const kind = nameKind(type, key);
+  const pool = kind ? [...(names?.[kind] ?? [])] : [];
+  if (current !== undefined && !pool.includes(current)) pool.unshift(current);
+  return pool;
+}

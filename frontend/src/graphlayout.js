@@ -58,11 +58,23 @@ function arrow(src, dst, rank) {
   const p0 = exitPoint(src, c);
   const p2 = exitPoint(dst, c, 5); // room for the arrowhead
   // The label sits beside the curve's middle, on the outside of the bend.
-  const apex = { x: 0.25 * p0.x + 0.5 * c.x + 0.25 * p2.x, y: 0.25 * p0.y + 0.5 * c.y + 0.25 * p2.y };
+  // Where else it may go when that spot is taken (by a box or another label): further out, or
+  // further along the curve towards either end.
+  const at = (t) => ({
+    x: (1 - t) ** 2 * p0.x + 2 * (1 - t) * t * c.x + t ** 2 * p2.x,
+    y: (1 - t) ** 2 * p0.y + 2 * (1 - t) * t * c.y + t ** 2 * p2.y,
+  });
+  const spots = [];
+  for (const out of [9, 17, 26]) {
+    for (const t of [0.5, 0.38, 0.62, 0.28, 0.72]) {
+      const p = at(t);
+      spots.push({ x: p.x + left.x * out, y: p.y + left.y * out + 3 });
+    }
+  }
   return {
     d: `M${f(p0.x)},${f(p0.y)} Q${f(c.x)},${f(c.y)} ${f(p2.x)},${f(p2.y)}`,
     start: p0, end: p2,
-    label: { x: apex.x + left.x * 9, y: apex.y + left.y * 9 + 3 },
+    label: spots[0], spots,
   };
 }
 
@@ -79,11 +91,54 @@ function selfLoop(node, centre, rank) {
   const c1 = { x: out(reach).x + side.x * 30, y: out(reach).y + side.y * 30 };
   const c2 = { x: out(reach).x - side.x * 30, y: out(reach).y - side.y * 30 };
   const tip = out(Math.max(node.w, node.h) / 2 + reach * 0.8);
+  const spots = [8, 16, 26, 38].map((k) => ({ x: tip.x + ux * k, y: tip.y + uy * k + 3 }));
   return {
     d: `M${f(s.x)},${f(s.y)} C${f(c1.x)},${f(c1.y)} ${f(c2.x)},${f(c2.y)} ${f(e.x)},${f(e.y)}`,
     start: s, end: e,
-    label: { x: tip.x + ux * 8, y: tip.y + uy * 8 + 3 },
+    label: spots[0], spots,
   };
+}
+
+// The box a label's text takes (x: its middle, y: its baseline), as boxesOverlap reads boxes.
+export function labelBox(label) {
+  return { x: label.x, y: label.y - 3, w: LABEL_CHAR * String(label.text ?? '').length, h: 14 };
+}
+
+// Each label at its first spot that no state's box and no label placed before it covers; when
+// every spot of some label is covered, the number of labels left covered (the caller then
+// spreads the states further apart).
+function placeLabels(nodes, laid) {
+  const placed = [];
+  let covered = 0;
+  for (const e of laid) {
+    if (!e.d) continue;
+    const free = (p) => {
+      const box = labelBox({ ...p, text: e.label.text });
+      return !nodes.some((n) => boxesOverlap(box, n, 2)) && !placed.some((b) => boxesOverlap(box, b, 1));
+    };
+    const spot = e.spots.find(free);
+    if (!spot) covered += 1;
+    e.label = { ...(spot ?? e.spots[0]), text: e.label.text };
+    placed.push(labelBox(e.label));
+  }
+  return covered;
+}
+
+function arrows(nodes, edges) {
+  const byName = new Map(nodes.map((n) => [n.name, n]));
+  const centre = { x: 0, y: 0 };
+  const seen = new Map(); // "a>b" -> arrows already drawn a -> b (the next bends further)
+  return edges.map((e, index) => {
+    const src = byName.get(e.source);
+    const dst = byName.get(e.target);
+    const key = `${e.source}>${e.target}`;
+    const rank = seen.get(key) ?? 0;
+    seen.set(key, rank + 1);
+    const text = shortLabel(e.condition);
+    if (!src || !dst) return { index, ...e, d: '', start: null, end: null, label: { x: 0, y: 0, text } };
+    const geom = src === dst ? selfLoop(src, centre, rank) : arrow(src, dst, rank);
+    return { index, source: e.source, target: e.target, condition: e.condition, ...geom, label: { ...geom.label, text } };
+  });
 }
 
 // states: [name]; edges: [{source, target, condition}] (a Motion's `graph`). Returns nodes
@@ -98,21 +153,15 @@ export function layoutGraph(states, edges = []) {
   const crowded = (ns) => ns.some((a, i) => ns.some((b, j) => j > i && boxesOverlap(a, b, GAP)));
   while (names.length > 1 && crowded(nodes) && radius < 2000) { radius += 5; nodes = circle(names, radius); }
   radius += 20; // air for the arrows' labels between neighbours
-  nodes = circle(names, radius);
-  const byName = new Map(nodes.map((n) => [n.name, n]));
-  const centre = { x: 0, y: 0 };
-  const seen = new Map(); // "a>b" -> arrows already drawn a -> b (the next bends further)
-  const laid = edges.map((e, index) => {
-    const src = byName.get(e.source);
-    const dst = byName.get(e.target);
-    const key = `${e.source}>${e.target}`;
-    const rank = seen.get(key) ?? 0;
-    seen.set(key, rank + 1);
-    const text = shortLabel(e.condition);
-    if (!src || !dst) return { index, ...e, d: '', start: null, end: null, label: { x: 0, y: 0, text } };
-    const geom = src === dst ? selfLoop(src, centre, rank) : arrow(src, dst, rank);
-    return { index, source: e.source, target: e.target, condition: e.condition, ...geom, label: { ...geom.label, text } };
-  });
+  // Then wider still while some arrow's label finds no spot clear of the boxes and the other
+  // labels (a state or an arrow added to a graph moves every state, but keeps them legible).
+  let laid;
+  for (let tries = 0; ; tries += 1) {
+    nodes = circle(names, radius);
+    laid = arrows(nodes, edges);
+    if (placeLabels(nodes, laid) === 0 || names.length < 2 || tries >= 12) break;
+    radius += 12;
+  }
   // Bounds: the boxes, the arrows' bends (their labels lie beyond them) and the labels' text.
   let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
   const grow = (x, y) => { x0 = Math.min(x0, x); y0 = Math.min(y0, y); x1 = Math.max(x1, x); y1 = Math.max(y1, y); };
@@ -124,6 +173,7 @@ export function layoutGraph(states, edges = []) {
     grow(e.label.x + half, e.label.y + 4);
   }
   const pad = 8;
+  for (const e of laid) delete e.spots;
   return {
     nodes, edges: laid, radius,
     viewBox: [f(x0 - pad), f(y0 - pad), f(x1 - x0 + 2 * pad), f(y1 - y0 + 2 * pad)],
