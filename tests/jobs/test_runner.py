@@ -111,10 +111,10 @@ def test_progress_is_written_beside_the_solver_in_order_before_the_status(store:
     real_add = store.add_progress
     writes: list[int] = []
 
-    def slow_add(job_id: str, progress) -> None:  # noqa: ANN001
+    def slow_add(job_id: str, progress, **iterate) -> None:  # noqa: ANN001, ANN003
         time.sleep(0.02)
         writes.append(len(progress) if isinstance(progress, list) else 1)
-        real_add(job_id, progress)
+        real_add(job_id, progress, **iterate)
 
     monkeypatch.setattr(store, "add_progress", slow_add)
     spent: list[float] = []

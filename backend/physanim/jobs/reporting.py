@@ -5,6 +5,9 @@ A solver reports every iteration, and a report written in the solver's own call 
 progress to a thread, which writes whatever has gathered since its last write in one transaction, so the
 solver goes on at once and a burst of reports costs one write. `close` writes what is left and waits: the
 runner calls it before the job's final status, so every progress event precedes the status event.
+
+A progress that carries the solver's current iterate (a spacetime solve's, every few iterations) hands it
+over too; only the latest one gathered is written (the store keeps one per job, while it runs).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ class ProgressWriter:
     def __init__(self, store: JobStore, job_id: str):
         self.store, self.job_id = store, job_id
         self._pending: list[dict[str, Any]] = []
+        self._iterate: dict[str, Any] | None = None
         self._ready = threading.Condition()
         self._closed = False
         self._thread = threading.Thread(target=self._run, name=f"progress-{job_id[:8]}", daemon=True)
@@ -33,6 +37,8 @@ class ProgressWriter:
     def report(self, progress: Progress) -> None:
         with self._ready:
             self._pending.append(progress.as_dict())
+            if progress.iterate is not None:
+                self._iterate = progress.iterate
             self._ready.notify()
 
     def close(self) -> None:
@@ -48,10 +54,11 @@ class ProgressWriter:
                 while not self._pending and not self._closed:
                     self._ready.wait()
                 batch, self._pending = self._pending, []
+                iterate, self._iterate = self._iterate, None
                 closing = self._closed
             if batch:
                 try:
-                    self.store.add_progress(self.job_id, batch)
+                    self.store.add_progress(self.job_id, batch, iterate=iterate)
                 except Exception:  # the store away for a moment: progress is lost, the job goes on
                     log.warning("job %s: %d progress reports not written", self.job_id, len(batch), exc_info=True)
             if closing:

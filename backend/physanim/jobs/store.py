@@ -1,5 +1,9 @@
 """The job store: jobs, their progress events and their results, through SQLAlchemy.
 
+A running spacetime job also keeps its solver's latest iterate, as one `iterate` event that each newer one
+replaces (older ones are deleted in the same transaction) and that the job's final status deletes: the
+streams show the motion taking shape, and the store holds at most one iterate per running job.
+
 SQLite in WAL mode for the embedded engine (several processes write: the server and each job's
 process); the same code runs on PostgreSQL. Every state change is one UPDATE guarded by the
 expected current status, so two writers never both win a transition.
@@ -23,6 +27,7 @@ from sqlalchemy import (
     String,
     Text,
     create_engine,
+    delete,
     event,
     func,
     insert,
@@ -310,6 +315,7 @@ class JobStore:
             if motion_json is not None:
                 s.merge(ResultRow(job_id=job_id, motion=motion_json, warm_start=warm_start_json))
             s.add(EventRow(job_id=job_id, type="status", data={"status": status}))
+            s.execute(delete(EventRow).where(EventRow.job_id == job_id, EventRow.type == "iterate"))
             self.announcer.during(s.connection(), job_id)
         self.announcer.after(job_id)
         return True
@@ -326,8 +332,10 @@ class JobStore:
                                 cancel_requested=False)
 
     # -- progress and results
-    def add_progress(self, job_id: str, progress: dict[str, Any] | list[dict[str, Any]]) -> None:
-        """One progress report, or several in order (one transaction: a batch costs about what one does)."""
+    def add_progress(self, job_id: str, progress: dict[str, Any] | list[dict[str, Any]], *,
+                     iterate: dict[str, Any] | None = None) -> None:
+        """One progress report, or several in order (one transaction: a batch costs about what one does); with
+        `iterate`, the solver's current iterate, after them, in place of the one written before."""
         reports = progress if isinstance(progress, list) else [progress]
         if not reports:
             return
@@ -341,6 +349,9 @@ class JobStore:
             if done.rowcount != 1:
                 return
             connection.execute(insert(EventRow), [{"job_id": job_id, "type": "progress", "data": r} for r in reports])
+            if iterate is not None:
+                connection.execute(delete(EventRow).where(EventRow.job_id == job_id, EventRow.type == "iterate"))
+                connection.execute(insert(EventRow).values(job_id=job_id, type="iterate", data=iterate))
             self.announcer.during(connection, job_id)
         self.announcer.after(job_id)
 

@@ -4,18 +4,25 @@ CasADi swallows exceptions and signals raised inside callbacks, so stopping work
 allows it: the iteration callback returns nonzero and IPOPT ends with User_Requested_Stop.
 
 Each iteration reports the objective, the primal infeasibility (largest constraint violation) and,
-in the message, IPOPT's own dual infeasibility (scaled, as IPOPT prints it).
+in the message, IPOPT's own dual infeasibility (scaled, as IPOPT prints it). Given a `sample` function
+(x -> the motion it describes), the iterations an IterateGate picks also carry the current iterate
+(Progress.iterate), for a job to stream while it solves.
 """
 
+import logging
 import time
+from collections.abc import Callable
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from physanim.motion import SolverStatus
-from physanim.progress import Progress, ReportFn, StopFn, never_stop, no_report
+from physanim.progress import IterateGate, Progress, ReportFn, StopFn, never_stop, no_report
 from physanim.spacetime.nlp import NLP, SolveResult, bound_violation
+
+log = logging.getLogger(__name__)
+SampleFn = Callable[[np.ndarray], dict[str, Any] | None]  # primal x -> {"times", "coordinates"}, or None
 
 _STATUS: dict[str, SolverStatus] = {
     "Solve_Succeeded": "succeeded",
@@ -42,6 +49,8 @@ class _IterationCallback(ca.Callback):
         self.solver: ca.Function | None = None  # set once built: its stats() carry IPOPT's own figures
         self.report: ReportFn = no_report
         self.should_stop: StopFn = never_stop
+        self.sample: SampleFn | None = None
+        self.gate = IterateGate()
         self.iteration = 0
         self.construct("ipopt_iteration", {})
 
@@ -67,8 +76,16 @@ class _IterationCallback(ca.Callback):
         dual = float("nan")
         if self.solver is not None:
             dual = self.solver.stats().get("iterations", {}).get("inf_du", [dual])[-1]
+        iterate = None
+        if self.sample is not None and self.gate.due(self.iteration):
+            try:  # an exception raised here would end IPOPT's solve (CasADi cannot pass it through)
+                iterate = self.sample(np.asarray(arg[0]).ravel())
+            except Exception:
+                log.warning("iteration %d: the iterate could not be sampled", self.iteration, exc_info=True)
+            iterate = None if iterate is None else {"iteration": self.iteration, **iterate}
         self.report(Progress(iteration=self.iteration, objective=float(arg[1]), constraint_violation=violation,
-                             message=f"primal infeasibility {violation:.3e}, dual infeasibility {dual:.3e}"))
+                             message=f"primal infeasibility {violation:.3e}, dual infeasibility {dual:.3e}",
+                             iterate=iterate))
         self.iteration += 1
         return [1 if self.should_stop() else 0]
 
@@ -110,9 +127,13 @@ class IpoptSolver:
         ubg: np.ndarray | None = None,
         report: ReportFn = no_report,
         should_stop: StopFn = never_stop,
+        sample: SampleFn | None = None,
     ) -> SolveResult:
-        """lbg, ubg: other row bounds than the NLP's (a window drops the rows it cannot change)."""
+        """lbg, ubg: other row bounds than the NLP's (a window drops the rows it cannot change); sample: what an
+        iterate describes, for the report (nothing is sampled for a report nobody watches)."""
         self._callback.report, self._callback.should_stop = report, should_stop
+        self._callback.sample = None if report is no_report else sample
+        self._callback.gate = IterateGate()
         self._callback.iteration = 0
         args: dict[str, Any] = {"x0": x0, "p": p, "lbx": lbx, "ubx": ubx,
                                 "lbg": self.nlp.lbg if lbg is None else lbg,

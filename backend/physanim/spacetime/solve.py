@@ -1,6 +1,9 @@
 """Solving a declared problem: its transcription and solvers built once per structure, then
 solved with this problem's values (parameters and bounds), cold or warm-started.
 
+While IPOPT solves, a watched solve (a `report` given) reports its current iterate every few iterations
+(`iterate_sampler`: the sample times and coordinates the Motion will have, no forces), which a job streams.
+
 A warm start (WarmStart) is what an earlier solution of the same structure leaves: its primal
 and dual values seed IPOPT (warm_start_init_point; smaller bound pushes or a small initial
 barrier made it slower on the jump), so moving a target re-solves in fewer iterations. The job
@@ -24,7 +27,7 @@ from physanim.motion import ViolatedConstraint
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.spacetime.bounds import variable_bounds
 from physanim.spacetime.fatrop import FatropSolver, fatrop_refusal
-from physanim.spacetime.ipopt import IpoptSolver
+from physanim.spacetime.ipopt import IpoptSolver, SampleFn
 from physanim.spacetime.nlp import SolveResult, violated_constraints
 from physanim.spacetime.problem import Problem
 from physanim.spacetime.sqp import SeedSQP, SeedSQPError
@@ -228,12 +231,32 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
         x0 = np.clip(x0, lbx, ubx)
         result = ipopt.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, report=report, should_stop=should_stop,
                              lam_x0=np.asarray(warm_start.lam_x, float) if warm else None,
-                             lam_g0=np.asarray(warm_start.lam_g, float) if warm else None)
+                             lam_g0=np.asarray(warm_start.lam_g, float) if warm else None,
+                             sample=iterate_sampler(problem, tr, p))
     if fallback is not None:  # the time spent in both solvers
         result = replace(result, solver="ipopt (fatrop fallback)", return_status=f"{result.return_status}; {fallback}",
                          wall_time_s=result.wall_time_s + fast_s)
     return replace(_solution(problem, tr, replace(result, setup_s=setup), p, lbx, ubx, warm),
                    started_from_earlier=primal, fallback=fallback)
+
+
+def iterate_sampler(problem: Problem, tr: Transcribed, p: np.ndarray) -> SampleFn:
+    """x -> the motion an iterate describes: {"times": [...], "coordinates": {name: [...]}} at the samples the
+    Motion will have (each time once), rounded to 1e-6 s and 1e-5 (m or rad); None for a non-finite one."""
+    names = problem.model.coordinate_names()
+    repeats = np.array([tr.nodes[s].same_time_as_previous for s in tr.samples], dtype=bool)
+    keep = np.ones(repeats.size, dtype=bool)
+    keep[:-1] = ~repeats[1:]
+
+    def sample(x: np.ndarray) -> dict[str, Any] | None:
+        t, q = tr.trajectory(x, p)[:2]
+        t, q = np.asarray(t).ravel()[keep], np.asarray(q)[:, keep]
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q))):
+            return None
+        return {"times": np.round(t, 6).tolist(),
+                "coordinates": {name: np.round(q[k], 5).tolist() for k, name in enumerate(names)}}
+
+    return sample
 
 
 def _solution(problem: Problem, tr: Transcribed, result: SolveResult, p: np.ndarray, lbx: np.ndarray,

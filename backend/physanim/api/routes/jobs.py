@@ -31,6 +31,8 @@ UNAUTHORIZED = {**UNAVAILABLE, 401: {"model": ErrorPublic, "description": "no AP
                                                                          "or a key it does not know"}}
 POLL_S = 0.1  # without a listener (a store in memory), a stream reads the store this often
 KEEPALIVE_S = 15.0
+ITERATE_WORDS = ('`{"iteration", "times", "coordinates": {name: [...]}}`: the solver\'s current motion at the '
+                 "result's sample times, every few iterations; only the latest is kept, and none after the job")
 PRIORITY = ("interactive: a short job a person waits for; it starts before batch jobs, in slots of its own, and is "
             "stopped past PHYSANIM_INTERACTIVE_TIMEOUT_S (120 s). batch: no such limit. Default: interactive where "
             "the spec is surely short (a particle of at most 5000 steps), else batch")
@@ -110,16 +112,23 @@ def cancel_job(store: StoreDep, engine: EngineDep, who: PrincipalDep, job_id: st
 
 @router.get("/{job_id}/events", operation_id="jobs-events", responses={
     200: {"content": {"text/event-stream": {}}, "description": "a `job` event whenever an unfinished job's status "
-                                                                "changes (queued, running), `progress` events, then "
-                                                                "one `status` event"},
+                                                                "changes (queued, running), `progress` events, "
+                                                                "`iterate` events while a spacetime solve runs "
+                                                                f"({ITERATE_WORDS}), then one `status` event"},
     429: {"model": ErrorPublic, "description": "the owner holds as many open event streams as it may "
                                                "(PHYSANIM_MAX_EVENT_STREAMS); Retry-After says when to try again (s)"},
     **NOT_FOUND, **UNAUTHORIZED})
 async def job_events(request: Request, store: StoreDep, who: PrincipalDep, job_id: str,
                      last_event_id: str | None = Header(None)) -> StreamingResponse:
     """Server-sent events: `job` with the job when its status changes while it is unfinished (queued, then
-    running: a job builds its solver before its first progress), one `progress` per solver iteration, then
-    `status` with the final job. Pushed as they happen: the stream waits for word of a change
+    running: a job builds its solver before its first progress), one `progress` per solver iteration, while a
+    spacetime solve runs (kinds solved by IPOPT through spacetime/solve.py: spacetime, jump, transition...) an
+    `iterate` every few iterations, then `status` with the final job. An `iterate` is the solver's current
+    motion: `{"iteration": k, "times": [s, ...], "coordinates": {name: [value at each time, ...]}}`, at the
+    samples the result will have (each time once; m or rad, rounded to 1e-5), no forces. It is sent every
+    PHYSANIM_ITERATE_EVERY iterations (2), at most one per PHYSANIM_ITERATE_INTERVAL_S (0.2 s); the store
+    keeps only the latest while the job runs (a stream joining late gets that one), and none once it has
+    finished: the result replaces it. Pushed as they happen: the stream waits for word of a change
     (jobs/signals.py), it does not poll."""
     await run_in_threadpool(services.get_job, store, job_id, who)  # the stream is the owner's, checked once
     after = _event_id(last_event_id)
@@ -155,8 +164,8 @@ async def _event_stream(request: Request, store: StoreDep, job_id: str, after: i
             events = await run_in_threadpool(store.events_after, job_id, after)
             for event_id, kind, data in events:
                 after = event_id
-                if kind == "progress":
-                    yield f"id: {event_id}\nevent: progress\ndata: {json.dumps(data)}\n\n"
+                if kind in ("progress", "iterate"):
+                    yield f"id: {event_id}\nevent: {kind}\ndata: {json.dumps(data)}\n\n"
             if job.finished and len(events) < 500:
                 yield f"id: {after}\nevent: status\ndata: {JobPublic.of(job).model_dump_json()}\n\n"
                 return
