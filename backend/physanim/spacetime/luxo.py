@@ -44,7 +44,7 @@ from physanim.spacetime.motion import solution_motion
 from physanim.spacetime.problem import Problem
 from physanim.spacetime.solve import Solution
 from physanim.spacetime.transcription import Guess, TranscriptionName
-from physanim.spacetime.validity import resimulate, resimulate_phase
+from physanim.spacetime.validity import prepare_resimulation, resimulate, resimulate_phase
 
 _STRICT = ConfigDict(extra="forbid", allow_inf_nan=False)
 STAND = {"ankle": -0.4, "knee": 0.9, "neck": -0.5}  # rad: a lamp's rest pose, Z-shaped, head level
@@ -228,8 +228,11 @@ def jump_validity(solution: Solution, target_x: float) -> dict[str, float]:
 
 
 def prepare(spec: LuxoJump) -> None:
-    """Build the transcription and IPOPT for this jump's structure (target and limits are values)."""
-    engine.prepare(problem_of(spec), spec.transcription, "ipopt", spec.max_iterations)
+    """Build the transcription and IPOPT for this jump's structure (target and limits are values), and the
+    rollouts its validity check re-simulates with."""
+    problem = problem_of(spec)
+    engine.prepare(problem, spec.transcription, "ipopt", spec.max_iterations)
+    prepare_resimulation(problem.model)
 
 
 def solve_jump(spec: LuxoJump, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,

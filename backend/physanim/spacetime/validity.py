@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from physanim.simulation import Trajectory, simulate
+from physanim.models.schema import Model
+from physanim.simulation import Trajectory, open_loop_rollout, plant_of, simulate
 from physanim.spacetime.solve import Solution
 
 
@@ -62,6 +63,13 @@ def _fine_controls(solution: Solution, start: float, duration: float, dt: float)
     n = max(1, int(round(duration / dt)))
     midpoints = start + (np.arange(n) + 0.5) * dt  # zero-order hold with each step's middle value
     return controls_at(solution, midpoints), n
+
+
+def prepare_resimulation(model: Model) -> None:
+    """Build the compiled rollouts `resimulate` and `resimulate_phase` run (with the ground and without), so
+    that the process jobs fork from holds them and a job's validity check builds nothing."""
+    for contact in (True, False):
+        open_loop_rollout(plant_of(model, contact=contact))
 
 
 def resimulate(solution: Solution, *, refine: int = 10, contact: bool = True) -> Trajectory:

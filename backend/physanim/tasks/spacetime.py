@@ -31,7 +31,7 @@ from physanim.spacetime.refine import solve_refined
 from physanim.spacetime.solve import WarmStart
 from physanim.spacetime.transcription import Guess, SplineLayout, TranscriptionName, default_layout, structure_key
 from physanim.spacetime.transcription.bspline import BALL_AND_FREE
-from physanim.spacetime.validity import resimulate
+from physanim.spacetime.validity import prepare_resimulation, resimulate
 from physanim.tasks.base import Lookup, Solved, SpecBase, SpecReferenceError, TaskKind, with_examples
 
 
@@ -223,8 +223,10 @@ def _layout(spec: SpacetimeSpec) -> SplineLayout | None:
 
 
 def prepare(spec: SpacetimeSpec) -> None:
+    problem = spec.problem()
     if spec.refine is None:  # a refined solve builds each level's structure as it gets there
-        engine.prepare(spec.problem(), spec.transcription, spec.solver, spec.max_iterations, _layout(spec))
+        engine.prepare(problem, spec.transcription, spec.solver, spec.max_iterations, _layout(spec))
+    prepare_resimulation(problem.model)  # the validity check's replay
 
 
 def resolve(spec: SpacetimeSpec, lookup: Lookup) -> SpacetimeSpec:
