@@ -37,6 +37,11 @@ class LiveServer:
                 self.process.wait()
 
 
+# A start is 1-3 s on a quiet machine, but 28 s was seen at load 17 (imports, the zygote's first fork);
+# this bounds a server that never comes up, it measures nothing.
+START_S = 120.0
+
+
 def start_server(data_dir: Path, **env: str) -> LiveServer:
     port = free_port()
     environment = {**os.environ, "PHYSANIM_DATA_DIR": str(data_dir), **env}
@@ -46,7 +51,7 @@ def start_server(data_dir: Path, **env: str) -> LiveServer:
          "--host", "127.0.0.1", "--port", str(port)],
         cwd=REPO, env=environment, stdout=log, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 30
+    deadline = time.monotonic() + START_S
     while time.monotonic() < deadline:
         if process.poll() is not None:
             raise RuntimeError(f"server exited early: {(data_dir / f'server-{port}.log').read_text()[-2000:]}")
@@ -57,7 +62,7 @@ def start_server(data_dir: Path, **env: str) -> LiveServer:
             pass
         time.sleep(0.1)
     process.kill()
-    raise RuntimeError("server did not answer /api/health within 30 s")
+    raise RuntimeError(f"server did not answer /api/health within {START_S:g} s")
 
 
 def start_worker(env: dict[str, str], log_path: Path, *args: str) -> subprocess.Popen:
