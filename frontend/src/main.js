@@ -30,6 +30,7 @@ import { createGhostView } from './ghostview.js';
 import { createKeys } from './keys.js';
 import { createSideTabs } from './sidetabs.js';
 import { createSolvePause, sameMachine } from './solvepause.js';
+import { createIterateView } from './iterates.js';
 
 performance.mark('physanim-modules-loaded'); // every module fetched and evaluated (bench/studio_bench.py)
 const bus = createBus();
@@ -59,6 +60,8 @@ const windows = { onWindow: (w) => session.setWindow(w), canWindow: () => sessio
 const timeline = createTimeline($('timeline'), { bus, viewport, settings, onPhaseEdit: edit, onWindow: windows.onWindow, onWindowSolve: () => session.solveWindow() });
 const plots = createPlots($('plots'), {
   bus, settings, ...windows, onKeyframe: dropControlPoint, canKeyframe, onSeek: (t) => { timeline.pause(); timeline.setTime(t); },
+  // the curve editor: a point of a declared series moved, added or deleted is one command
+  getSpec: () => state.spec, schemaOf: (kind) => session.schemaOf(kind), onCurveEdit: ({ values, label }) => edit(values, label),
 });
 const sideTabs = createSideTabs(document.querySelector('.side'), { bus });
 const jobs = createJobsPanel($('jobs'), $('results'), { bus, onSolve: () => session.solveFromPanel(), onHold: (on) => session.setHold(on) });
@@ -127,6 +130,7 @@ bus.on('motion', ({ motion }) => {
   timeline.setMarks([...switchMarks(motion.graph), ...seamMarks(motion.seams), ...violationMarks(motion.violated_constraints)]);
 });
 const ghosts = createGhostView({ bus, viewport, settings });
+const iterates = createIterateView({ bus, viewport, api, state }); // a running solve's iterates, drawn live
 bus.on('time', (t) => { state.time = t; viewport.seek(t); });
 const skin = createSkin({ bus, viewport }); // after the seek above: it reads the nodes the player moved
 bus.on('playing', (p) => { state.playing = p; });
@@ -143,7 +147,7 @@ bus.on('stale', (on) => {
 const keys = createKeys({
   overlay: $('keys-overlay'),
   button: document.querySelector('[data-act=keys]'),
-  busy: () => handles.dragging || timeline.phaseStrip.dragging || plots.coordinates.marks.dragging,
+  busy: () => handles.dragging || timeline.phaseStrip.dragging || plots.coordinates.marks.dragging || plots.curves.marks.dragging,
   actions: {
     toggle: () => { if (!stale) timeline.toggle(); }, // nothing of the spec's kind to play
     step: (n) => timeline.step(n),
@@ -158,7 +162,7 @@ session.start();
 
 // A small hook for tests and the console. Screen points are CSS pixels in page coordinates.
 window.physanim = {
-  state, bus, commands, settings, viewport, session, jobHistory, graphView, networkView, skin, ghosts, plots, keys, sideTabs, timeline, constraints, poses,
+  state, bus, commands, settings, viewport, session, jobHistory, graphView, networkView, skin, ghosts, plots, keys, sideTabs, timeline, iterates, constraints, poses,
   project: (xyz) => viewport.project(xyz),
   gizmoArrow: (axis = 'X') => { const w = handles.gizmoArrowWorld(axis); return w && viewport.project(w); },
   handlePositions: () => handles.positions(),

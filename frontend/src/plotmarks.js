@@ -4,19 +4,25 @@
 // preview while shift+dragging), and, on the coordinate plot of a control-point solution, the
 // chosen coordinate's control points and control polygon. A control point is dragged
 // vertically; its release is one call of onKeyframe (the page turns it into one spec edit).
+// On the curve editor's plot, the points of a series of the spec (curveedit.js): a point is
+// dragged in time and value, a double-click on the plot adds one, a right-click on a point or
+// Delete with one selected deletes it; each is one call of onCurve({type, index, time, value}).
 // Positions come from the chart's scales, redrawn on uPlot's `draw` hook (new data, resize).
+
+import { clampTime } from './curveedit.js';
 
 const SVG = 'http://www.w3.org/2000/svg';
 const esc = (s) => String(s ?? '').replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
 const MOVED_PX = 2; // a press that moves less is a click, not a drag
 
-export function createPlotMarks({ onKeyframe = () => {} } = {}) {
+export function createPlotMarks({ onKeyframe = () => {}, onCurve = () => {} } = {}) {
   let chart = null;
   let layer = null;
   // seams: [{time, label}]; violations: [{time, title}]; window / preview: {t0, t1} | null;
-  // points: {coordinate, list, color, editable} | null
-  const marks = { seams: [], violations: [], window: null, preview: null, points: null };
+  // points: {coordinate, list, color, editable} | null; curve: {label, list: [{time, value}], color, selected} | null
+  const marks = { seams: [], violations: [], window: null, preview: null, points: null, curve: null };
   let drag = null; // {index, y0, value}
+  let cdrag = null; // a curve point being dragged: {index, x0, y0, time, value, moved}
 
   function attach(u) {
     chart = u;
@@ -28,6 +34,28 @@ export function createPlotMarks({ onKeyframe = () => {} } = {}) {
     layer.addEventListener('pointermove', movePoint);
     layer.addEventListener('pointerup', () => release(true));
     layer.addEventListener('pointercancel', () => release(false));
+    layer.addEventListener('pointerdown', pressCurve);
+    layer.addEventListener('pointermove', moveCurve);
+    layer.addEventListener('pointerup', () => releaseCurve(true));
+    layer.addEventListener('pointercancel', () => releaseCurve(false));
+    layer.addEventListener('contextmenu', (e) => {
+      const dot = e.target.closest?.('.curve-point');
+      if (!dot || !marks.curve) return;
+      e.preventDefault();
+      onCurve({ type: 'delete', index: Number(dot.dataset.index) });
+    });
+    u.over.tabIndex = -1; // focused by a press on a point, so Delete reaches it
+    u.over.addEventListener('dblclick', (e) => {
+      if (!marks.curve || e.target.closest?.('.curve-point')) return;
+      const r = u.over.getBoundingClientRect();
+      onCurve({ type: 'add', time: u.posToVal(e.clientX - r.left, 'x'), value: u.posToVal(e.clientY - r.top, 'y') });
+    });
+    u.over.addEventListener('keydown', (e) => {
+      if ((e.key === 'Delete' || e.key === 'Backspace') && marks.curve?.selected != null && !cdrag) {
+        e.preventDefault();
+        onCurve({ type: 'delete', index: marks.curve.selected });
+      }
+    });
     draw();
   }
 
@@ -50,7 +78,58 @@ export function createPlotMarks({ onKeyframe = () => {} } = {}) {
       const px = x(v.time);
       if (px >= -1 && px <= w + 1) html += `<div class="violation-line" style="left:${px}px" data-time="${v.time}" title="${esc(v.title)}"></div>`;
     }
-    layer.innerHTML = html + pointsSvg(w, h);
+    layer.innerHTML = html + pointsSvg(w, h) + curveSvg(w, h);
+  }
+
+  function curveSvg(w, h) {
+    const c = marks.curve;
+    if (!c || !c.list.length) return '';
+    const at = (i) => (cdrag && cdrag.index === i ? cdrag : c.list[i]);
+    const xy = c.list.map((_, i) => [x(at(i).time), y(at(i).value)]);
+    const dots = xy.map(([cx, cy], i) => `<circle class="curve-point${c.selected === i ? ' selected' : ''}${cdrag?.index === i ? ' dragging' : ''}" data-index="${i}" cx="${cx}" cy="${cy}" r="5">`
+      + `<title>${esc(c.label)} point ${i + 1}: t = ${at(i).time.toFixed(3)} s, ${at(i).value.toPrecision(4)} (drag to move; right-click or Delete removes)</title></circle>`).join('');
+    const d = cdrag && cdrag.moved ? at(cdrag.index) : null;
+    const readout = d ? `<text class="cp-readout" x="${Math.min(xy[cdrag.index][0] + 8, w - 110)}" y="${Math.max(xy[cdrag.index][1] - 8, 12)}">t ${d.time.toFixed(3)} s · ${d.value.toFixed(3)}</text>` : '';
+    return `<svg class="cp-layer curve-layer" xmlns="${SVG}" width="${w}" height="${h}" style="--cp-color:${esc(c.color)}">`
+      + `<polyline class="curve-line" points="${xy.map((q) => q.join(',')).join(' ')}"></polyline>${dots}${readout}</svg>`;
+  }
+
+  // Dragging a curve point: in time (kept between its neighbours) and value; one commit on release,
+  // a press without a move selects it.
+  function pressCurve(e) {
+    const dot = e.target.closest?.('.curve-point');
+    if (!dot || !marks.curve) return;
+    e.stopPropagation(); // not a press on the plot (which scrubs)
+    if (e.button !== 0) { e.preventDefault(); return; } // right-click: the context menu deletes
+    e.preventDefault();
+    const index = Number(dot.dataset.index);
+    const p = marks.curve.list[index];
+    cdrag = { index, x0: e.clientX, y0: e.clientY, time: p.time, value: p.value, moved: false };
+    marks.curve.selected = index;
+    chart.over.focus({ preventScroll: true });
+    layer.setPointerCapture(e.pointerId);
+    layer.classList.add('dragging', 'curve');
+    draw();
+  }
+  function moveCurve(e) {
+    if (!cdrag) return;
+    const rect = chart.over.getBoundingClientRect();
+    const px = Math.min(Math.max(e.clientX - rect.left, 0), rect.width);
+    const py = Math.min(Math.max(e.clientY - rect.top, 0), rect.height);
+    cdrag.moved ||= Math.hypot(e.clientX - cdrag.x0, e.clientY - cdrag.y0) >= MOVED_PX;
+    if (cdrag.moved) {
+      cdrag.time = clampTime(marks.curve.list, cdrag.index, chart.posToVal(px, 'x'));
+      cdrag.value = chart.posToVal(py, 'y');
+    }
+    draw();
+  }
+  function releaseCurve(commit) {
+    if (!cdrag) return;
+    const d = cdrag;
+    cdrag = null;
+    layer.classList.remove('dragging', 'curve');
+    draw();
+    if (commit && d.moved) onCurve({ type: 'move', index: d.index, time: d.time, value: d.value });
   }
 
   function pointsSvg(w, h) {
@@ -97,10 +176,10 @@ export function createPlotMarks({ onKeyframe = () => {} } = {}) {
   }
   return {
     attach,
-    detach() { chart = null; layer = null; drag = null; },
+    detach() { chart = null; layer = null; drag = null; cdrag = null; },
     draw,
     set(partial) { Object.assign(marks, partial); draw(); },
     get marks() { return marks; },
-    get dragging() { return drag !== null; },
+    get dragging() { return drag !== null || cdrag !== null; },
   };
 }
