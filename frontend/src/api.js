@@ -105,11 +105,12 @@ export const api = {
   graphs: () => request('GET', '/api/graphs'),
   cancel: (id) => request('POST', `/api/jobs/${encodeURIComponent(id)}/cancel`),
 
-  // Follows a job's events: onProgress(progress) per `progress` event, onJob(job) for a
+  // Follows a job's events: onProgress(progress) per `progress` event, onIterate(iterate) per
+  // `iterate` event (a spacetime solver's current motion, every few iterations), onJob(job) for a
   // `job` event (its status changed: queued, running) or a status event of a job still going,
   // then onStatus(job) once it has finished. If the stream breaks before the status event, falls back to polling the job so a
   // proxy that drops SSE does not leave the page waiting. Returns stop().
-  follow(id, { onProgress, onStatus, onJob = () => {} }) {
+  follow(id, { onProgress, onStatus, onJob = () => {}, onIterate = () => {} }) {
     let stopped = false;
     let timer = null;
     const reader = new AbortController();
@@ -129,6 +130,7 @@ export const api = {
     };
     const handlers = {
       progress: (data) => onProgress(data),
+      iterate: (data) => onIterate(data),
       job: (data) => onJob(data), // queued -> running
       status: (data) => (isFinished(data.status) ? finish(data) : onJob(data)),
     };

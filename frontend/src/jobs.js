@@ -261,6 +261,7 @@ export function createJobsPanel(el, resultsEl, { bus, onSolve, onHold = () => {}
     stopFollow = api.follow(id, {
       onProgress: (p) => { if (current?.id === id) { chart.add(p); update({ ...current, status: 'running', progress: p }); } },
       onJob: (j) => { if (current?.id === id) update(j); },
+      onIterate: (iterate) => { if (current?.id === id) bus.emit('iterate', { iterate, job: current }); }, // iterates.js
       onStatus: (j) => { if (current?.id === id) finished(j); },
     });
   }
