@@ -243,12 +243,15 @@ def solve_jump(spec: LuxoJump, *, report: ReportFn = no_report, should_stop: Sto
                             warm_start=warm_start, max_iterations=spec.max_iterations, report=report,
                             should_stop=should_stop)
     extra = {}
+    handles = [Handle(name="target", label="target", position=[spec.target.x, 0.0, 0.0], bind={"x": "target.x"})]
     if spec.obstacle is not None:
         x = spec.obstacle.x if spec.obstacle.x is not None else spec.target.x / 2
         box = Geometry(type="box", size=[spec.obstacle.width, spec.obstacle.height, 0.3],
                        position=(0.0, spec.obstacle.height / 2, 0.0), color="#a0522d")
         extra["obstacle"] = (BodyDisplay(name="obstacle", geometry=[box]), [x, 0.0, 0.0])
-    motion = solution_motion(
-        solution, kind="jump", validity=jump_validity(solution, spec.target.x), extra_bodies=extra,
-        handles=[Handle(name="target", label="target", position=[spec.target.x, 0.0, 0.0], bind={"x": "target.x"})])
+        # the box's top centre: dragged along the floor it moves the box, up and down it sets the height
+        handles.append(Handle(name="obstacle", label="obstacle", position=[x, spec.obstacle.height, 0.0],
+                              bind={"x": "obstacle.x", "y": "obstacle.height"}))
+    motion = solution_motion(solution, kind="jump", validity=jump_validity(solution, spec.target.x),
+                             extra_bodies=extra, handles=handles)
     return solution, motion
