@@ -145,6 +145,7 @@ def test_a_tracking_joint_keyframe_dragged_moves_the_tracked_joint_there(page: P
     # Undo: the keyframes as they were, and the motion of the first job.
     undone = undo(page, second["id"])
     assert undone["id"] == first["id"]
-    assert state(page, "spec.objects[0].joints.hinge.keyframes") == TRACKING["objects"][0]["joints"]["hinge"]["keyframes"]
+    given = TRACKING["objects"][0]["joints"]["hinge"]["keyframes"]
+    assert state(page, "spec.objects[0].joints.hinge.keyframes") == given
     assert state(page, "motion.coordinates")["arm.hinge"] == motion["coordinates"]["arm.hinge"]
     assert unexpected(console_errors, allowed=RACE) == []

@@ -136,3 +136,62 @@ def test_the_constraints_the_panel_places_are_valid_to_the_server(node, tmp_path
     if model.planar:
         assert "z" not in point.position  # a planar figure's point never leaves its plane
     assert (obstacle.x_min, obstacle.x_max, obstacle.height) == (0.3, 0.5, 0.1)
+
+
+CURVE_SPECS = {
+    "simulate": {"kind": "simulate", "model": "double_pendulum", "duration": 0.4, "dt": 0.002, "contact": False,
+                 "controls": {"times": [0.0, 0.2, 0.4],
+                              "values": {"shoulder_motor": [0, 1, 0], "elbow_motor": [1, 1, 1]}}},
+    "inverse": {"kind": "inverse", "model": "pendulum",
+                "trajectory": {"times": [0.0, 0.1, 0.2, 0.3], "values": {"hinge": [0.0, 0.1, 0.3, 0.2]}}},
+    "hybrid": {"kind": "hybrid", "model": "double_pendulum", "times": [0.0, 0.2, 0.4], "dt": 0.002, "contact": False,
+               "motion": {"shoulder": [0.0, 0.3, 0.1]}, "force": {"elbow": [0.0, 1.0, 0.0]}},
+    "tracking": {"kind": "tracking", "duration": 0.4, "dt": 0.002, "objects": [
+        {"type": "figure", "name": "arm", "model": "pendulum",
+         "joints": {"hinge": {"keyframes": [{"time": 0.0, "value": [0.0]}, {"time": 0.2, "value": [0.5]},
+                                            {"time": 0.4, "value": [0.1]}]}}}]},
+}
+
+
+def test_the_curve_editors_edits_make_specs_the_server_accepts(node, tmp_path):
+    """The page's curve editor (curveedit.js) on the server's real schemas: it finds each declared series of a spec
+    of each kind, and a point moved, added or deleted makes a spec the server takes, with that series changed so
+    and the other series on the same times keeping their values."""
+    from physanim import tasks
+
+    def points_of(spec: dict, label: str) -> list[tuple[float, float]]:
+        out = {}
+        for s in spec.get("objects", []):
+            for n, path in (s.get("joints") or {}).items():
+                out[f"joints: {s['name']}.{n}"] = [(f["time"], f["value"][0]) for f in path["keyframes"]]
+        for field in ("controls", "trajectory"):
+            for n, v in (spec.get(field) or {}).get("values", {}).items():
+                out[f"{field}: {n}"] = list(zip(spec[field]["times"], v, strict=True))
+        for field in ("motion", "force"):
+            for n, v in (spec.get(field) or {}).items():
+                if isinstance(v, list):
+                    out[f"{field}: {n}"] = list(zip(spec["times"], v, strict=True))
+        return out[label]
+
+    for kind, spec in CURVE_SPECS.items():
+        (tmp_path / "schema.json").write_text(json.dumps(tasks.KINDS[kind].spec.model_json_schema()))
+        (tmp_path / "spec.json").write_text(json.dumps(spec))
+        found = run_page(node, "curves", str(tmp_path / "schema.json"), str(tmp_path / "spec.json"))
+        assert found, kind
+        for s in found:
+            before = points_of(spec, s["label"])
+            assert [tuple(p.values()) for p in s["points"]] == before
+            mid = len(before) // 2
+            for edit in ("moved", "added", "deleted"):
+                tasks.parse_spec(s[edit])  # the server takes it
+            moved = points_of(s["moved"], s["label"])
+            assert moved[mid] == pytest.approx((before[mid][0] + 0.05, before[mid][1] + 0.25))
+            assert moved[:mid] + moved[mid + 1:] == before[:mid] + before[mid + 1:]
+            added = points_of(s["added"], s["label"])
+            assert len(added) == len(before) + 1 and added[mid] == pytest.approx(
+                ((before[mid - 1][0] + before[mid][0]) / 2, 0.5))
+            deleted = points_of(s["deleted"], s["label"])
+            assert deleted == before[:mid] + before[mid + 1:] or len(before) == 1
+        if kind == "simulate":  # the other control on the same times keeps its value at the added time
+            other = points_of(found[0]["added"], "controls: elbow_motor")
+            assert [v for _, v in other] == [1, 1, 1, 1]
