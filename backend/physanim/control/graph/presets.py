@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from typing import Any
 
 _HOPPER: dict[str, Any] = {
@@ -367,12 +368,103 @@ HUMANOID_RUN_PARAMETERS: dict[str, float] = {
 }
 
 
+_NOT_EXPRESSIONS = ("type", "joint", "body", "foot", "frame", "reference", "compensate", "name", "to")
+
+
+def _renamed(data: Any, names: dict[str, str], states: dict[str, str] | None = None) -> Any:
+    """A copy of graph data (states, laws, transitions) with the names in its expressions replaced (a name by
+    another name or by a parenthesised expression) and, with `states`, its transitions' targets renamed."""
+    def expression(text: str) -> str:
+        return re.sub(r"(?<![A-Za-z0-9_])[A-Za-z_][A-Za-z0-9_]*(?![A-Za-z0-9_])",
+                      lambda m: names.get(m.group(0), m.group(0)), text)
+
+    if isinstance(data, list):
+        return [_renamed(v, names, states) for v in data]
+    if not isinstance(data, dict):
+        return expression(data) if isinstance(data, str) else data
+    out: dict[str, Any] = {}
+    for key, value in data.items():
+        if key == "to" and states is not None:
+            out[key] = states.get(value, value)
+        elif key == "name" and states is not None:
+            out[key] = states.get(value, value)
+        elif key in _NOT_EXPRESSIONS:
+            out[key] = copy.deepcopy(value)
+        else:
+            out[key] = _renamed(value, names, states)
+    return out
+
+
+# the speed command of humanoid_walk_run: walk_speed until change_at, then up at `accel` (m/s^2) to `speed`
+_COMMAND = "min(speed, walk_speed + accel * max(t - change_at, 0))"
+_RUN_SHARED = ("speed", "heading")  # the run's numbers the whole graph shares (the others get a prefix)
+# the bridge's numbers go from its own (acc_X, at com_vx <= acc_v0) to the run's (run_X, from acc_v1) with the speed
+_BLEND = "clip((com_vx - acc_v0) / (acc_v1 - acc_v0), 0, 1)"
+
+
+def _humanoid_walk_run() -> dict[str, Any]:
+    """The walk's four states, then (once the command passes `run_above`, at a swing foot's strike) accelerating
+    run strides (the run's six states, own numbers, foot placement asking for `acc_dv` more than the current
+    speed), handing over in flight to the run's six states when com_vx reaches `acc_handoff`."""
+    walk, run = _humanoid_walk(), _humanoid_run()
+    walk_names = {"speed": f"min({_COMMAND}, walk_top)"}
+    states = []
+    for state in _renamed(walk["states"], walk_names):
+        for tr in state["transitions"]:
+            if tr["to"] in ("state0", "state2"):  # the swing foot strikes: the first stance of the bridge instead
+                side = "l" if tr["to"] == "state2" else "r"
+                state["transitions"].insert(0, {"to": f"accel_stance_{side}",
+                                                "condition": f"({tr['condition']}) and {_COMMAND} >= run_above",
+                                                "set": {"stance_start": "t"}})
+                break
+        states.append(state)
+    own = [n for n in HUMANOID_RUN_PARAMETERS if n not in _RUN_SHARED]
+    bridge_states = {s["name"]: f"accel_{s['name']}" for s in run["states"]}
+    blended = {n: f"(acc_{n} + (run_{n} - acc_{n}) * {_BLEND})" for n in own}
+    bridge = _renamed(run["states"], {**blended, "speed": "com_vx + acc_dv"}, bridge_states)
+    for state in bridge:
+        if state["name"].startswith("accel_flight_"):
+            state["transitions"].insert(0, {"to": state["name"].removeprefix("accel_"),
+                                            "condition": "com_vx >= acc_handoff"})
+    running = _renamed(run["states"], {**{n: f"run_{n}" for n in own}, "speed": _COMMAND})
+    parameters = {**{k: v for k, v in HUMANOID_WALK_PARAMETERS.items() if k != "speed"},
+                  **HUMANOID_WALK_RUN_PARAMETERS,
+                  **{f"run_{n}": HUMANOID_RUN_PARAMETERS[n] for n in own}}
+    return {"parameters": parameters, "memory": {"stance_start": 0.0, "last_stance": 0.2}, "initial": "state0",
+            "states": [*states, *bridge, *running]}
+
+
+# The command and the bridge's numbers (the walk's and the run's are theirs, the run's prefixed run_). The bridge's
+# acc_ numbers were found by scripts/tune_humanoid_walk_run.py --from-run --seed 1 --sigma 0.15 --generations 40
+# --scenarios preset,lower,higher,change_6,change_10: a seeded CMA-ES (popsize 12, the numbers scaled to their ranges,
+# rounded to 3 decimals before each run) from the run's own numbers (which fell at 11.8 s, in the bridge's third
+# second), every candidate rolled out from the walk's handover to 24 s in five starts (the preset's, the pelvis 4 mm
+# lower or 1 cm higher, the ramp from 6 s or 10 s), scored by the time before a fall or a 2.5 m lag behind a ghost at
+# the command, then the running speed over 16-24 s, the strides without a flight and the duty factor; the best of 480
+# candidates (generation 26) survived all five. The waist's and arms' gains and arm_out are the run's, not searched.
+# Checked by tests/unit/control/graph/test_humanoid_walk_run.py (ramps from 5, 7, 9 or 11 s, not searched, fall).
+HUMANOID_WALK_RUN_PARAMETERS: dict[str, float] = {
+    "speed": 3.0, "walk_speed": 0.6, "change_at": 8.0, "accel": 0.5, "walk_top": 1.0, "run_above": 1.0,
+    "acc_dv": 0.145, "acc_handoff": 2.905, "acc_v0": 0.913, "acc_v1": 2.437, "acc_stance_scale": 0.623,
+    "acc_placement_gain": 0.403, "acc_foot_in": -0.007, "acc_place_kp": 535.421, "acc_place_kd": 75.967,
+    "acc_land_knee": -0.754, "acc_land_foot": 0.253, "acc_swing_hip": 0.197, "acc_swing_hip_kp": 101.391,
+    "acc_swing_hip_kd": 40.425, "acc_tuck_knee": -0.547, "acc_swing_knee_kp": 242.617, "acc_swing_knee_kd": 7.249,
+    "acc_ankle_kp": 105.157, "acc_ankle_kd": 4.782, "acc_run_lean": -0.08, "acc_pelvis_kp": 1245.135,
+    "acc_pelvis_kd": 271.664, "acc_min_compression": 0.03, "acc_stance_knee": -0.131, "acc_stance_knee_kp": 611.728,
+    "acc_stance_knee_kd": 13.108, "acc_stance_ankle": 0.485, "acc_stance_ankle_kp": 857.893,
+    "acc_thrust_knee": -0.028, "acc_thrust_knee_kp": 950.1, "acc_thrust_knee_kd": 32.238, "acc_thrust_end": -0.001,
+    "acc_thrust_ankle": -0.757, "acc_thrust_ankle_kp": 569.483, "acc_arm_swing": 0.843, "acc_elbow": 1.579,
+    "acc_waist_kp": 500.0, "acc_waist_kd": 50.0, "acc_arm_kp": 50.0, "acc_arm_kd": 5.0, "acc_arm_out": 0.1,
+}
+
+
 PRESETS: dict[str, tuple[str, dict[str, Any]]] = {  # name: (the model it is written for, the graph)
     "raibert_hopper": ("raibert_hopper", _HOPPER),
     "simbicon_walk": ("biped", _simbicon()),
     "biped_run": ("biped", _run()),
     "humanoid_walk": ("humanoid", _humanoid_walk()),
     "humanoid_run": ("humanoid", _humanoid_run()),
+    "humanoid_walk_run": ("humanoid", _humanoid_walk_run()),
 }
 
 
@@ -387,6 +479,7 @@ INITIAL_STATES: dict[str, dict[str, dict[str, float]]] = {
                          "knee_l": -0.6},
                   "v0": {"base_x": 1.5}},
     "humanoid_walk": {"q0": {"root_y": 0.965}, "v0": {"root_vx": 0.6}},
+    "humanoid_walk_run": {"q0": {"root_y": 0.965}, "v0": {"root_vx": 0.6}},
     # in flight at the run's speed, the pelvis 1 m up, the right thigh 0.25 rad forward (knee -0.3) to land, the
     # left 0.3 rad back (knee -1): rotations about z as unit quaternions (cos, sin of the half angle)
     "humanoid_run": {"q0": {"root_y": 1.0, "hip_r_qw": math.cos(0.125), "hip_r_qz": math.sin(0.125), "knee_r": -0.3,
