@@ -295,9 +295,27 @@ paths:
         (queued, then
 
         running: a job builds its solver before its first progress), one `progress` per solver iteration,
-        then
+        while a
 
-        `status` with the final job. Pushed as they happen: the stream waits for word of a change
+        spacetime solve runs (kinds solved by IPOPT through spacetime/solve.py: spacetime, jump, transition...)
+        an
+
+        `iterate` every few iterations, then `status` with the final job. An `iterate` is the solver''s
+        current
+
+        motion: `{"iteration": k, "times": [s, ...], "coordinates": {name: [value at each time, ...]}}`,
+        at the
+
+        samples the result will have (each time once; m or rad, rounded to 1e-5), no forces. It is sent
+        every
+
+        PHYSANIM_ITERATE_EVERY iterations (2), at most one per PHYSANIM_ITERATE_INTERVAL_S (0.2 s); the
+        store
+
+        keeps only the latest while the job runs (a stream joining late gets that one), and none once
+        it has
+
+        finished: the result replaces it. Pushed as they happen: the stream waits for word of a change
 
         (jobs/signals.py), it does not poll.'
       operationId: jobs-events
@@ -321,8 +339,11 @@ paths:
           title: Last-Event-Id
       responses:
         '200':
-          description: a `job` event whenever an unfinished job's status changes (queued, running), `progress`
-            events, then one `status` event
+          description: 'a `job` event whenever an unfinished job''s status changes (queued, running),
+            `progress` events, `iterate` events while a spacetime solve runs (`{"iteration", "times",
+            "coordinates": {name: [...]}}`: the solver''s current motion at the result''s sample times,
+            every few iterations; only the latest is kept, and none after the job), then one `status`
+            event'
           content:
             application/json:
               schema: {}
@@ -1644,7 +1665,7 @@ components:
         graph:
           $ref: '#/components/schemas/Graph'
           description: 'the graph inline, or a preset''s name: raibert_hopper, simbicon_walk, biped_run,
-            humanoid_walk, humanoid_run'
+            humanoid_walk, humanoid_run, humanoid_walk_run'
         parameters:
           additionalProperties:
             type: number
@@ -2050,6 +2071,11 @@ components:
           - type: 'null'
           title: Joints
           description: reference per coordinate (one value per keyframe); others hold q0
+          x-series:
+            layout: keyframes
+            min_samples: 1
+            motion: coordinates
+            qualified_by: name
         reference:
           anyOf:
           - $ref: '#/components/schemas/MotionReference'
@@ -3172,6 +3198,11 @@ components:
           title: Motion
           description: 'motion-given DOFs: name -> position per sample time (m or rad), followed along
             a cubic spline'
+          x-series:
+            layout: columns
+            min_samples: 2
+            motion: coordinates
+            times: times
         force:
           additionalProperties:
             items:
@@ -3181,6 +3212,11 @@ components:
           title: Force
           description: 'force-given DOFs: name -> generalized force per sample time (N or N m), piecewise
             linear; DOFs named in neither are force-given with zero force'
+          x-series:
+            layout: columns
+            min_samples: 2
+            motion: forces
+            times: times
         q0:
           anyOf:
           - additionalProperties:
@@ -3281,6 +3317,10 @@ components:
           description: 'the motion: sample times (s) and, per coordinate name, its values (m, rad; quaternion
             components); coordinates not named stay neutral. Or a BVH clip, {"bvh": text, "mapping": {BVH
             joint: model joint}}, whose frames become the samples (the job keeps those)'
+          x-series:
+            layout: samples
+            min_samples: 3
+            motion: coordinates
         differentiation:
           type: string
           enum:
@@ -3707,6 +3747,10 @@ components:
           title: Base Mass Scale
           description: factor on the base's mass and inertia
           default: 1.0
+          x-scene:
+            max: 4.0
+            min: 0.25
+            widget: slider
         torque_scale:
           type: number
           maximum: 10.0
@@ -3714,6 +3758,10 @@ components:
           title: Torque Scale
           description: factor on the model's torque limits
           default: 1.0
+          x-scene:
+            max: 3.0
+            min: 0.25
+            widget: slider
         friction:
           anyOf:
           - type: number
@@ -6036,6 +6084,10 @@ components:
           - type: 'null'
           description: 'actuator controls over time: times (s) and values per actuator name (N m or N,
             before the gear); none: unactuated'
+          x-series:
+            layout: samples
+            min_samples: 1
+            motion: forces
         output_every:
           anyOf:
           - type: integer

@@ -28,6 +28,7 @@ import { seamMarks } from './composed.js';
 import { violationMarks } from './checks.js';
 import { createGhostView } from './ghostview.js';
 import { createKeys } from './keys.js';
+import { createSceneSliders } from './sceneslider.js';
 import { createSideTabs } from './sidetabs.js';
 import { createSolvePause, sameMachine } from './solvepause.js';
 import { createIterateView } from './iterates.js';
@@ -47,6 +48,11 @@ const { state, store } = session;
 const edit = (values, label) => commands.execute(setSpecFields(store, values, label));
 
 const handles = createHandles({ viewport, bus, getSpec: () => state.spec, commit: edit });
+// The numbers the server marks as scene sliders (`x-scene`: the jump's base mass and torque scales), over the view.
+const sceneSliders = createSceneSliders($('viewport'), { onCommit: edit });
+const showSceneSliders = () => sceneSliders.update(state.spec, session.formOf(state.spec.kind));
+bus.on('spec-changed', showSceneSliders);
+bus.on('motion', showSceneSliders);
 // A dropped control point: one command adding (or moving) the keyframe at its time, in a spec
 // with constraints of its own (a spacetime spec; a transition's control points are only shown).
 const canKeyframe = () => state.motion?.kind === state.spec.kind && hasField(session.schemaOf(state.spec.kind), 'constraints');

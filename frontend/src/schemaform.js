@@ -105,8 +105,8 @@ function build(root, raw, key, depth) {
   if (Array.isArray(s.enum)) return { ...node, type: 'enum', options: s.enum };
   switch (s.type) {
     case 'number':
-    case 'integer':
-      return { ...node, type: s.type, ...bounds(s) };
+    case 'integer': // `x-scene: {widget: "slider", min, max}`: a slider over the 3D view too (sceneslider.js)
+      return { ...node, type: s.type, ...bounds(s), ...(s['x-scene'] ? { scene: s['x-scene'] } : {}) };
     case 'boolean':
     case 'string':
       return { ...node, type: s.type };

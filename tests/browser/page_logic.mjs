@@ -5,12 +5,14 @@
 //   node page_logic.mjs curves SCHEMA.json SPEC.json  -> the curve editor's series of the spec, and per
 //                                                        series the spec a point moved, added, deleted makes
 //   node page_logic.mjs constraints SCHEMA.json SPEC.json MOTION.json -> the constraints the panel places
+//   node page_logic.mjs sliders SCHEMA.json            -> the sliders the page puts over the scene
 import { readFileSync } from 'node:fs';
 import { unpackMotion } from '../../frontend/src/packed.js';
 import { bodyPoses, coordinateNames } from '../../frontend/src/kinematics.js';
 import { addEdit, declaredSeries, deleteEdit, moveEdit, seriesPoints } from '../../frontend/src/curveedit.js';
 import { setPath } from '../../frontend/src/specpath.js';
 import { formModel } from '../../frontend/src/schemaform.js';
+import { sceneSliders } from '../../frontend/src/sceneslider.js';
 import { constraintSchema, obstacleConstraint, pointConstraint, poseConstraint } from '../../frontend/src/constraintedit.js';
 
 const [command, ...files] = process.argv.slice(2);
@@ -46,6 +48,8 @@ if (command === 'unpack') {
       deleted: applied(deleteEdit(spec, s, mid, all)),
     };
   })));
+} else if (command === 'sliders') {
+  process.stdout.write(JSON.stringify(sceneSliders(formModel(JSON.parse(readFileSync(files[0], 'utf8'))))));
 } else {
   process.stderr.write(`unknown command ${command}\n`);
   process.exit(2);

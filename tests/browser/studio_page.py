@@ -7,7 +7,7 @@ import struct
 import time
 import urllib.request
 
-from playwright.sync_api import Page
+from playwright.sync_api import Locator, Page
 from support import synthetic_motion  # noqa: F401 (the browser tests take it from here)
 
 SOLVE_TIMEOUT_MS = 60_000
@@ -158,3 +158,13 @@ def gltf_animation(gltf: dict) -> dict[tuple[str, str], tuple[list, list]]:
 def side_tab(page: Page, name: str) -> None:
     """Bring one of the side panel's tabs (Task, Results, Jobs, View) forward, as a person clicks it."""
     page.locator(f".side-tabs [data-side-tab={name.lower()}]").click()
+
+
+def click_slider_at(page: Page, slider: Locator, value: float) -> None:
+    """As a person clicks a range input's track where `value` lies (the thumb jumps there, and the
+    release commits it)."""
+    box = slider.bounding_box()
+    lo, hi = float(slider.get_attribute("min")), float(slider.get_attribute("max"))
+    thumb = 8  # px: the thumb's centre runs from half its width to the width less that
+    x = box["x"] + thumb + (box["width"] - 2 * thumb) * (value - lo) / (hi - lo)
+    page.mouse.click(x, box["y"] + box["height"] / 2)

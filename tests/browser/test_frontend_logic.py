@@ -17,6 +17,7 @@ from support import synthetic_motion
 from physanim.dynamics import body_poses
 from physanim.models import list_models, load_model
 from physanim.motion.packing import pack_motion, unpack_motion
+from physanim.tasks import KINDS
 
 FRONTEND = Path(__file__).resolve().parents[2] / "frontend"
 SCRIPT = Path(__file__).resolve().parent / "page_logic.mjs"
@@ -195,3 +196,16 @@ def test_the_curve_editors_edits_make_specs_the_server_accepts(node, tmp_path):
         if kind == "simulate":  # the other control on the same times keeps its value at the added time
             other = points_of(found[0]["added"], "controls: elbow_motor")
             assert [v for _, v in other] == [1, 1, 1, 1]
+
+
+def test_the_sliders_over_the_scene_are_the_fields_the_server_marks(node, tmp_path):
+    """The jump's schema marks its base mass and torque scales as scene sliders (models/fields.py scene_slider);
+    the page finds exactly those, over the ranges the server states, and no other kind's schema gets one."""
+    found = {}
+    for kind, task in KINDS.items():
+        (tmp_path / f"{kind}.json").write_text(json.dumps(task.spec.model_json_schema()))
+        found[kind] = run_page(node, "sliders", str(tmp_path / f"{kind}.json"))
+    assert {k: [s["path"] for s in v] for k, v in found.items() if v} == {"jump": ["base_mass_scale", "torque_scale"]}
+    mass, torque = found["jump"]
+    assert (mass["min"], mass["max"], mass["default"]) == (0.25, 4.0, 1.0)
+    assert (torque["min"], torque["max"]) == (0.25, 3.0) and torque["step"] > 0

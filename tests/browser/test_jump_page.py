@@ -1,13 +1,23 @@
 """A person's path through the studio with the Luxo jump (`"kind": "jump"`), in real Chromium
 against a live server: pick the kind, set the target in the form, solve and see progress, play,
 drag the target marker with the mouse, see a warm-started re-solve land at the new target, undo,
+lengthen the take-off on the phase strip, lower the torque scale with its slider over the scene,
 export glTF and read it back. Skipped while the server does not offer the jump kind."""
 
 import json
 
 import pytest
 from playwright.sync_api import Page, expect
-from studio_page import drag_arrow, get_json, gltf_animation, side_tab, state, unexpected, wait_for_new_motion
+from studio_page import (
+    click_slider_at,
+    drag_arrow,
+    get_json,
+    gltf_animation,
+    side_tab,
+    state,
+    unexpected,
+    wait_for_new_motion,
+)
 
 SOLVE_MS = 180_000  # a cold jump on a busy 2-core machine
 
@@ -95,6 +105,22 @@ def test_jump_path_solve_drag_target_warm_resolve_undo_export(page: Page, physan
     wait_for_new_motion(page, undone["id"], timeout=SOLVE_MS)
     assert state(page, "motion")["times"][-1] > state(page, "spec")["durations"]["takeoff"]
     page.locator(".app").screenshot(path=str(artifacts / "jump-longer-takeoff.png"))
+
+    # The torque scale as a slider over the scene (the server marks it a scene slider): a click on its track at
+    # 0.7 lowers every torque limit; the re-solve's motors stay inside the new limits.
+    before = state(page, "motion")
+    peak_before = max(abs(v) for v in before["forces"]["knee_motor"])
+    slider = page.locator(".scene-slider[data-path='torque_scale'] input")
+    expect(slider).to_be_visible()
+    expect(page.locator(".scene-slider[data-path='base_mass_scale'] input")).to_be_visible()
+    click_slider_at(page, slider, 0.7)
+    scaled = wait_for_new_motion(page, longer["id"], timeout=SOLVE_MS)
+    sent = state(page, "lastSubmittedSpec")
+    assert 0.6 < sent["torque_scale"] < 0.8, sent["torque_scale"]
+    assert sent["warm_start"] == longer["id"] and scaled["status"] == "succeeded", scaled.get("error")
+    knee = max(abs(v) for v in state(page, "motion")["forces"]["knee_motor"])
+    assert knee <= 10.0 * sent["torque_scale"] + 1e-6 < peak_before  # the knee's limit is 10 N m at scale 1
+    page.locator(".app").screenshot(path=str(artifacts / "jump-torque-slider.png"))
 
     side_tab(page, "View")
     with page.expect_download() as d:

@@ -23,6 +23,13 @@ StateGiven = dict[str, float] | list[float] | None
 COORDINATES: dict[str, Any] = {"x-coordinates": "q"}
 VELOCITIES: dict[str, Any] = {"x-coordinates": "v"}
 
+
+def scene_slider(low: float, high: float) -> dict[str, Any]:
+    """A number the studio also offers as a slider over the 3D view, for the scalars a user tries values of while
+    watching the motion (releasing it re-solves). Its range [low, high] lies inside the field's bounds: the values
+    worth trying, not every value the server accepts."""
+    return {"x-scene": {"widget": "slider", "min": low, "max": high}}
+
 SeriesLayout = Literal["samples", "columns", "keyframes"]
 
 

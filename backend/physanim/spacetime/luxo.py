@@ -34,6 +34,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from physanim import cache
 from physanim.dynamics.figure import Figure
+from physanim.models.fields import scene_slider
 from physanim.models.geometry import BodyDisplay, Geometry
 from physanim.models.library import load_model
 from physanim.models.schema import Model
@@ -87,8 +88,10 @@ class LuxoJump(BaseModel):
     durations: Durations = Field(default_factory=Durations)
     free_durations: bool = Field(default=False, description="durations free in [1/2, 2] x the given ones")
     time_weight: float = Field(default=1.0, ge=0.0, le=1e4, description="cost per second of motion when free")
-    base_mass_scale: float = Field(default=1.0, ge=0.25, le=4.0, description="factor on the base's mass and inertia")
-    torque_scale: float = Field(default=1.0, gt=0.0, le=10.0, description="factor on the model's torque limits")
+    base_mass_scale: float = Field(default=1.0, ge=0.25, le=4.0, json_schema_extra=scene_slider(0.25, 4.0),
+                                   description="factor on the base's mass and inertia")
+    torque_scale: float = Field(default=1.0, gt=0.0, le=10.0, json_schema_extra=scene_slider(0.25, 3.0),
+                                description="factor on the model's torque limits")
     friction: float | None = Field(default=None, ge=0.0, le=5.0, description="friction coefficient the plan may use "
                                    "(default: the ground's, 0.9); below it, a margin for a replay in simulation")
     contact_margin: float = Field(default=0.0, ge=0.0, le=50.0, description="N each of heel and toe push at least "
