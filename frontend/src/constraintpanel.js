@@ -79,7 +79,7 @@ export function createConstraintPanel(el, { bus, viewport, handles, poses, getSp
       ${message ? `<div class="constraint-message">${esc(message)}</div>` : ''}
       ${status ? `<div class="constraint-verdict">${esc(status)}</div>` : ''}
       <ul class="constraint-list${fresh ? '' : ' pending'}" role="listbox" aria-label="constraints">${list || '<li class="muted">No constraints.</li>'}</ul>`;
-    drawObstacles(fresh ? rows : []);
+    drawObstacles(rows); // from the spec at once (red only once a motion answers it)
   }
 
   function edit(constraints, label, select = undefined) {

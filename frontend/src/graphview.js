@@ -192,10 +192,22 @@ export function createGraphView(el, { bus, getSpec, commit, getSchema = () => nu
     if (ticket !== drawing) return; // a later selection or spec won
     if (!graph) { detail.innerHTML = '<p class="muted">The spec has no graph to edit.</p>'; return; }
     const keep = document.activeElement && detail.contains(document.activeElement) ? document.activeElement.getAttribute('aria-label') : null;
+    // What is typed or picked in the add rows stays across a redraw (a run ending, the model arriving).
+    const key = JSON.stringify(selected);
+    const drafts = key === shown ? DRAFTS.map((q) => { const e = detail.querySelector(q); return e && (e.type === 'checkbox' ? e.checked : e.value); }) : [];
     detail.innerHTML = selected.type === 'state' ? stateEditor(spec, graph, selected.name) : edgeEditor(spec, graph, selected.index);
+    shown = key;
+    drafts.forEach((v, i) => {
+      const e = detail.querySelector(DRAFTS[i]);
+      if (!e || v == null) return;
+      if (e.type === 'checkbox') e.checked = v;
+      else if (e.tagName !== 'SELECT' || [...e.options].some((o) => o.value === v && !o.disabled)) e.value = v;
+    });
     if (keep) detail.querySelector(`[aria-label="${CSS.escape(keep)}"]`)?.focus();
     markInvalid();
   }
+  let shown = null; // the selection the editor was last drawn for
+  const DRAFTS = ['.graph-new-target', '.graph-new-condition', '.graph-new-first', '.graph-law-type'];
 
   function select(sel) {
     selected = sel;
@@ -274,7 +286,14 @@ export function createGraphView(el, { bus, getSpec, commit, getSchema = () => nu
       const to = detail.querySelector('.graph-new-target')?.value;
       const condition = detail.querySelector('.graph-new-condition')?.value;
       const first = detail.querySelector('.graph-new-first')?.checked ?? false;
-      structural((spec, preset) => addTransition(spec, preset, name, to, condition, { first }));
+      structural((spec, preset) => {
+        const out = addTransition(spec, preset, name, to, condition, { first });
+        for (const q of DRAFTS.slice(0, 3)) {
+          const e = detail.querySelector(q);
+          if (e?.type === 'checkbox') e.checked = false; else if (e) e.value = '';
+        }
+        return out;
+      });
     } else if (what === 'remove-edge') {
       const addr = picture && selected?.type === 'edge' ? edgeAddress(picture.edges, selected.index) : null;
       if (!addr) return;

@@ -6,7 +6,8 @@
 // vertically; its release is one call of onKeyframe (the page turns it into one spec edit).
 // On the curve editor's plot, the points of a series of the spec (curveedit.js): a point is
 // dragged in time and value, a double-click on the plot adds one, a right-click on a point or
-// Delete with one selected deletes it; each is one call of onCurve({type, index, time, value}).
+// Delete with one selected deletes it; each is one call of onCurve({type, index, time, value})
+// (and a press on a point {type: 'select', index}).
 // Positions come from the chart's scales, redrawn on uPlot's `draw` hook (new data, resize).
 
 import { clampTime } from './curveedit.js';
@@ -44,17 +45,10 @@ export function createPlotMarks({ onKeyframe = () => {}, onCurve = () => {} } = 
       e.preventDefault();
       onCurve({ type: 'delete', index: Number(dot.dataset.index) });
     });
-    u.over.tabIndex = -1; // focused by a press on a point, so Delete reaches it
     u.over.addEventListener('dblclick', (e) => {
       if (!marks.curve || e.target.closest?.('.curve-point')) return;
       const r = u.over.getBoundingClientRect();
       onCurve({ type: 'add', time: u.posToVal(e.clientX - r.left, 'x'), value: u.posToVal(e.clientY - r.top, 'y') });
-    });
-    u.over.addEventListener('keydown', (e) => {
-      if ((e.key === 'Delete' || e.key === 'Backspace') && marks.curve?.selected != null && !cdrag) {
-        e.preventDefault();
-        onCurve({ type: 'delete', index: marks.curve.selected });
-      }
     });
     draw();
   }
@@ -106,7 +100,7 @@ export function createPlotMarks({ onKeyframe = () => {}, onCurve = () => {} } = 
     const p = marks.curve.list[index];
     cdrag = { index, x0: e.clientX, y0: e.clientY, time: p.time, value: p.value, moved: false };
     marks.curve.selected = index;
-    chart.over.focus({ preventScroll: true });
+    onCurve({ type: 'select', index }); // the page keeps the selection (Delete removes it)
     layer.setPointerCapture(e.pointerId);
     layer.classList.add('dragging', 'curve');
     draw();

@@ -190,6 +190,15 @@ export function createPlots(el, { bus, settings = {}, onSeek, onWindow, canWindo
   let curveKey = null;   // the series picked (declaredSeries' key)
   let selected = null;   // {key, index} of the selected point
   let curves = [];       // declaredSeries of the current spec
+  // A press on a point selects it and focuses the plot (which outlives its chart's redraws): Delete
+  // or Backspace then removes it.
+  curveBox.tabIndex = -1;
+  curveBox.addEventListener('keydown', (e) => {
+    if ((e.key === 'Delete' || e.key === 'Backspace') && selected?.key === curveKey && !curveChart.marks.dragging) {
+      e.preventDefault();
+      curveAction({ type: 'delete', index: selected.index });
+    }
+  });
   curveChart.tools.addEventListener('change', (e) => { curveKey = e.target.value; selected = null; drawCurves(); });
   function drawCurves() {
     const spec = getSpec();
@@ -220,6 +229,7 @@ export function createPlots(el, { bus, settings = {}, onSeek, onWindow, canWindo
     const spec = getSpec();
     const s = curves.find((c) => c.key === curveKey);
     if (!spec || !s) return;
+    if (type === 'select') { selected = { key: s.key, index }; curveBox.focus({ preventScroll: true }); return; }
     const edit = type === 'move' ? moveEdit(spec, s, index, { time, value })
       : type === 'add' ? addEdit(spec, s, { time, value }, curves)
         : type === 'delete' ? deleteEdit(spec, s, index, curves) : null;
@@ -227,7 +237,7 @@ export function createPlots(el, { bus, settings = {}, onSeek, onWindow, canWindo
       if (type === 'delete') bus.emit('error', { code: 'curve', message: `${s.label} keeps at least ${s.min} point${s.min === 1 ? '' : 's'}: this one cannot be deleted` });
       return;
     }
-    selected = { key: s.key, index: edit.index };
+    selected = type === 'delete' ? null : { key: s.key, index: edit.index };
     onCurveEdit(edit); // the spec changes: drawn again on spec-changed
   }
 

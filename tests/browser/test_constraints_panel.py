@@ -1,14 +1,14 @@
 """The spacetime constraints panel in Chromium, with the mouse: a pose constraint added at the playhead
 and posed with its slider moves the re-solved figure's pose there to it; a constraint removed no longer
-binds; undo brings back the earlier spec and its motion; a point target placed by clicking the figure;
-an infeasible result's missed constraint in red with the server's words."""
+binds; undo brings back the earlier spec and its motion; a point target placed by clicking the figure and
+an obstacle by clicking the floor; an infeasible result's missed constraint in red with the server's words."""
 
 import math
 
 import numpy as np
 import pytest
 from playwright.sync_api import Page, expect
-from studio_page import solve_in_page, state, unexpected, wait_for_new_motion
+from studio_page import click_slider_at, solve_in_page, state, unexpected, wait_for_new_motion
 
 # Small: 20 steps of a 1 m pendulum swung up in 2 s (a knot every 0.1 s).
 SWING_UP = {"kind": "spacetime", "model": "pendulum", "phases": [{"name": "swing", "steps": 20, "duration": 2.0}],
@@ -22,16 +22,6 @@ RACE = ("409",)  # a superseded job that had just finished answers its cancel wi
 
 def at(motion: dict, name: str, t: float) -> float:
     return float(np.interp(t, motion["times"], motion["coordinates"][name]))
-
-
-def click_slider_at(page: Page, slider, value: float) -> None:
-    """As a person clicks a range input's track where `value` lies (the thumb jumps there, and the
-    release commits it)."""
-    box = slider.bounding_box()
-    lo, hi = float(slider.get_attribute("min")), float(slider.get_attribute("max"))
-    thumb = 8  # px: the thumb's centre runs from half its width to the width less that
-    x = box["x"] + thumb + (box["width"] - 2 * thumb) * (value - lo) / (hi - lo)
-    page.mouse.click(x, box["y"] + box["height"] / 2)
 
 
 def test_add_pose_then_remove_and_undo(page: Page, physanim_server, console_errors, artifacts):
@@ -126,5 +116,21 @@ def test_point_target_by_clicking_the_figure_and_a_missed_constraint_in_red(page
     assert "bob @ 1.000_3" in page.evaluate("physanim.handlePositions()")  # the server's handle for it
     page.wait_for_timeout(150)
     page.locator(".app").screenshot(path=str(artifacts / "constraints_panel_missed.png"))
-    assert second["id"] != first["id"]
+
+    # An obstacle: click the floor (as drawn, under the hanging bob) half a metre out; a box stands there.
+    page.get_by_role("button", name="+ obstacle").click()
+    floor = page.evaluate("physanim.viewport.scene.getObjectByName('ground').position.y")
+    p = page.evaluate("(xyz) => physanim.project(xyz)", [0.5, floor, 0.0])
+    page.mouse.click(p["x"], p["y"])
+    box = state(page, "spec.constraints[4]")
+    assert box["type"] == "obstacle" and box["height"] == 0.1
+    assert (box["x_min"] + box["x_max"]) / 2 == pytest.approx(0.5, abs=0.01)
+    assert box["x_max"] - box["x_min"] == pytest.approx(0.2)
+    drawn = page.evaluate("(() => { const b = physanim.viewport.scene.getObjectByName('obstacle_4');"
+                          " return b && [b.position.x, b.geometry.parameters.width]; })()")
+    assert drawn == pytest.approx([0.5, 0.2], abs=0.01)
+    expect(page.locator(ROWS)).to_have_count(5)
+    third = wait_for_new_motion(page, second["id"])
+    sent = third["spec"]["constraints"][4]  # as the server took it (its defaults written out)
+    assert {k: sent[k] for k in box} == box and sent["points"] == []  # the pendulum has no contact points
     assert unexpected(console_errors, allowed=RACE) == []

@@ -20,9 +20,10 @@ def control_graph_kind(physanim_server) -> None:
         pytest.skip("the server has no `control_graph` task kind")
 
 
-def entered(motion: dict) -> list[str]:
-    """The states the run passes through, in order, from the Motion's own state index (not the page's code)."""
-    states, index = motion["graph"]["states"], motion["graph"]["state_index"]
+def entered(graph: dict) -> list[str]:
+    """The states a run passes through, in order, from its Motion's `graph` (its own state index, not the page's
+    code)."""
+    states, index = graph["states"], graph["state_index"]
     out = [states[index[0]]]
     for i in index[1:]:
         if states[i] != out[-1]:
@@ -41,7 +42,8 @@ def click_state(page: Page, name: str) -> None:
 def test_states_transitions_and_laws_added_removed_renamed_and_undone(page: Page, control_graph_kind, console_errors,
                                                                       artifacts):
     job, motion = solve_in_page(page, SPEC, "s.lastSubmittedSpec?.duration === 1.2 && s.motion?.graph", timeout=RUN_MS)
-    before = entered(motion)
+    page.get_by_role("button", name="pause", exact=True).click()  # the figure still: less for a busy machine
+    before = entered(motion["graph"])
     assert before[:6] == ["flight", "touchdown", "compression", "thrust", "liftoff", "flight"], before
     panel = page.locator("#graph")
     detail = panel.locator(".graph-detail")
@@ -73,18 +75,17 @@ def test_states_transitions_and_laws_added_removed_renamed_and_undone(page: Page
     spec = state(page, "lastSubmittedSpec")
     assert isinstance(spec["graph"], dict) and spec["model"] == "raibert_hopper" and spec["q0"] == {"base_y": 0.8}
     assert spec["graph"]["states"][-1] == {"name": "hold", "laws": [], "transitions": []}
-    m = state(page, "motion")
-    assert m["graph"]["states"][-1] == "hold" and "hold" not in entered(m)
+    m = state(page, "motion.graph")
+    assert m["states"][-1] == "hold" and "hold" not in entered(m)
     assert entered(m) == before  # the same run: nothing leads into hold yet
 
-    # A law in hold, of a type the schema offers, with its defaults: pd on a joint the model actuates.
+    # A law in hold, of a type the schema offers, with its defaults: pd on a joint the model actuates. (Its run
+    # is not waited for: the next edit follows at once, as a person's would, and its run has both.)
     detail.get_by_label("law type").select_option("pd")
     detail.get_by_role("button", name="add law").click()
     expect(detail.locator("fieldset.graph-law legend")).to_contain_text("pd hip")
     expect(detail.get_by_label("kp", exact=True)).to_have_value("300")
-    with_law = wait_for_new_motion(page, added["id"], timeout=RUN_MS)
-    assert with_law["status"] == "succeeded", with_law
-    assert state(page, "lastSubmittedSpec")["graph"]["states"][-1]["laws"] == [
+    assert state(page, "spec")["graph"]["states"][-1]["laws"] == [
         {"type": "pd", "joint": "hip", "target": 0.0, "kp": 300.0, "kd": 30.0}]
 
     # A transition flight -> hold when t >= 0.6, typed in the expression language: the run enters hold in the
@@ -93,12 +94,16 @@ def test_states_transitions_and_laws_added_removed_renamed_and_undone(page: Page
     detail.get_by_label("new transition to").select_option("hold")
     commit_field(page, detail.get_by_label("new transition condition"), "t >= 0.6")  # Enter adds it
     expect(panel.locator('.graph-edge[aria-label="transition flight to hold: t >= 0.6"]')).to_have_count(1)
-    into = wait_for_new_motion(page, with_law["id"], timeout=RUN_MS)
+    page.wait_for_function("""() => { const s = physanim.state;
+        return s.job && s.motionJobId === s.jobId && s.motion.graph.edges.some((e) => e.target === 'hold'); }""",
+                           timeout=RUN_MS)
+    into = state(page, "job")
     assert into["status"] == "succeeded", into
-    m_into = state(page, "motion")
+    assert state(page, "lastSubmittedSpec")["graph"]["states"][-1]["laws"][0]["joint"] == "hip"
+    m_into = state(page, "motion.graph")
     seq = entered(m_into)
     assert seq[-1] == "hold" and seq[:-1] == before[:len(seq) - 1], seq
-    switch = [s for s in m_into["graph"]["switches"] if s["target"] == "hold"]
+    switch = [s for s in m_into["switches"] if s["target"] == "hold"]
     assert len(switch) == 1 and switch[0]["source"] == "flight" and 0.6 <= switch[0]["time"] < 0.62, switch
     spec_into = state(page, "spec")
 
@@ -108,9 +113,9 @@ def test_states_transitions_and_laws_added_removed_renamed_and_undone(page: Page
     expect(panel.locator('.graph-edge[aria-label^="transition compression to thrust"]')).to_have_count(0)
     cut = wait_for_new_motion(page, into["id"], timeout=RUN_MS)
     assert cut["status"] == "succeeded", cut
-    m_cut = state(page, "motion")
-    thrust = m_cut["graph"]["states"].index("thrust")
-    assert thrust not in m_cut["graph"]["state_index"] and "thrust" not in entered(m_cut), entered(m_cut)
+    m_cut = state(page, "motion.graph")
+    thrust = m_cut["states"].index("thrust")
+    assert thrust not in m_cut["state_index"] and "thrust" not in entered(m_cut), entered(m_cut)
     assert [t["to"] for t in state(page, "spec")["graph"]["states"][2]["transitions"]] == ["flight"]
     page.locator(".app").screenshot(path=str(artifacts / "graph_structure_edit.png"))
 
@@ -120,9 +125,8 @@ def test_states_transitions_and_laws_added_removed_renamed_and_undone(page: Page
     undone = wait_for_new_motion(page, cut["id"], timeout=RUN_MS)
     assert undone["status"] == "succeeded", undone
     assert state(page, "spec") == spec_into
-    again = state(page, "motion")
-    assert again["graph"]["switches"] == m_into["graph"]["switches"]
-    assert again["graph"]["state_index"] == m_into["graph"]["state_index"]
+    again = state(page, "motion.graph")
+    assert again["switches"] == m_into["switches"] and again["state_index"] == m_into["state_index"]
     expect(panel.locator('.graph-edge[aria-label^="transition compression to thrust"]')).to_have_count(1)
 
     # A rename: hold becomes rest, and flight's transition into it follows; the run enters rest.
@@ -134,6 +138,6 @@ def test_states_transitions_and_laws_added_removed_renamed_and_undone(page: Page
     graph = state(page, "spec")["graph"]
     assert [t["to"] for t in graph["states"][0]["transitions"]] == ["touchdown", "rest"]
     assert "hold" not in [s["name"] for s in graph["states"]]
-    assert entered(state(page, "motion"))[-1] == "rest"
+    assert entered(state(page, "motion.graph"))[-1] == "rest"
 
     assert unexpected(console_errors) == []
