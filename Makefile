@@ -36,8 +36,11 @@ system-deps:
 lint: $(STAMP)
 	$(VENV)/bin/ruff check backend tests bench scripts
 
+# Files on two processes (--dist loadfile keeps a file's module fixtures, its servers and searches, in
+# one process); TEST_PROCESSES=1 runs them one after another.
+TEST_PROCESSES ?= 2
 test: install system-deps lint
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(TEST_PROCESSES) --dist loadfile
 
 openapi: $(STAMP)
 	$(PY) scripts/gen_openapi.py
