@@ -6,8 +6,8 @@ A candidate's score (lower is better) is minus: the time before a fall (the pelv
 beyond 0.7 rad) or before the pelvis is `GHOST_M` behind or ahead of a ghost that leaves with it when the walk hands
 over to the bridge and then moves at the commanded speed; a candidate that lasts the whole run earns 2 more, less the
 running speed's relative error over the last 8 s (beyond 5 %, times 10), less the share of strides without a flight
-there, less 5 x the largest duty factor beyond 0.45. The candidate's score is the mean and the worst of its starts'
-scores (SCENARIOS), averaged.
+there, less `--duty-weight` x the largest duty factor beyond 0.45. The candidate's score is the mean and the worst
+of its starts' scores (SCENARIOS), averaged.
 
 Usage: python scripts/tune_humanoid_walk_run.py [--generations 40] [--seed 1] [--sigma 0.15] [--out best.json]
 [--start start.json | --from-run] (numbers to start from; default the preset's) [--scenarios preset,lower,...]
@@ -58,7 +58,7 @@ def tuned_names() -> list[str]:
 
 # the starts a candidate is scored from (--scenarios picks some): the preset's, its pelvis 4 mm lower (about the
 # deepest start a spec accepts: 1 cm inside the floor) or 1 cm higher, and the command's ramp from other times (each
-# its own walk, so its own state at the handover)
+# its own walk, so its own state at the handover; --scenarios takes any change_T too)
 SCENARIOS = {"preset": {}, "lower": {"q0": {"root_y": 0.961}}, "higher": {"q0": {"root_y": 0.975}},
              **{f"change_{t:g}": {"parameters": {"change_at": t}} for t in (5.0, 6.0, 7.0, 9.0, 10.0, 11.0)}}
 
@@ -83,7 +83,8 @@ class Entry:
 class Bridge:
     """Candidates rolled out from each start's handover, 1 s at a time, stopped at a fall or at the ghost."""
 
-    def __init__(self, spec, scenarios: list[str]) -> None:  # noqa: ANN001
+    def __init__(self, spec, scenarios: list[str], duty_weight: float = 5.0) -> None:  # noqa: ANN001
+        self.duty_weight = duty_weight
         self.spec, self.rollout = spec, rollout_of(spec)
         self.names, self.p0 = parameter_vector(spec)
         self.nq, self.nv = spec.model.nq, spec.model.nv
@@ -92,7 +93,7 @@ class Bridge:
         self.points = Figure.of(spec.model).contacts
         self.entries = {}
         for name in scenarios:
-            extra = SCENARIOS[name]
+            extra = SCENARIOS.get(name) or {"parameters": {"change_at": float(name.removeprefix("change_"))}}
             sub = parse_spec({**BASE, **{k: v for k, v in extra.items() if k != "parameters"},
                               "parameters": extra.get("parameters", {})})
             self.entries[name] = Entry(sub, self.names, self.p0)
@@ -158,8 +159,8 @@ class Bridge:
                     duty = max(duty, float(on[s][a:b].mean()))
             error = abs(speed - value["speed"]) / value["speed"]
             ran = bool(self.running[mode].any())
-            total += (2.0 - max(error - 0.05, 0.0) * 10 - (misses / max(strides, 1)) - 5 * max(duty - 0.45, 0.0)
-                      - (0.0 if ran else 1.0))
+            total += (2.0 - max(error - 0.05, 0.0) * 10 - (misses / max(strides, 1))
+                      - self.duty_weight * max(duty - 0.45, 0.0) - (0.0 if ran else 1.0))
             info |= {"speed": round(speed, 3), "strides": strides, "misses": misses, "duty": round(duty, 3),
                      "ran": ran}
         info["score"] = total
@@ -173,6 +174,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--sigma", type=float, default=0.15)
     parser.add_argument("--start", type=Path)
+    parser.add_argument("--duty-weight", type=float, default=5.0, help="the score's cost of a duty factor over 0.45")
     parser.add_argument("--from-run", action="store_true",
                         help="start the bridge at the run's numbers (acc_X = run_X; acc_dv 0.3, acc_handoff 2.6, "
                              "acc_v0 1, acc_v1 2.5), as the first search did, instead of the preset's")
@@ -180,7 +182,7 @@ def main() -> None:
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
     spec = parse_spec(BASE)
-    bridge = Bridge(spec, args.scenarios.split(","))
+    bridge = Bridge(spec, args.scenarios.split(","), args.duty_weight)
     names, p0 = bridge.names, bridge.p0.copy()
     start = json.loads(args.start.read_text()) if args.start else {}
     if args.from_run:
