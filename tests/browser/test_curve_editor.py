@@ -1,5 +1,6 @@
 """The curve editor on the plot panel, in Chromium with the mouse: the series over time a spec's schema declares
-(`x-series`: a simulate's controls, a tracking figure's joint keyframes) shown as points; a point dragged in time
+(`x-series`: a simulate's controls, a tracking figure's joint keyframes, an inverse's trajectory, a hybrid's given
+motion) shown as points; a point dragged in time
 and value, one added by a double-click, one deleted by a right-click and one by Delete, each one command that
 re-runs the task; the new motion follows the edit there; undo restores the spec and the motion."""
 
@@ -18,6 +19,11 @@ TRACKING = {"kind": "tracking", "duration": 1.0, "dt": 0.002, "objects": [
     {"type": "figure", "name": "arm", "model": "pendulum", "gains": {"kp": 400, "kd": 40},
      "joints": {"hinge": {"interpolation": "linear", "keyframes": [
          {"time": 0.0, "value": [0.0]}, {"time": 0.5, "value": [0.8]}, {"time": 1.0, "value": [0.8]}]}}}]}
+
+INVERSE = {"kind": "inverse", "model": "pendulum", "differentiation": "spline", "contact": False,
+           "trajectory": {"times": [0.0, 0.25, 0.5, 0.75, 1.0], "values": {"hinge": [0.0, 0.3, 0.6, 0.3, 0.0]}}}
+HYBRID = {"kind": "hybrid", "model": "double_pendulum", "contact": False, "dt": 0.001, "q0": {"elbow": 0.3},
+          "times": [0.0, 0.5, 1.0, 1.5, 2.0], "motion": {"shoulder": [0.0, 0.4, 0.0, -0.4, 0.0]}}
 
 
 def at(motion: dict, group: str, name: str, t: float) -> float:
@@ -148,4 +154,58 @@ def test_a_tracking_joint_keyframe_dragged_moves_the_tracked_joint_there(page: P
     given = TRACKING["objects"][0]["joints"]["hinge"]["keyframes"]
     assert state(page, "spec.objects[0].joints.hinge.keyframes") == given
     assert state(page, "motion.coordinates")["arm.hinge"] == motion["coordinates"]["arm.hinge"]
+    assert unexpected(console_errors, allowed=RACE) == []
+
+
+def test_an_inverse_trajectory_sample_dragged_changes_the_motion_and_its_torques_there(page: Page, physanim_server,
+                                                                                      console_errors, artifacts):
+    first, motion = solve_in_page(page, INVERSE, "s.motion.coordinates?.hinge")
+    page.evaluate("physanim.pause()")
+    expect(page.get_by_label("curve to edit")).to_have_value("trajectory|hinge|0")
+    expect(page.locator(POINTS)).to_have_count(5)
+    (torque,) = motion["forces"]  # the pendulum's one actuator
+
+    drag_point(page, 2, (0.5, 0.8))  # the middle sample higher (inside the plot): the swing goes further out
+    second = wait_for_new_motion(page, first["id"])
+    trajectory = state(page, "spec.trajectory")
+    t2, v2 = trajectory["times"][2], trajectory["values"]["hinge"][2]
+    assert t2 == pytest.approx(0.5, abs=0.02) and v2 == pytest.approx(0.8, abs=0.05)
+    assert second["spec"]["trajectory"] == trajectory
+    new = state(page, "motion")
+    assert at(new, "coordinates", "hinge", t2) == pytest.approx(v2, abs=1e-3)  # the motion is the one given
+    # inverse dynamics: the torque that holds the pendulum further out (gravity's moment grows with sin q) differs
+    assert abs(at(new, "forces", torque, t2) - at(motion, "forces", torque, t2)) > 0.1
+    page.wait_for_timeout(150)
+    page.locator("#plots").screenshot(path=str(artifacts / "curve_editor_inverse.png"))
+
+    undone = undo(page, second["id"])
+    assert undone["id"] == first["id"] and state(page, "spec.trajectory") == INVERSE["trajectory"]
+    assert state(page, "motion.forces")[torque] == motion["forces"][torque]
+    assert unexpected(console_errors, allowed=RACE) == []
+
+
+def test_a_hybrid_given_motion_sample_dragged_moves_that_joint_and_the_free_one_answers(page: Page, physanim_server,
+                                                                                       console_errors, artifacts):
+    first, motion = solve_in_page(page, HYBRID, "s.motion.coordinates?.elbow")
+    page.evaluate("physanim.pause()")
+    expect(page.get_by_label("curve to edit")).to_have_value("motion|shoulder|0")
+    expect(page.locator(POINTS)).to_have_count(5)
+    assert at(motion, "coordinates", "shoulder", 0.5) == pytest.approx(0.4, abs=0.01)
+
+    drag_point(page, 1, (0.5, 0.8))
+    second = wait_for_new_motion(page, first["id"])
+    spec = state(page, "spec")
+    t1, v1 = spec["times"][1], spec["motion"]["shoulder"][1]
+    assert t1 == pytest.approx(0.5, abs=0.02) and v1 == pytest.approx(0.8, abs=0.05)
+    new = state(page, "motion")
+    assert at(new, "coordinates", "shoulder", t1) == pytest.approx(v1, abs=0.01)  # the given joint goes there
+    # the free elbow is driven by the shoulder's motion: a larger swing moves it otherwise from then on
+    late = [t for t in new["times"] if t > t1]
+    assert max(abs(at(new, "coordinates", "elbow", t) - at(motion, "coordinates", "elbow", t)) for t in late) > 0.05
+    page.wait_for_timeout(150)
+    page.locator("#plots").screenshot(path=str(artifacts / "curve_editor_hybrid.png"))
+
+    undone = undo(page, second["id"])
+    assert undone["id"] == first["id"] and state(page, "spec.motion") == HYBRID["motion"]
+    assert state(page, "motion.coordinates")["elbow"] == motion["coordinates"]["elbow"]
     assert unexpected(console_errors, allowed=RACE) == []
