@@ -57,6 +57,15 @@ def drag_point(page: Page, index: int, to: tuple[float, float]) -> None:
     page.mouse.up()
 
 
+def open_curve(page: Page, spec: dict, ready: str, key: str, points: int) -> tuple[dict, dict]:
+    """Solve `spec` in the page, still the figure, and see the curve editor on the series `key` with its points."""
+    first, motion = solve_in_page(page, spec, ready)
+    page.evaluate("physanim.pause()")
+    expect(page.get_by_label("curve to edit")).to_have_value(key)
+    expect(page.locator(POINTS)).to_have_count(points)
+    return first, motion
+
+
 def undo(page: Page, previous: str) -> dict:
     page.keyboard.press("Control+z")
     return wait_for_new_motion(page, previous)
@@ -64,10 +73,7 @@ def undo(page: Page, previous: str) -> dict:
 
 def test_simulate_controls_dragged_added_and_deleted_on_the_plot(page: Page, physanim_server, console_errors,
                                                                  artifacts):
-    first, motion = solve_in_page(page, SIMULATE, "s.motion.forces?.hinge_motor")
-    page.evaluate("physanim.pause()")
-    expect(page.locator(POINTS)).to_have_count(3)
-    expect(page.get_by_label("curve to edit")).to_have_value("controls|hinge_motor|0")
+    first, motion = open_curve(page, SIMULATE, "s.motion.forces?.hinge_motor", "controls|hinge_motor|0", 3)
     expect(page.locator("[data-plot=curves] .u-legend")).to_contain_text("result: hinge_motor")
     for (t, v), (dt_, dv) in zip([(0, 0), (0.5, 2), (1, 0)], drawn(page), strict=True):
         assert dt_ == pytest.approx(t, abs=0.01) and dv == pytest.approx(v, abs=0.03)
@@ -131,10 +137,7 @@ def test_simulate_controls_dragged_added_and_deleted_on_the_plot(page: Page, phy
 
 def test_a_tracking_joint_keyframe_dragged_moves_the_tracked_joint_there(page: Page, physanim_server,
                                                                          console_errors, artifacts):
-    first, motion = solve_in_page(page, TRACKING, "s.motion.coordinates?.['arm.hinge']")
-    page.evaluate("physanim.pause()")
-    expect(page.get_by_label("curve to edit")).to_have_value("objects.0.joints|hinge|0")
-    expect(page.locator(POINTS)).to_have_count(3)
+    first, motion = open_curve(page, TRACKING, "s.motion.coordinates?.['arm.hinge']", "objects.0.joints|hinge|0", 3)
     assert at(motion, "coordinates", "arm.hinge", 0.5) == pytest.approx(0.8, abs=0.05)
 
     drag_point(page, 1, (0.5, 0.2))
@@ -159,10 +162,7 @@ def test_a_tracking_joint_keyframe_dragged_moves_the_tracked_joint_there(page: P
 
 def test_an_inverse_trajectory_sample_dragged_changes_the_motion_and_its_torques_there(page: Page, physanim_server,
                                                                                       console_errors, artifacts):
-    first, motion = solve_in_page(page, INVERSE, "s.motion.coordinates?.hinge")
-    page.evaluate("physanim.pause()")
-    expect(page.get_by_label("curve to edit")).to_have_value("trajectory|hinge|0")
-    expect(page.locator(POINTS)).to_have_count(5)
+    first, motion = open_curve(page, INVERSE, "s.motion.coordinates?.hinge", "trajectory|hinge|0", 5)
     (torque,) = motion["forces"]  # the pendulum's one actuator
 
     drag_point(page, 2, (0.5, 0.8))  # the middle sample higher (inside the plot): the swing goes further out
@@ -186,10 +186,7 @@ def test_an_inverse_trajectory_sample_dragged_changes_the_motion_and_its_torques
 
 def test_a_hybrid_given_motion_sample_dragged_moves_that_joint_and_the_free_one_answers(page: Page, physanim_server,
                                                                                        console_errors, artifacts):
-    first, motion = solve_in_page(page, HYBRID, "s.motion.coordinates?.elbow")
-    page.evaluate("physanim.pause()")
-    expect(page.get_by_label("curve to edit")).to_have_value("motion|shoulder|0")
-    expect(page.locator(POINTS)).to_have_count(5)
+    first, motion = open_curve(page, HYBRID, "s.motion.coordinates?.elbow", "motion|shoulder|0", 5)
     assert at(motion, "coordinates", "shoulder", 0.5) == pytest.approx(0.4, abs=0.01)
 
     drag_point(page, 1, (0.5, 0.8))
