@@ -93,7 +93,7 @@ class Bridge:
         self.points = Figure.of(spec.model).contacts
         self.entries = {}
         for name in scenarios:
-            extra = SCENARIOS.get(name) or {"parameters": {"change_at": float(name.removeprefix("change_"))}}
+            extra = SCENARIOS[name] if name in SCENARIOS else {"parameters": {"change_at": float(name[7:])}}
             sub = parse_spec({**BASE, **{k: v for k, v in extra.items() if k != "parameters"},
                               "parameters": extra.get("parameters", {})})
             self.entries[name] = Entry(sub, self.names, self.p0)

@@ -444,7 +444,7 @@ def _humanoid_walk_run() -> dict[str, Any]:
 # from 6 or 10 s), from the run's own numbers (which fell at 11.8 s, in the bridge's third second): its best
 # survived all five, but ramps from 5, 7 or 9 s fell; (2) --seed 2 --sigma 0.1 --generations 30, nine starts (ramps
 # also from 5, 7, 9 and 11 s): all nine survived, one stride with a duty factor of 0.8; (3) --seed 3 --sigma 0.05
-# --generations 20 --duty-weight 20, the same nine: duty factors 0.21-0.23 in all nine. About 1300 candidates. The
+# --generations 20 --duty-weight 20, the same nine: duty factors 0.21-0.23 in all nine. About 1100 candidates. The
 # waist's and arms' gains and arm_out are the run's, not searched. Checked by
 # tests/unit/control/graph/test_humanoid_walk_run.py; of ramps from 4 to 12 s in 0.25 s steps, 6 of 33 fall.
 HUMANOID_WALK_RUN_PARAMETERS: dict[str, float] = {
