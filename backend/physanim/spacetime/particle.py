@@ -127,12 +127,12 @@ def resimulate_end_error(spec: ParticleProblem, x: np.ndarray, f: np.ndarray, re
     fine = np.linspace(0.0, spec.duration, (n - 1) * refine + 1)
     accel = np.interp(fine, np.arange(n) * h, f) / spec.mass + spec.gravity
     dt = fine[1] - fine[0]
-    # velocity Verlet with the known acceleration samples
-    position = xs[0]
-    for k in range(fine.size - 1):
-        position += velocity * dt + 0.5 * accel[k] * dt**2
-        velocity += 0.5 * (accel[k] + accel[k + 1]) * dt
-    return abs(position - spec.end)
+    # Velocity Verlet with the known acceleration samples, summed in closed form (the acceleration does not
+    # depend on the state): v_k = v_0 + dt sum_{i<k} (a_i + a_{i+1}) / 2, x_N = x_0 + sum_{k<N} (v_k dt + a_k dt^2 / 2).
+    # A Python loop over the (steps - 1) * refine fine steps cost more than the solve at 100 000 steps (issue 19).
+    steps = np.concatenate([[0.0], np.cumsum(0.5 * (accel[:-1] + accel[1:]) * dt)])[:-1]
+    position = xs[0] + np.sum((velocity + steps) * dt + 0.5 * accel[:-1] * dt**2)
+    return abs(float(position) - spec.end)
 
 
 PREPARE_MAX_STEPS = 20_000  # beyond, a build takes seconds: the job builds its own, the cache stays lean

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from physanim.spacetime.particle import ParticleProblem, solve, solve_particle
+from physanim.spacetime.particle import ParticleProblem, resimulate_end_error, solve, solve_particle
 
 
 def spec(**fields: object) -> ParticleProblem:
@@ -120,6 +120,32 @@ def test_validity_resimulation_converges() -> None:
     fine = solve(spec(steps=400)).validity
     assert fine["resimulated_end_error_m"] < coarse["resimulated_end_error_m"] / 10
     assert fine["dynamics_residual_N"] < 1e-8
+
+
+def stepwise_end(p: ParticleProblem, x: np.ndarray, f: np.ndarray, refine: int) -> float:
+    """The same replay one fine step at a time (velocity Verlet), as the check used to run it."""
+    h = p.duration / (p.steps - 1)
+    fine = np.linspace(0.0, p.duration, (p.steps - 1) * refine + 1)
+    accel = np.interp(fine, np.arange(p.steps) * h, f) / p.mass + p.gravity
+    dt, position, velocity = fine[1] - fine[0], x[1], (x[2] - x[0]) / (2 * h)
+    for k in range(fine.size - 1):
+        position += velocity * dt + 0.5 * accel[k] * dt**2
+        velocity += 0.5 * (accel[k] + accel[k + 1]) * dt
+    return abs(position - p.end)
+
+
+def test_the_replay_in_closed_form_is_the_step_by_step_one() -> None:
+    """The validity replay sums velocity Verlet in closed form: the same end as stepping (to rounding) on
+    random forces, and under a constant force the exact x0 + v0 T + a T^2 / 2 (Verlet is exact there)."""
+    rng = np.random.default_rng(3)
+    p = ParticleProblem(steps=60, mass=2.0, gravity=-9.81, end=0.4)
+    x, f = rng.normal(size=62), rng.normal(scale=5.0, size=60)
+    assert resimulate_end_error(p, x, f, refine=7) == pytest.approx(stepwise_end(p, x, f, 7), rel=1e-9, abs=1e-12)
+    x = np.array([0.0, 0.05, 0.02, *np.zeros(59)])  # starts at 0.05 m with v0 = 0.02 / (2 h), the central difference
+    h = p.duration / (p.steps - 1)
+    v0, a = (x[2] - x[0]) / (2 * h), 3.0 / p.mass + p.gravity
+    exact = x[1] + v0 * p.duration + 0.5 * a * p.duration**2
+    assert resimulate_end_error(p, x, np.full(60, 3.0), refine=10) == pytest.approx(abs(exact - p.end), rel=1e-12)
 
 
 @pytest.mark.parametrize("solver", ["ipopt", "seed-sqp"])
