@@ -10,7 +10,7 @@ import urllib.request
 from playwright.sync_api import Locator, Page
 from support import synthetic_motion  # noqa: F401 (the browser tests take it from here)
 
-SOLVE_TIMEOUT_MS = 60_000
+SOLVE_TIMEOUT_MS = 120_000  # a bound for a hang: the suite runs on two processes, so jobs share the cores
 
 # Pixel statistics of the viewport canvas (the renderer keeps its drawing buffer), and the
 # colour around one page point.

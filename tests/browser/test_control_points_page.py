@@ -346,7 +346,8 @@ def test_a_closed_loop_replay_plays_against_its_reference_and_its_open_loop_ghos
     open-loop replay of the reference's torques are ghosts in the scene and dotted series on the plots."""
     spec = json.loads((Path(__file__).resolve().parents[2] / "examples" / "tracking_biped_squat_replay.json")
                       .read_text())
-    job, motion = solve_in_page(page, spec, "s.motion.ghosts?.length === 2")
+    # its job (a spacetime squat, then the replays) took 77 s beside the other half of the suite: a bound for a hang
+    job, motion = solve_in_page(page, spec, "s.motion.ghosts?.length === 2", timeout=240_000)
     assert [g["name"] for g in motion["ghosts"]] == ["reference", "open_loop"]
     page.evaluate("physanim.pause()")
     page.evaluate("physanim.seek(2.4)")  # the open-loop replay has fallen by now; the replay stands

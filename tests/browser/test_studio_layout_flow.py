@@ -206,6 +206,7 @@ def test_a_solve_pauses_playback_and_the_camera_follows_a_walk(studio, artifacts
     # An edit of the walk pauses its playback while the solve runs (the renderer would take the core);
     # play pressed during the solve plays.
     page.evaluate("physanim.play()")
+    walked = page.evaluate("physanim.state.motionJobId")  # before the edit: its job may end within the next steps
     page.get_by_role("tab", name="Form").click()
     page.locator("[data-field=duration] input").fill("5.5")
     page.locator("[data-field=duration] input").press("Enter")
@@ -216,7 +217,6 @@ def test_a_solve_pauses_playback_and_the_camera_follows_a_walk(studio, artifacts
     playing, status = page.evaluate("[physanim.state.playing, physanim.state.job.status]")
     if status in ("queued", "running"):
         assert playing is True, "the person pressed play: it plays while the solve runs"
-    walked = page.evaluate("physanim.state.motionJobId")
     page.wait_for_function(NEW_MOTION, arg=walked, timeout=RUN_MS)
     page.locator("#jobs .status-text").click()
     page.keyboard.press("Control+z")  # back to the 6 s walk: reopened
