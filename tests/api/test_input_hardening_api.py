@@ -108,3 +108,16 @@ def test_a_result_too_large_to_send_is_a_422_at_output_every_before_it_runs(shar
         fits = client.post("/api/jobs", json={**spec, "output_every": 8})  # what it says fits is taken
         assert fits.status_code == 202 and client.get("/api/jobs").json()["count"] == before + 1
         client.post(f"/api/jobs/{fits.json()['id']}/cancel")  # (not run through: 200 000 humanoid steps)
+
+
+def test_a_number_or_string_where_a_boolean_goes_is_a_422_naming_the_field(shared_server) -> None:
+    """The contract says boolean: 0 or "yes" for `contact` is refused at it (pydantic's lax mode would take them as
+    false and true; schemathesis found a 0 accepted), as true is refused where a number goes; true itself runs."""
+    base = {"kind": "simulate", "model": "pendulum", "duration": 0.1}
+    with httpx.Client(base_url=shared_server.url, timeout=30) as client:
+        for value in (0, 1, "yes", "false"):
+            response = client.post("/api/jobs", json={**base, "contact": value})
+            assert "contact" in _error(response) and "boolean" in response.text, (value, response.text)
+        assert "duration" in _error(client.post("/api/jobs", json={**base, "duration": True}))
+        job = client.post("/api/jobs", json={**base, "contact": False}).json()
+        assert wait_for_job(client, job["id"])["status"] == "succeeded"

@@ -49,27 +49,31 @@ __all__ = ["KINDS", "Lookup", "Reference", "Solved", "SpecReferenceError", "Task
 
 def parse_spec(data: Any) -> Any:
     """Validate a spec given as plain data (dict) into its task's spec model. A true or false where the spec takes
-    a number is refused at its field (pydantic's lax mode would read it as 1 or 0; the contract says number)."""
+    a number, and a number or string where it takes a true or false, are refused at their field (pydantic's lax
+    mode would read true as 1, and 0 or "yes" as a boolean; the contract says number, or boolean)."""
     spec = task_spec_adapter.validate_python(data)
-    wrong = list(_booleans_as_numbers(data, spec.model_dump(mode="python"), ()))
+    wrong = list(_lax_booleans(data, spec.model_dump(mode="python"), ()))
     if wrong:
         raise ValidationError.from_exception_data("spec", [
-            {"type": "float_type", "loc": (spec.kind, *path), "input": value} for path, value in wrong])
+            {"type": kind, "loc": (spec.kind, *path), "input": value} for path, value, kind in wrong])
     return spec
 
 
-def _booleans_as_numbers(raw: Any, parsed: Any, path: tuple[str | int, ...]) -> Iterator[tuple[tuple, bool]]:
-    """Where the raw data holds a bool and the parsed spec, at the same path, a number."""
+def _lax_booleans(raw: Any, parsed: Any, path: tuple[str | int, ...]) -> Iterator[tuple[tuple, Any, str]]:
+    """Where the raw data holds a bool and the parsed spec, at the same path, a number (float_type), or the raw
+    data holds anything else and the parsed spec a bool (bool_type)."""
     if isinstance(raw, bool):
         if isinstance(parsed, int | float) and not isinstance(parsed, bool):
-            yield path, raw
+            yield path, raw, "float_type"
+    elif isinstance(parsed, bool):
+        yield path, raw, "bool_type"
     elif isinstance(raw, dict) and isinstance(parsed, dict):
         for k, v in raw.items():
             if k in parsed:
-                yield from _booleans_as_numbers(v, parsed[k], (*path, k))
+                yield from _lax_booleans(v, parsed[k], (*path, k))
     elif isinstance(raw, list) and isinstance(parsed, list | tuple) and len(raw) == len(parsed):
         for i, (v, w) in enumerate(zip(raw, parsed, strict=True)):
-            yield from _booleans_as_numbers(v, w, (*path, i))
+            yield from _lax_booleans(v, w, (*path, i))
 
 
 def model_of(spec: Any) -> Model | None:
