@@ -64,7 +64,7 @@ def luxo(repeats: int, transcription: str, steps: int) -> dict:
     lbx, ubx = variable_bounds(problem, tr)
     x0 = np.clip(tr.pack(guess), lbx, ubx)
     plain_s, plain_result = median_time(
-        lambda: plain.solve(x0=x0, p=tr.parameters.pack(problem.parameter_values()), lbx=lbx, ubx=ubx),
+        lambda: plain.solve(x0=x0, p=tr.parameter_vector(problem), lbx=lbx, ubx=ubx),
         max(1, repeats // 2))
     samples = int(cold.unique().size)
     replay = jump_validity(cold, spec.target.x)["resimulated_flight_landing_error_m"]

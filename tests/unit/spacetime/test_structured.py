@@ -1,12 +1,14 @@
 """The NLP's derivatives built from compiled templates equal CasADi's own; events resolve to knots;
 parameters are named blocks, packed by name."""
 
+import hashlib
+
 import casadi as ca
 import numpy as np
 import pytest
 
 from physanim.spacetime.luxo import LuxoJump, problem_of
-from physanim.spacetime.structured import structured_derivatives
+from physanim.spacetime.structured import _templates, structured_derivatives
 from physanim.spacetime.transcription import transcribe
 
 
@@ -18,7 +20,7 @@ def test_compiled_derivatives_equal_casadis(method: str) -> None:
     d = structured_derivatives(nlp, tr.groups)
     rng = np.random.default_rng(1)
     x, lam = rng.normal(size=nlp.n_variables), rng.normal(size=nlp.g.numel())
-    p = tr.parameters.pack(problem.parameter_values())
+    p = tr.parameter_vector(problem)
     lam_g = ca.SX.sym("lam_g", nlp.g.numel())
     lagrangian = nlp.f + ca.dot(lam_g, nlp.g)
     ref = ca.Function("ref", [nlp.x, nlp.p, lam_g], [nlp.g, ca.jacobian(nlp.g, nlp.x),
@@ -49,10 +51,24 @@ def test_events_resolve_to_knots() -> None:
 def test_parameters_are_packed_by_name_whatever_their_order() -> None:
     problem = problem_of(LuxoJump(steps=12, target={"x": 0.35}))
     tr = transcribe(problem, "hermite_simpson")
-    values = problem.parameter_values()
+    values = problem.parameter_values() | {"step_fractions": [1 / ph.steps for ph in problem.phases]}
     p = tr.parameters.pack(dict(reversed(list(values.items()))))
     assert np.array_equal(p, tr.parameters.pack(values))
     target = next(k for k, c in enumerate(problem.constraints) if c.name == "target")
     assert p[tr.parameters.slices[f"constraints.{target}"]].tolist() == [0.35]
+    assert np.array_equal(p, tr.parameter_vector(problem))
     with pytest.raises(ValueError, match="do not match"):
         tr.parameters.pack({k: v for k, v in values.items() if k != "friction"})
+
+
+@pytest.mark.parametrize("method", ["hermite_simpson", "finite_differences"])
+def test_every_step_count_shares_one_set_of_templates(method: str) -> None:
+    """A phase's step is its duration times the parameter 1 / steps, not a constant folded into the rows, so a
+    new step count (or a phase of another step) compiles nothing new; once each step was a template of its own."""
+    def templates(steps: int) -> set[str]:
+        tr = transcribe(problem_of(LuxoJump(steps=steps)), method)
+        return {hashlib.sha256(t.value.serialize().encode()).hexdigest() for t in _templates(tr.nlp, tr.groups)}
+
+    coarse, fine = templates(24), templates(56)
+    assert coarse == fine
+    assert len(coarse) < 30  # a template per kind of node, not per node

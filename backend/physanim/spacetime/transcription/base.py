@@ -63,9 +63,12 @@ class Parameters:
 
     @classmethod
     def of(cls, problem: Problem, **constants: int) -> Parameters:
-        """The problem's named values, and blocks of the given sizes for constants the transcription
-        itself fixes (a spline's basis weights: parameters, so equal nodes share one compiled template)."""
-        return cls({name: len(values) for name, values in problem.parameter_values().items()} | constants)
+        """The problem's named values, each phase's 1 / steps, and blocks of the given sizes for constants the
+        transcription itself fixes (a spline's basis weights). Constants are parameters so that equal nodes share
+        one compiled template: with h = T / steps folded in, every step count and every phase of another step
+        compiled its own (a 3D figure's dynamics took gcc minutes each)."""
+        return cls({name: len(values) for name, values in problem.parameter_values().items()}
+                   | {"step_fractions": len(problem.phases)} | constants)
 
     def __getitem__(self, name: str) -> ca.SX:
         self._used.add(name)
@@ -79,6 +82,10 @@ class Parameters:
         for name, view in self.slices.items():
             p[view] = values[name]
         return p
+
+    def step(self, T: ca.SX, phase: int) -> ca.SX:
+        """The time step of a phase, its duration T[phase] times the parameter 1 / steps."""
+        return T[phase] * self["step_fractions"][phase]
 
     def durations(self, var: Variables, phases: list) -> ca.SX:  # noqa: ANN001
         """Phase durations: a variable for each free one, a given one's parameter otherwise (in phase order)."""
@@ -354,7 +361,8 @@ class Transcribed:
 
     def parameter_vector(self, problem: Problem) -> np.ndarray:
         """The NLP's parameter vector for this problem's values."""
-        return self.parameters.pack(problem.parameter_values() | self.constants)
+        fractions = [1.0 / p.steps for p in problem.phases]
+        return self.parameters.pack(problem.parameter_values() | {"step_fractions": fractions} | self.constants)
 
     def timed_blocks(self, x: np.ndarray, p: np.ndarray) -> list[ConstraintBlock]:
         """The NLP's blocks with each row's time (s) at the solution x."""

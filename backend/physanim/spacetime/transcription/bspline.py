@@ -77,7 +77,7 @@ def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
     start, offset, column, impulse_at = ca.SX(0), 0, 0, 0
     anchors: dict[str, ca.SX] = {}  # where each standing point is held, across phases
     for i, p in enumerate(phases):
-        h = T[i] / p.steps
+        h = params.step(T, i)
         knots, base = layout.phases[i], layout.offsets[i]
         quadrature = np.r_[0.5, np.ones(p.steps - 1), 0.5]  # trapezoid (unused by the objective)
         for j in range(per_phase[i]):

@@ -72,7 +72,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     F = var.add("contact_force", k_edges * sum(len(c) for c in in_contact))
     pinned = _pinned(figure.contacts, in_contact, [not phases[i].impact for i, _ in refs])
 
-    h = [T[i] / phases[i].steps for i, _ in refs[:-1]]  # interval j (knot j to j + 1) lies in knot j's phase
+    h = [params.step(T, i) for i, _ in refs[:-1]]  # interval j (knot j to j + 1) lies in knot j's phase
     t = [ca.SX(0)]
     for hj in h:
         t.append(t[-1] + hj)

@@ -74,8 +74,8 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     nodes: list[Node] = []
     event_node: dict[NodeRef, int] = {}
     start, offset, column, impulse_at = ca.SX(0), 0, 0, 0
-    for i, p in enumerate(phases):
-        h = T[i] / p.steps
+    for i in range(len(phases)):
+        h = params.step(T, i)
         for j in range(per_phase[i]):
             c = column + j
             simpson = (1 if j in (0, per_phase[i] - 1) else 2) if j % 2 == 0 else 4
