@@ -12,7 +12,7 @@ link carries the index of its first q and v entry. Constants are Python floats.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -182,6 +182,18 @@ def _placement(position: tuple[float, ...], quaternion: tuple[float, ...]) -> Tr
 
 def _mat3(m: np.ndarray) -> tuple:
     return tuple(tuple(float(x) for x in row) for row in np.asarray(m, dtype=float))
+
+
+def body_alone(art: Articulation, model: Model, body: str) -> Articulation:
+    """The articulation with every link massless but for `body`'s own inertia (its share of its link's lumped
+    inertia). Inverse dynamics is linear in the inertias, so its inverse dynamics (no passive or external
+    forces) is that body's part of the whole figure's: the mass of a body scaled by s adds (s - 1) times it."""
+    b = model.body(body)
+    frame = art.bodies[body]
+    own = _ZERO_INERTIA if b.massless else _floats(
+        RigidInertia.from_com(b.mass, tuple(b.com), _mat3(inertia_matrix(b.inertia))).to_parent(frame.placement))
+    links = tuple(replace(lk, inertia=own if i == frame.link else _ZERO_INERTIA) for i, lk in enumerate(art.links))
+    return replace(art, links=links)
 
 
 def _floats(inertia: RigidInertia) -> RigidInertia:

@@ -183,6 +183,10 @@ class Figure:
         """(q, v, a, f_ext) -> tau, by the recursive Newton-Euler algorithm."""
         return self._function(fn.inverse_dynamics_function, passive)
 
+    def body_inverse_dynamics_function(self, body: str) -> ca.Function:
+        """(q, v, a) -> the generalized forces `body`'s own inertia takes (its share of inverse dynamics)."""
+        return self._function(fn.body_inverse_dynamics_function, body)
+
     def forward_dynamics_function(self, passive: bool = True) -> ca.Function:
         """(q, v, tau, f_ext) -> a, by the articulated-body algorithm."""
         return self._function(fn.forward_dynamics_function, passive)

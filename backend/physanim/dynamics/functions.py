@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import casadi as ca
 
 from physanim.dynamics.aba import aba
-from physanim.dynamics.articulation import Articulation
+from physanim.dynamics.articulation import Articulation, body_alone
 from physanim.dynamics.crba import crba
 from physanim.dynamics.energy import kinetic_energy, potential_energy
 from physanim.dynamics.forces import ground_forces, passive_forces, world_to_link_forces
@@ -66,6 +66,16 @@ def inverse_dynamics_function(figure: Figure, passive: bool = True) -> ca.Functi
     f, f_link = _external(art, qs)
     tau = _less_passive(rnea(art, qs, vs, entries(a), f_link), art, qs, vs, passive)
     return ca.Function("inverse_dynamics", [q, v, a, f], [_col(tau)], ["q", "v", "a", "f_ext"], ["tau"], _OPTIONS)
+
+
+def body_inverse_dynamics_function(figure: Figure, body: str) -> ca.Function:
+    """(q, v, a) -> the generalized forces that `body`'s own inertia takes, gravity included (its share of
+    inverse dynamics: see articulation.body_alone)."""
+    art = body_alone(figure.articulation, figure.model, body)
+    q, v, qs, vs = _symbols(art)
+    a = ca.SX.sym("a", art.nv)
+    tau = rnea(art, qs, vs, entries(a))
+    return ca.Function("body_inverse_dynamics", [q, v, a], [_col(tau)], ["q", "v", "a"], ["tau"], _OPTIONS)
 
 
 def forward_dynamics_function(figure: Figure, passive: bool = True) -> ca.Function:

@@ -32,12 +32,10 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from physanim import cache
 from physanim.dynamics.figure import Figure
 from physanim.models.fields import scene_slider
 from physanim.models.geometry import BodyDisplay, Geometry
 from physanim.models.library import load_model
-from physanim.models.schema import Model
 from physanim.motion import Handle, Motion
 from physanim.progress import ReportFn, StopFn, never_stop, no_report
 from physanim.spacetime import solve as engine
@@ -109,18 +107,6 @@ class LuxoJump(BaseModel):
         return self
 
 
-def lamp(base_mass_scale: float) -> Model:
-    """Luxo with its base's mass and inertia scaled (built once per scale)."""
-    def build() -> Model:
-        model = load_model("luxo")
-        base = model.body("base")
-        base.mass *= base_mass_scale
-        base.inertia = [i * base_mass_scale for i in base.inertia]
-        return Model.model_validate(model.model_dump())
-
-    return cache.memo("spacetime.lamps", float(base_mass_scale), build, size=16)
-
-
 def flight_duration(spec: LuxoJump) -> float:
     """The given flight time, else 0.25 s, or over an obstacle at least 0.3 s and long enough for a
     parabola 6 cm above it (shorter flights over a box made IPOPT wander: the feet must leave and
@@ -169,7 +155,8 @@ def problem_of(spec: LuxoJump) -> Problem:
                             "bodies": ABOVE_FLOOR})
     objectives = [{"type": "torque_squared"}] + (
         [{"type": "duration", "weight": spec.time_weight}] if spec.free_durations else [])
-    return Problem.model_validate({"model": lamp(spec.base_mass_scale), "phases": phases, "friction": spec.friction,
+    return Problem.model_validate({"model": load_model("luxo"), "mass_scales": {"base": spec.base_mass_scale},
+                                   "phases": phases, "friction": spec.friction,
                                    "contact_margin": spec.contact_margin,
                                    "constraints": constraints, "objectives": objectives})
 
@@ -207,7 +194,7 @@ def initial_guess(spec: LuxoJump, problem: Problem) -> Guess:
 
 
 def com_heights(solution: Solution) -> np.ndarray:
-    figure = Figure.of(solution.problem.model)
+    figure = Figure.of(solution.problem.scaled_model())
     return np.asarray(figure.com_function().map(solution.t.size)(solution.q.T, solution.v.T)[0])[1]
 
 
@@ -235,7 +222,7 @@ def prepare(spec: LuxoJump) -> None:
     rollouts its validity check re-simulates with."""
     problem = problem_of(spec)
     engine.prepare(problem, spec.transcription, "ipopt", spec.max_iterations)
-    prepare_resimulation(problem.model)
+    prepare_resimulation(problem.scaled_model())
 
 
 def solve_jump(spec: LuxoJump, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,

@@ -23,7 +23,7 @@ def solution_motion(solution: Solution, *, kind: str, handles: list[Handle] | No
                     validity: Mapping[str, float] | None = None,
                     extra_bodies: Mapping[str, tuple[BodyDisplay, Sequence[float]]] | None = None) -> Motion:
     """The Motion of a solution; extra_bodies: static scene objects {name: (display, [x, y, z])}."""
-    figure = Figure.of(solution.problem.model)
+    figure = Figure.of(solution.problem.scaled_model())
     keep = solution.unique()
     t, q, u, force = solution.t[keep], solution.q[keep], solution.u[keep], solution.force[keep]
     forces = {name: u[:, k] for k, name in enumerate(figure.actuators)}

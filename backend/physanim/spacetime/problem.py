@@ -14,7 +14,7 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import dataclass
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -116,6 +116,10 @@ class Problem(BaseModel):
         "was held (a soft ground's give), so that a foot standing tilted on two points may roll flat with both "
         "pushing; the control-point (bspline) transcription only, which holds contacts by position")
 
+    mass_scales: dict[str, Annotated[float, Field(gt=0.0, le=100.0)]] = Field(
+        default_factory=dict, max_length=64, description="body -> factor on its mass and inertia; a value of the "
+        "problem, not of its structure: a re-solve with another factor starts warm from the last")
+
     @model_validator(mode="after")
     def _names_exist(self) -> Problem:
         check_problem(self)
@@ -165,7 +169,8 @@ class Problem(BaseModel):
         constraint's values ("constraints.<k>")."""
         values = {"friction": [self.mu], "weights": [o.weight for o in self.objectives],
                   "elastic_weight": [self.elastic_weight],
-                  "durations": [p.duration for p in self.phases if not p.free]}
+                  "durations": [p.duration for p in self.phases if not p.free],
+                  "mass_scales": [self.mass_scales[b] for b in sorted(self.mass_scales)]}
         for k, c in enumerate(self.constraints):
             values[f"constraints.{k}"] = declared_values(self, c)
         return values
@@ -177,8 +182,20 @@ class Problem(BaseModel):
                        for p in self.phases],
             "constraints": [c.structure() | {"node": _node(self, c)} for c in self.constraints],
             "objectives": [o.type for o in self.objectives],
-        } | ({"contact_height": self.contact_height} if self.contact_height != "zero" else {}) | (
+        } | ({"mass_scales": sorted(self.mass_scales)} if self.mass_scales else {}) | (
+            {"contact_height": self.contact_height} if self.contact_height != "zero" else {}) | (
             {"ground_give": self.ground_give} if self.ground_give else {})  # a bound of compiled rows
+
+    def scaled_model(self) -> Model:
+        """The model with `mass_scales` applied: the figure the solved motion is of (for its replays and
+        figures); the transcription keeps the model as given and scales each body's share of the dynamics."""
+        if not self.mass_scales:
+            return self.model
+        data = self.model.model_dump()
+        for body in data["bodies"]:
+            s = self.mass_scales.get(body["name"], 1.0)
+            body["mass"], body["inertia"] = body["mass"] * s, [i * s for i in body["inertia"]]
+        return Model.model_validate(data)
 
     def structure_key(self, transcription: str) -> str:
         text = json.dumps({"problem": self.structure(), "transcription": transcription}, sort_keys=True)
@@ -222,6 +239,10 @@ def check_problem(problem: Problem) -> None:
                    for i in model.quaternion_starts()}
     in_quaternions = {n for names in quaternions.values() for n in names}
     bodies, actuators = [b.name for b in model.bodies], [a.name for a in model.actuators]
+    _known("mass_scales", "body", problem.mass_scales, bodies)
+    massless = sorted(b.name for b in model.bodies if b.massless and b.name in problem.mass_scales)
+    if massless:
+        raise ValueError(f"mass_scales: {massless} have no mass to scale")
     for k, c in enumerate(problem.constraints):
         where = f"constraints[{k}] ({c.type})"
         at = getattr(c, "at", None)
@@ -242,6 +263,9 @@ def check_problem(problem: Problem) -> None:
                     raise ValueError(f"{where}: q: the quaternion {joint} ({', '.join(parts)}) has zero length")
         if isinstance(c, PointConstraint):
             _known(where, "body", [c.body], bodies)
+        if c.type == "com" and problem.mass_scales:
+            raise ValueError(f"{where}: a centre-of-mass constraint with mass_scales is not supported (the centre "
+                             "of mass would move with the factors); scale the model itself")
         if c.type == "joint_limits":
             _known(where, "coordinate", c.limits or {}, coordinates)
             curved = sorted(set(c.limits or {}) & in_quaternions)

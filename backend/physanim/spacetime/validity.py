@@ -74,7 +74,7 @@ def prepare_resimulation(model: Model) -> None:
 
 def resimulate(solution: Solution, *, refine: int = 10, contact: bool = True) -> Trajectory:
     """The whole motion re-simulated with its torques on a `refine` times finer step, from its start."""
-    model = solution.problem.model
+    model = solution.problem.scaled_model()
     dt = grid_step(solution.t) / refine
     duration = float(solution.t[-1] - solution.t[0])
     controls, n = _fine_controls(solution, float(solution.t[0]), duration, dt)
@@ -87,7 +87,7 @@ def resimulate_phase(solution: Solution, phase: int, *, refine: int = 10) -> tup
     acting (the phase's first node; with finite differences, whose boundary knot still carries the
     stance's force, the first knot after it), to the phase's end; returns the trajectory and the
     optimized q at that end (to compare with)."""
-    model = solution.problem.model
+    model = solution.problem.scaled_model()
     starts = np.concatenate([[0.0], np.cumsum(solution.durations)])
     mine = np.flatnonzero(solution.phase == phase)
     free = mine[np.all(solution.force[mine] == 0.0, axis=(1, 2))]

@@ -24,16 +24,38 @@ from physanim.spacetime.transcription.manifold import Manifold, conj, qmul, unit
 INF = float("inf")
 
 
-def add_dynamics(rows: Rows, figure: Figure, nodes: list[Node]) -> None:
+InverseDynamics = Callable[[ca.SX, ca.SX, ca.SX, ca.SX], ca.SX]
+
+
+def inverse_dynamics(figure: Figure, problem: Problem, params: Parameters) -> InverseDynamics:
+    """(q, v, a, contact wrench) -> generalized forces of the figure with its `mass_scales` applied: the given
+    model's inverse dynamics plus (s - 1) times each scaled body's share (inverse dynamics is linear in the
+    inertias), the factors read from the parameters, so another factor is a warm re-solve, not a new solver."""
+    full = figure.inverse_dynamics_function()
+    scales = params["mass_scales"]
+    shares = [(scales[k], figure.body_inverse_dynamics_function(body))
+              for k, body in enumerate(sorted(problem.mass_scales))]
+
+    def tau(q: ca.SX, v: ca.SX, a: ca.SX, wrench: ca.SX) -> ca.SX:
+        out = full(q, v, a, wrench)
+        for s, share in shares:
+            out = out + (s - 1) * share(q, v, a)
+        return out
+
+    return tau
+
+
+def add_dynamics(rows: Rows, figure: Figure, nodes: list[Node], inverse: InverseDynamics) -> None:
     for k, n in enumerate(nodes):
         if n.a is None:
             continue
         wrench = contact_wrench(figure, n.q, n.forces) if n.forces else ca.SX.zeros(6, len(figure.bodies))
-        residual = figure.inverse_dynamics_function()(n.q, n.v, n.a, wrench) - ca.mtimes(figure.actuation, n.u)
+        residual = inverse(n.q, n.v, n.a, wrench) - ca.mtimes(figure.actuation, n.u)
         rows.add("dynamics", residual, node=k, labels=figure.velocities)
 
 
-def add_junction(rows: Rows, figure: Figure, nodes: list[Node], column: int, impulse: dict[str, ca.SX] | None) -> None:
+def add_junction(rows: Rows, figure: Figure, nodes: list[Node], column: int, impulse: dict[str, ca.SX] | None,
+                 inverse: InverseDynamics) -> None:
     """Node `column` starts a phase at the instant node `column - 1` ended the last one: q continuous;
     v continuous, or after an inelastic impact at touchdown M (v+ - v-) = J' impulse."""
     before, after = nodes[column - 1], nodes[column]
@@ -46,7 +68,6 @@ def add_junction(rows: Rows, figure: Figure, nodes: list[Node], column: int, imp
         rows.add("continuity", after.v - before.v, node=column, labels=[n + "'" for n in figure.velocities])
         return
     zero = ca.SX.zeros(figure.nv)
-    inverse = figure.inverse_dynamics_function()
     rows.add("impact", inverse(after.q, zero, after.v - before.v, contact_wrench(figure, after.q, impulse))
              - inverse(after.q, zero, zero, ca.SX.zeros(6, len(figure.bodies))), node=column, labels=figure.velocities)
 

@@ -64,6 +64,7 @@ def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
     mu, weights, rho, basis = params["friction"], params["weights"], params["elastic_weight"], params["spline_basis"]
     elastic = Elastic(var)
     T = params.durations(var, phases)
+    inverse = assemble.inverse_dynamics(figure, problem, params)
     contacts = [[c for c in figure.contacts if c in p.contacts] for p in phases]
     pushing = [contacts[i] for i, n in enumerate(per_phase) for _ in range(n)]
     k_edges = edges_per_point(figure)
@@ -99,13 +100,13 @@ def transcribe(problem: Problem, key: str, layout: SplineLayout) -> Transcribed:
                 size = k_edges * len(contacts[i])
                 impulse = contact_forces(figure, contacts[i], L[impulse_at: impulse_at + size], mu)
                 impulse_at += size
-            assemble.add_junction(rows, figure, nodes, column, impulse)
+            assemble.add_junction(rows, figure, nodes, column, impulse, inverse)
         hold_contacts(rows, figure, nodes, column, per_phase[i], contacts[i], contacts[i - 1] if i > 0 else [],
                       i in impacts, level=problem.contact_height == "zero", held_by="position",
                       give=problem.ground_give, anchors=anchors)
         start, column = start + T[i], column + per_phase[i]
 
-    assemble.add_dynamics(rows, figure, nodes)
+    assemble.add_dynamics(rows, figure, nodes, inverse)
     assemble.add_declared(rows, figure, problem, params, nodes, event_node, elastic)
     params.done()
     f = assemble.objective(problem, figure, weights, nodes, T, elastic, rho, piecewise_linear=True)

@@ -62,6 +62,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     mu, weights, rho = params["friction"], params["weights"], params["elastic_weight"]
     elastic = Elastic(var)
     T = params.durations(var, phases)
+    inverse = assemble.inverse_dynamics(figure, problem, params)
 
     # which contact points push at each knot: those of every phase the knot belongs to
     in_contact = []
@@ -99,7 +100,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
         for j in range(K + 2):
             rows.add("quaternion_norm", manifold.gauge(raw[:, j]), node=j, labels=manifold.gauge_labels(figure))
     _hold_contacts(rows, figure, nodes)
-    assemble.add_dynamics(rows, figure, nodes)
+    assemble.add_dynamics(rows, figure, nodes, inverse)
     event_node = {NodeRef(i, k): j + 1 for j, (i, k) in enumerate(refs)}
     for i in range(last):  # a phase's end is the next phase's start
         event_node[NodeRef(i, phases[i].steps)] = event_node[NodeRef(i + 1, 0)]

@@ -64,6 +64,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     mu, weights, rho = params["friction"], params["weights"], params["elastic_weight"]
     elastic = Elastic(var)
     T = params.durations(var, phases)
+    inverse = assemble.inverse_dynamics(figure, problem, params)
     contacts = [[c for c in figure.contacts if c in p.contacts] for p in phases]
     pushing = [contacts[i] for i, n in enumerate(per_phase) for _ in range(n)]  # contact points at each node
     k_edges = edges_per_point(figure)
@@ -106,7 +107,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
                 size = k_edges * len(contacts[i])
                 impulse = contact_forces(figure, contacts[i], L[impulse_at: impulse_at + size], mu)
                 impulse_at += size
-            assemble.add_junction(rows, figure, nodes, column, impulse)
+            assemble.add_junction(rows, figure, nodes, column, impulse, inverse)
         hold_contacts(rows, figure, nodes, column, per_phase[i], contacts[i], contacts[i - 1] if i > 0 else [],
                       i in impacts, level=problem.contact_height == "zero", placed=i == 0 and start_given(problem))
         start, column = start + T[i], column + per_phase[i]
@@ -114,7 +115,7 @@ def transcribe(problem: Problem, key: str) -> Transcribed:
     if manifold.curved:
         for c in range(N):
             rows.add("quaternion_norm", manifold.gauge(raw[:, c]), node=c, labels=manifold.gauge_labels(figure))
-    assemble.add_dynamics(rows, figure, nodes)
+    assemble.add_dynamics(rows, figure, nodes, inverse)
     assemble.add_declared(rows, figure, problem, params, nodes, event_node, elastic)
     params.done()
     f = assemble.objective(problem, figure, weights, nodes, T, elastic, rho)
