@@ -6290,6 +6290,16 @@ components:
           - type: 'null'
           title: Friction
           description: Coulomb coefficient of contacts
+        mass_scales:
+          additionalProperties:
+            type: number
+            maximum: 100.0
+            exclusiveMinimum: 0.0
+          type: object
+          maxProperties: 64
+          title: Mass Scales
+          description: 'body -> factor on its mass and inertia, a value of the problem: a job with other
+            factors re-solves the same structure, warm from `warm_start`'
         transcription:
           type: string
           enum:

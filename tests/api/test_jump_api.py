@@ -39,6 +39,24 @@ def test_submit_a_jump_follow_it_and_re_solve_warm(shared_server) -> None:
         assert warm["handles"][0]["position"][0] == 0.4
 
 
+def test_a_heavier_base_re_solves_the_same_structure_warm(shared_server) -> None:
+    """The base-mass slider: the factor is a value of the problem, so the edit keeps the structure (no new
+    solver) and starts from the last job's optimum; a spacetime spec scales bodies by name the same way."""
+    with httpx.Client(base_url=shared_server.url, timeout=60) as client:
+        first = client.post("/api/jobs", json=JUMP).json()["id"]
+        assert wait_for(client, first, ("succeeded", "infeasible", "failed"), timeout=300)["status"] == "succeeded"
+        heavy = client.post("/api/jobs", json={**JUMP, "base_mass_scale": 1.5, "warm_start": first}).json()["id"]
+        assert wait_for(client, heavy, ("succeeded", "infeasible", "failed"), timeout=300)["status"] == "succeeded"
+        before, after = (client.get(f"/api/jobs/{j}/result").json() for j in (first, heavy))
+        assert after["solver_state"]["warm_started"]
+        assert after["solver_state"]["structure"] == before["solver_state"]["structure"]
+        assert after["solver"]["setup_s"] < 0.5  # the solver was built by the first job
+        assert after["solver"]["objective"] > before["solver"]["objective"]
+        response = client.post("/api/jobs", json={"kind": "spacetime", "model": "luxo", "mass_scales": {"lid": 2.0},
+                                                  "phases": [{"name": "stand", "steps": 4, "duration": 0.2}]})
+        assert response.status_code == 422 and "no body named ['lid']" in response.text
+
+
 def test_bad_jump_specs_name_the_field(shared_server) -> None:
     with httpx.Client(base_url=shared_server.url, timeout=30) as client:
         response = client.post("/api/jobs", json={**JUMP, "target": {"x": 9.0}})

@@ -8,7 +8,7 @@ docs/spacetime.md for every constraint and objective.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
@@ -88,6 +88,9 @@ class SpacetimeSpec(SpecBase):
     constraints: list[Constraint] = Field(default_factory=list, max_length=200)
     objectives: list[Objective] = Field(default_factory=lambda: [Objective(type="torque_squared")], max_length=16)
     friction: float | None = Field(default=None, ge=0.0, le=10.0, description="Coulomb coefficient of contacts")
+    mass_scales: dict[str, Annotated[float, Field(gt=0.0, le=100.0)]] = Field(
+        default_factory=dict, max_length=64, description="body -> factor on its mass and inertia, a value of the "
+        "problem: a job with other factors re-solves the same structure, warm from `warm_start`")
     transcription: TranscriptionName = Field(default="hermite_simpson")
     control_points: int | list[int] | None = Field(
         default=None, description="bspline: control points per coordinate, for every phase or one count per "
@@ -185,7 +188,8 @@ class SpacetimeSpec(SpecBase):
         if self._problem is None:
             model = load_model(self.model) if isinstance(self.model, str) else self.model
             self._problem = Problem(model=model, phases=self.phases, constraints=self.constraints,
-                                    objectives=self.objectives, friction=self.friction)
+                                    objectives=self.objectives, friction=self.friction,
+                                    mass_scales=self.mass_scales)
         return self._problem
 
     def model_copy(self, *, update: dict | None = None, deep: bool = False) -> SpacetimeSpec:

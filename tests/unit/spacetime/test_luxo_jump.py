@@ -109,7 +109,7 @@ def test_a_heavier_base_changes_the_motion_visibly(jump) -> None:
     _, light, _ = jump
     heavy, _ = solve_jump(LuxoJump(target={"x": TARGET}, base_mass_scale=2.0))
     assert heavy.result.status == "succeeded"
-    assert heavy.problem.model.body("base").mass == pytest.approx(2 * light.problem.model.body("base").mass)
+    assert heavy.problem.scaled_model().body("base").mass == pytest.approx(2 * light.problem.model.body("base").mass)
     times = np.linspace(0.0, light.t[-1], 50)
     joints = slice(3, 6)
     gap = max(np.max(np.abs(np.interp(times, light.t, light.q[:, j]) - np.interp(times, heavy.t, heavy.q[:, j])))
