@@ -10,7 +10,8 @@ same run, the server's own time for that job:
     constraint added at 1 s: its hinge slider's thumb dragged 6 px right, then 5 px left (0.04 rad
     a pixel), warm-started;
 (c) the jump's base mass scale slider over the scene: its thumb dragged 6 px right, then 5 px left
-    (0.0375 a pixel), each value new, so the server builds a new solver for the changed lamp.
+    (0.0375 a pixel), each value new. Until 2026-12-25 the server built a new solver for each changed
+    lamp; the factor is now a value of the problem (spacetime `mass_scales`), so the edit re-solves warm.
 Page latency is from the mouse-up (a capturing `pointerup` listener, performance.now()) until the
 first frame after the page's `motion` event for the new job (state.motionJobId === state.jobId;
 a requestAnimationFrame then a zero timeout). The server's part is the job's created_at to
@@ -21,7 +22,7 @@ finished to the page told (its event stream), told to the result's bytes in (res
 bytes to the `motion` handlers done (unpacking, scene, plots, timeline), and then the frame.
 
 (2) Frame rate while live solving: a cold two-hop jump (tests/browser/test_live_iterates.py's spec,
-its base mass nudged every repeat so the server builds its solver anew), in a fresh page, counting
+its base mass nudged every repeat so no earlier answer is reused; it starts cold), in a fresh page, counting
 requestAnimationFrame callbacks between the first iterate and the result, and the iterates drawn;
 the reference is the same page playing the finished motion afterwards, idle.
 
@@ -352,7 +353,7 @@ def main() -> None:
     wanted = args.rows.split(",")
     edits = {"a": ("(a) jump: target dragged ~0.05 m", row_jump_drag),
              "b": ("(b) spacetime pendulum: pose slider", row_pose),
-             "c": ("(c) jump: base mass slider (new solver)", row_mass)}
+             "c": ("(c) jump: base mass slider", row_mass)}
     results: dict = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), "cpus": os.cpu_count(), "rows": {}}
     with tempfile.TemporaryDirectory() as tmp:
         proc, url = start_server(Path(tmp))
