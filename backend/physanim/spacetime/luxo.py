@@ -222,7 +222,7 @@ def prepare(spec: LuxoJump) -> None:
     rollouts its validity check re-simulates with."""
     problem = problem_of(spec)
     engine.prepare(problem, spec.transcription, "ipopt", spec.max_iterations)
-    prepare_resimulation(problem.scaled_model())
+    prepare_resimulation(problem.model)  # a model with other mass factors is replayed uncompiled
 
 
 def solve_jump(spec: LuxoJump, *, report: ReportFn = no_report, should_stop: StopFn = never_stop,

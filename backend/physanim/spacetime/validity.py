@@ -72,14 +72,22 @@ def prepare_resimulation(model: Model) -> None:
         open_loop_rollout(plant_of(model, contact=contact))
 
 
+def _replayed(solution: Solution) -> tuple[Model, bool]:
+    """The figure a replay simulates (the model with its mass factors), and whether to compile its rollout: a
+    model with factors other than 1 is usually met once (a slider's value), and compiling its rollouts costs
+    about 0.6 s of gcc where the interpreted replay of a jump takes 0.05 s."""
+    problem = solution.problem
+    return problem.scaled_model(), all(s == 1.0 for s in problem.mass_scales.values())
+
+
 def resimulate(solution: Solution, *, refine: int = 10, contact: bool = True) -> Trajectory:
     """The whole motion re-simulated with its torques on a `refine` times finer step, from its start."""
-    model = solution.problem.scaled_model()
+    model, compiled = _replayed(solution)
     dt = grid_step(solution.t) / refine
     duration = float(solution.t[-1] - solution.t[0])
     controls, n = _fine_controls(solution, float(solution.t[0]), duration, dt)
     return simulate(model, duration=n * dt, dt=dt, q0=solution.q[0], v0=solution.v[0], controls=controls,
-                    contact=contact)
+                    contact=contact, compiled=compiled)
 
 
 def resimulate_phase(solution: Solution, phase: int, *, refine: int = 10) -> tuple[Trajectory, np.ndarray]:
@@ -87,7 +95,7 @@ def resimulate_phase(solution: Solution, phase: int, *, refine: int = 10) -> tup
     acting (the phase's first node; with finite differences, whose boundary knot still carries the
     stance's force, the first knot after it), to the phase's end; returns the trajectory and the
     optimized q at that end (to compare with)."""
-    model = solution.problem.scaled_model()
+    model, compiled = _replayed(solution)
     starts = np.concatenate([[0.0], np.cumsum(solution.durations)])
     mine = np.flatnonzero(solution.phase == phase)
     free = mine[np.all(solution.force[mine] == 0.0, axis=(1, 2))]
@@ -96,5 +104,5 @@ def resimulate_phase(solution: Solution, phase: int, *, refine: int = 10) -> tup
     dt = grid_step(solution.t) / refine
     controls, n = _fine_controls(solution, t0, t1 - t0, dt)
     trajectory = simulate(model, duration=n * dt, dt=dt, q0=solution.q[i0], v0=solution.v[i0], controls=controls,
-                          contact=False)
+                          contact=False, compiled=compiled)
     return trajectory, solution.q[i1]

@@ -230,7 +230,7 @@ def prepare(spec: SpacetimeSpec) -> None:
     problem = spec.problem()
     if spec.refine is None:  # a refined solve builds each level's structure as it gets there
         engine.prepare(problem, spec.transcription, spec.solver, spec.max_iterations, _layout(spec))
-    prepare_resimulation(problem.scaled_model())  # the validity check's replay
+    prepare_resimulation(problem.model)  # the validity check's replay
 
 
 def resolve(spec: SpacetimeSpec, lookup: Lookup) -> SpacetimeSpec:
