@@ -307,7 +307,7 @@ def row_fps(browser, url: str, repeats: int, idle_s: float) -> list[dict]:  # no
         page.goto("/?autosolve=0")
         page.wait_for_function("window.physanim?.state?.ready === true")
         page.evaluate(RECORD_JS)
-        spec = {**LIVE, "base_mass_scale": round(1.0 + 0.01 * (k + 1), 4)}  # a new lamp: the solver built anew
+        spec = {**LIVE, "base_mass_scale": round(1.0 + 0.01 * (k + 1), 4)}  # a new answer, solved cold
         page.get_by_label("task kind").select_option("jump")
         page.get_by_role("tab", name="JSON").click()
         page.locator(".spec-text").fill(json.dumps(spec))
