@@ -12,8 +12,9 @@ The start pins only what the held feet leave free (upper body, pelvis x, z and r
 upper body and pelvis vx, vz, wy, wz): the feet close a chain through the legs, and pinning more repeats rows.
 
 Usage: python scripts/probe_humanoid_jump.py CASE [--transcription finite_differences] [--steps 8,6,8]
-[--flight 0.36] [--x 0.6] [--z 0.2] [--iterations 300]. Prints IPOPT's progress every 20 iterations and the
-outcome. The first run compiles the 3D templates (about 5 minutes of gcc; cached on disk). Not run by the tests.
+[--flight 0.36] [--x 0.6] [--z 0.2] [--iterations 300] [--knee-bent 0.15] [--feet all|inner]. Prints IPOPT's
+progress every 20 iterations and the outcome. The first run compiles the 3D templates (about 5 minutes of gcc;
+cached on disk). Not run by the tests.
 """
 
 from __future__ import annotations
@@ -32,7 +33,8 @@ from physanim.spacetime import solve as engine  # noqa: E402
 from physanim.spacetime.problem import Problem  # noqa: E402
 from physanim.spacetime.transcription import Guess  # noqa: E402
 
-FEET = [f"{end}_{side}_{edge}" for side in "lr" for end in ("heel", "toe") for edge in ("in", "out")]
+ALL_FEET = [f"{end}_{side}_{edge}" for side in "lr" for end in ("heel", "toe") for edge in ("in", "out")]
+FEET = ALL_FEET  # --feet inner: each foot held on its inner edge only (two pyramids, the outer points kept above)
 UPRIGHT = {f"{joint}_q{axis}": 1.0 if axis == "w" else 0.0 for joint in ("root", "waist") for axis in "wxyz"}
 HIP_HEIGHT = 0.05 + 0.84 + 0.08  # pelvis origin above the floor when standing: hip offset, legs, foot
 STANCE, LANDING = 0.48, 0.48  # s
@@ -118,9 +120,11 @@ def main() -> None:
     parser.add_argument("--z", type=float, default=0.2)
     parser.add_argument("--iterations", type=int, default=300)
     parser.add_argument("--knee-bent", type=float, default=0.0)
+    parser.add_argument("--feet", choices=["all", "inner"], default="all")
     args = parser.parse_args()
-    global KNEE_BENT
+    global KNEE_BENT, FEET
     KNEE_BENT = args.knee_bent
+    FEET = ALL_FEET if args.feet == "all" else [c for c in ALL_FEET if c.endswith("_in")]
     steps = [int(s) for s in args.steps.split(",")]
     problem, guess = problem_and_guess(args.case, steps, args.flight, args.x, args.z)
     started = time.perf_counter()
