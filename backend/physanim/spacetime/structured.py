@@ -45,9 +45,12 @@ def _templates(nlp: NLP, groups: list[tuple[int, int]]) -> list[_Template]:
         z, w = ca.SX.sym("z", len(xs)), ca.SX.sym("w", len(ps))
         canonical = ca.substitute([expr], [ca.vertcat(*[nlp.x[i] for i in xs]), ca.vertcat(*[nlp.p[i] for i in ps])],
                                   [z, w])[0]
-        f = ca.Function("group", [z, w], [canonical], {"cse": True})
-        key = hashlib.sha256(f.serialize().encode()).hexdigest()
-        found.setdefault(key, _Template(f)).instances.append((start, xs, ps))
+        # the expression's own serialization names the template (a Function per group to serialize took
+        # most of this loop: 0.2 s of a new jump structure's 1.35 s); the Function is made once per template
+        key = hashlib.sha256(f"{len(xs)},{len(ps)}:{canonical.serialize()}".encode()).hexdigest()
+        if key not in found:
+            found[key] = _Template(ca.Function("group", [z, w], [canonical], {"cse": True}))
+        found[key].instances.append((start, xs, ps))
     return list(found.values())
 
 
