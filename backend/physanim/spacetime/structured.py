@@ -28,15 +28,19 @@ from physanim.spacetime.nlp import NLP
 
 
 @dataclass
-class _Template:
+class Template:
+    """One kind of constraint group: its canonical function and where each instance sits in the NLP."""
+
     value: ca.Function  # (z, w) -> r
     instances: list[tuple[int, list[int], list[int]]] = field(default_factory=list)  # (first row, x idx, p idx)
 
 
-def _templates(nlp: NLP, groups: list[tuple[int, int]]) -> list[_Template]:
+def templates(nlp: NLP, groups: list[tuple[int, int]]) -> list[Template]:
+    """The NLP's constraint groups sorted into templates: groups equal once their variables and parameters are
+    renamed in order are instances of one."""
     x_index = {nlp.x[i].name(): i for i in range(nlp.x.numel())}
     p_index = {nlp.p[i].name(): i for i in range(nlp.p.numel())}
-    found: dict[str, _Template] = {}
+    found: dict[str, Template] = {}
     for start, stop in groups:
         expr = nlp.g[start:stop]
         names = [s.name() for s in ca.symvar(expr)]
@@ -49,7 +53,7 @@ def _templates(nlp: NLP, groups: list[tuple[int, int]]) -> list[_Template]:
         # most of this loop: 0.2 s of a new jump structure's 1.35 s); the Function is made once per template
         key = hashlib.sha256(f"{len(xs)},{len(ps)}:{canonical.serialize()}".encode()).hexdigest()
         if key not in found:
-            found[key] = _Template(ca.Function("group", [z, w], [canonical], {"cse": True}))
+            found[key] = Template(ca.Function("group", [z, w], [canonical], {"cse": True}))
         found[key].instances.append((start, xs, ps))
     return list(found.values())
 
@@ -62,7 +66,7 @@ def structured_derivatives(nlp: NLP, groups: list[tuple[int, int]]) -> dict:
     g_rows, g_vals = [], []
     j_rows, j_cols, j_vals = [], [], []
     h_rows, h_cols, h_vals = [], [], []
-    for k, t in enumerate(_templates(nlp, groups)):
+    for k, t in enumerate(templates(nlp, groups)):
         z, w = t.value.sx_in(0), t.value.sx_in(1)
         r = t.value.call([z, w])[0]
         m, nz = int(r.numel()), int(z.numel())

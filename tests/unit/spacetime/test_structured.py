@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from physanim.spacetime.luxo import LuxoJump, problem_of
-from physanim.spacetime.structured import _templates, structured_derivatives
+from physanim.spacetime.structured import structured_derivatives, templates
 from physanim.spacetime.transcription import transcribe
 
 
@@ -65,10 +65,10 @@ def test_parameters_are_packed_by_name_whatever_their_order() -> None:
 def test_every_step_count_shares_one_set_of_templates(method: str) -> None:
     """A phase's step is its duration times the parameter 1 / steps, not a constant folded into the rows, so a
     new step count (or a phase of another step) compiles nothing new; once each step was a template of its own."""
-    def templates(steps: int) -> set[str]:
+    def template_keys(steps: int) -> set[str]:
         tr = transcribe(problem_of(LuxoJump(steps=steps)), method)
-        return {hashlib.sha256(t.value.serialize().encode()).hexdigest() for t in _templates(tr.nlp, tr.groups)}
+        return {hashlib.sha256(t.value.serialize().encode()).hexdigest() for t in templates(tr.nlp, tr.groups)}
 
-    coarse, fine = templates(24), templates(56)
+    coarse, fine = template_keys(24), template_keys(56)
     assert coarse == fine
     assert len(coarse) < 30  # a template per kind of node, not per node
