@@ -35,7 +35,11 @@ def test_a_jump_job_streams_iterates_before_its_result(deployment_factory) -> No
     def gap(it: dict) -> float:  # the largest difference from the result's coordinates (m or rad)
         return max(abs(a - b) for n, v in motion["coordinates"].items() for a, b in zip(it["coordinates"][n], v,
                                                                                         strict=True))
-    assert gap(iterates[-1]) < 0.02 < gap(iterates[0]), (gap(iterates[0]), gap(iterates[-1]))
+    # The motion takes shape: the last iterate sent is far nearer the result than the first. How near depends on
+    # the solver's speed (at most one iterate per interval, so the last may be a few iterations before the end:
+    # 0.06 rad off at iteration 44 of 50 on a quiet machine), so the bound is relative.
+    first, last = gap(iterates[0]), gap(iterates[-1])
+    assert first > 0.5 and last < 0.1 * first, (first, last)
     store = JobStore(d.database_url)
     try:  # the store keeps none once the job has finished, and the result is the Motion alone
         assert not [kind for _, kind, _ in store.events_after(job["id"], 0) if kind == "iterate"]
