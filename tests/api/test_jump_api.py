@@ -55,6 +55,7 @@ def test_a_heavier_base_re_solves_the_same_structure_warm(shared_server) -> None
         response = client.post("/api/jobs", json={"kind": "spacetime", "model": "luxo", "mass_scales": {"lid": 2.0},
                                                   "phases": [{"name": "stand", "steps": 4, "duration": 0.2}]})
         assert response.status_code == 422 and "no body named ['lid']" in response.text
+        assert [d["field"] for d in response.json()["detail"]] == ["mass_scales"]
 
 
 def test_bad_jump_specs_name_the_field(shared_server) -> None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
+from pydantic import Field, PrivateAttr, ValidationError, ValidationInfo, field_validator, model_validator
 
 from physanim.dynamics import Figure
 from physanim.models.checks import FieldErrors
@@ -116,6 +116,18 @@ class SpacetimeSpec(SpecBase):
                 load_model(value)
             except UnknownModelError as err:
                 raise ValueError(str(err)) from err
+        return value
+
+    @field_validator("mass_scales")
+    @classmethod
+    def _known_bodies(cls, value: dict[str, float], info: ValidationInfo) -> dict[str, float]:
+        """Unknown bodies are an error at this field (the problem's own check would name no field)."""
+        model = info.data.get("model")
+        if model is not None and value:
+            bodies = [b.name for b in (load_model(model) if isinstance(model, str) else model).bodies]
+            unknown = sorted(set(value) - set(bodies))
+            if unknown:
+                raise ValueError(f"no body named {unknown}; known: {bodies}")
         return value
 
     @model_validator(mode="after")
