@@ -16,7 +16,7 @@ import json
 from dataclasses import dataclass
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, model_validator
 
 from physanim.models.schema import Model
 from physanim.spacetime.constraints import (
@@ -120,6 +120,8 @@ class Problem(BaseModel):
         default_factory=dict, max_length=64, description="body -> factor on its mass and inertia; a value of the "
         "problem, not of its structure: a re-solve with another factor starts warm from the last")
 
+    _scaled: Model | None = PrivateAttr(default=None)
+
     @model_validator(mode="after")
     def _names_exist(self) -> Problem:
         check_problem(self)
@@ -191,11 +193,13 @@ class Problem(BaseModel):
         figures); the transcription keeps the model as given and scales each body's share of the dynamics."""
         if not self.mass_scales:
             return self.model
-        data = self.model.model_dump()
-        for body in data["bodies"]:
-            s = self.mass_scales.get(body["name"], 1.0)
-            body["mass"], body["inertia"] = body["mass"] * s, [i * s for i in body["inertia"]]
-        return Model.model_validate(data)
+        if self._scaled is None:  # asked for by each replay and figure of a job: built once
+            data = self.model.model_dump()
+            for body in data["bodies"]:
+                s = self.mass_scales.get(body["name"], 1.0)
+                body["mass"], body["inertia"] = body["mass"] * s, [i * s for i in body["inertia"]]
+            self._scaled = Model.model_validate(data)
+        return self._scaled
 
     def structure_key(self, transcription: str) -> str:
         text = json.dumps({"problem": self.structure(), "transcription": transcription}, sort_keys=True)
