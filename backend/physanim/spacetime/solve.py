@@ -114,11 +114,19 @@ class Prepared:
         return self._sqp
 
 
+def prepared_structure(problem: Problem, transcription: TranscriptionName = "hermite_simpson",
+                       layout: SplineLayout | None = None) -> Prepared:
+    """This problem structure's transcription, kept in this process; its solvers are built on first use."""
+    return cache.memo("spacetime.prepared", structure_key(problem, transcription, layout),
+                      lambda: Prepared(transcribe(problem, transcription, layout)), size=PREPARED)
+
+
 def prepare(problem: Problem, transcription: TranscriptionName = "hermite_simpson", solver: SolverName = "ipopt",
             max_iterations: int = 500, layout: SplineLayout | None = None) -> Prepared:
-    """The built transcription and solver(s) of this problem's structure, kept in this process."""
-    prepared = cache.memo("spacetime.prepared", structure_key(problem, transcription, layout),
-                          lambda: Prepared(transcribe(problem, transcription, layout)), size=PREPARED)
+    """The built transcription and every solver a job of this structure may use (the cold one for a first solve,
+    the warm one for re-solves after an edit), kept in this process: what the zygote builds for later jobs. A
+    solve builds only the one it uses (the warm IPOPT instance is 0.2 s of a new jump structure's build)."""
+    prepared = prepared_structure(problem, transcription, layout)
     if solver in ("ipopt", "fatrop"):  # both: the first solve is cold, re-solves after an edit are warm
         prepared.ipopt(False, max_iterations)  # (for fatrop, IPOPT is the fallback)
         prepared.ipopt(True, max_iterations)
@@ -194,12 +202,18 @@ def solve(problem: Problem, *, transcription: TranscriptionName = "hermite_simps
     leaves the window keeps the warm start's value (bounds lbx = ubx, which IPOPT takes out of the
     problem), so outside the window the motion is the earlier one and q, v meet it at the window's ends."""
     started = time.perf_counter()
-    prepared = prepare(problem, transcription, solver, max_iterations, layout)
-    setup = time.perf_counter() - started
+    prepared = prepared_structure(problem, transcription, layout)
     tr = prepared.transcribed
     p = tr.parameter_vector(problem)
     lbx, ubx = variable_bounds(problem, tr)
     warm = warm_start is not None and warm_start.structure == tr.key and len(warm_start.x) == lbx.size
+    if solver == "seed-sqp":  # the solver this solve starts with, built (or found built) before it is timed
+        prepared.sqp()
+    elif solver == "fatrop" and window is None and fatrop_refusal(problem) is None:
+        prepared.fatrop(warm, max_iterations)
+    else:
+        prepared.ipopt(warm, max_iterations, window is not None)
+    setup = time.perf_counter() - started
     primal = (not warm and warm_start is not None and window is None and len(warm_start.x) == lbx.size
               and warm_start.variables == variable_layout(tr) != "")
     x0 = np.asarray(warm_start.x, float) if warm or primal else tr.pack(guess or default_guess(problem))
