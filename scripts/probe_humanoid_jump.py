@@ -12,7 +12,8 @@ The start pins only what the held feet leave free (upper body, pelvis x, z and r
 upper body and pelvis vx, vz, wy, wz): the feet close a chain through the legs, and pinning more repeats rows.
 
 Usage: python scripts/probe_humanoid_jump.py CASE [--transcription finite_differences] [--steps 8,6,8]
-[--flight 0.36] [--x 0.6] [--z 0.2] [--iterations 300] [--knee-bent 0.15] [--feet all|inner]. Prints IPOPT's
+[--flight 0.36] [--x 0.6] [--z 0.2] [--iterations 300] [--knee-bent 0.15] [--feet all|inner]
+[--ipopt perturb_always_cd=yes ...]. Prints IPOPT's
 progress every 20 iterations and the outcome. The first run compiles the 3D templates (about 5 minutes of gcc;
 cached on disk). Not run by the tests.
 """
@@ -30,6 +31,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "backend"))
 
 from physanim.models.library import load_model  # noqa: E402
 from physanim.spacetime import solve as engine  # noqa: E402
+from physanim.spacetime.bounds import variable_bounds  # noqa: E402
+from physanim.spacetime.ipopt import IpoptSolver  # noqa: E402
+from physanim.spacetime.nlp import SolveResult, violated_constraints  # noqa: E402
 from physanim.spacetime.problem import Problem  # noqa: E402
 from physanim.spacetime.transcription import Guess  # noqa: E402
 
@@ -110,6 +114,26 @@ def problem_and_guess(case: str, steps: list[int], flight: float, x: float, z: f
     return problem, Guess(guess.times[keep], guess.q[keep])
 
 
+def solve_with_options(problem: Problem, transcription: str, guess: Guess, iterations: int, given: list[str],
+                       report) -> tuple[SolveResult, list]:  # noqa: ANN001
+    """engine.solve's cold path with IPOPT options added (numbers as numbers, the rest as strings): the result and
+    its violated constraints."""
+    options = dict(engine.COLD_OPTIONS) | {"max_iter": iterations}
+    for item in given:
+        key, value = item.split("=", 1)
+        try:
+            options[key] = int(value) if value.lstrip("-").isdigit() else float(value)
+        except ValueError:
+            options[key] = value
+    prepared = engine.prepare(problem, transcription, "ipopt", iterations)
+    tr = prepared.transcribed
+    lbx, ubx = variable_bounds(problem, tr)
+    p = tr.parameter_vector(problem)
+    solver = IpoptSolver(tr.nlp, options, prepared.derivatives())
+    r = solver.solve(x0=np.clip(tr.pack(guess), lbx, ubx), p=p, lbx=lbx, ubx=ubx, report=report)
+    return r, violated_constraints(tr.nlp, r.g, r.x, lbx, ubx)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("case", choices=["stand", "flight", "fall", "takeoff_flight", "jump"])
@@ -121,6 +145,8 @@ def main() -> None:
     parser.add_argument("--iterations", type=int, default=300)
     parser.add_argument("--knee-bent", type=float, default=0.0)
     parser.add_argument("--feet", choices=["all", "inner"], default="all")
+    parser.add_argument("--ipopt", action="append", default=[], metavar="OPTION=VALUE",
+                        help="an IPOPT option over the engine's cold ones (repeatable), e.g. perturb_always_cd=yes")
     args = parser.parse_args()
     global KNEE_BENT, FEET
     KNEE_BENT = args.knee_bent
@@ -135,12 +161,15 @@ def main() -> None:
         if p.iteration % 20 == 0:
             print(p.iteration, f"{p.objective:.4g}", p.message, flush=True)
 
-    solution = engine.solve(problem, transcription=args.transcription, guess=guess, max_iterations=args.iterations,
-                            report=report)
-    r = solution.result
+    if args.ipopt:  # the engine's cold solve with other IPOPT options, on the same built derivatives
+        r, violated = solve_with_options(problem, args.transcription, guess, args.iterations, args.ipopt, report)
+    else:
+        solution = engine.solve(problem, transcription=args.transcription, guess=guess,
+                                max_iterations=args.iterations, report=report)
+        r, violated = solution.result, solution.violated
     print(f"{args.case}: {r.status} ({r.return_status}) after {r.iterations} iterations, {r.wall_time_s:.1f} s; "
           f"objective {r.objective:.4g}, largest violation {r.constraint_violation:.2e}")
-    for v in solution.violated[:5]:
+    for v in violated[:5]:
         print(f"  violated: {v.name} at {v.time} s by {v.size:.3g}")
 
 

@@ -82,10 +82,14 @@ class Prepared:
         if key not in self._ipopt:
             options = WINDOW_OPTIONS if window else WARM_OPTIONS if warm else COLD_OPTIONS
             options = options | {"max_iter": max_iterations}
-            if self._derivatives is None:
-                self._derivatives = structured_derivatives(self.transcribed.nlp, self.transcribed.groups)
-            self._ipopt[key] = IpoptSolver(self.transcribed.nlp, options, self._derivatives)
+            self._ipopt[key] = IpoptSolver(self.transcribed.nlp, options, self.derivatives())
         return self._ipopt[key]
+
+    def derivatives(self) -> dict:
+        """IPOPT's derivative functions from the compiled templates (spacetime/structured.py), built once."""
+        if self._derivatives is None:
+            self._derivatives = structured_derivatives(self.transcribed.nlp, self.transcribed.groups)
+        return self._derivatives
 
     def fatrop(self, warm: bool, max_iterations: int = 500) -> FatropSolver:
         """Fatrop on the staged layout (spacetime/stages.py), built on first use."""
