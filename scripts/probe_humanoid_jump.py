@@ -125,7 +125,7 @@ def solve_with_options(problem: Problem, transcription: str, guess: Guess, itera
             options[key] = int(value) if value.lstrip("-").isdigit() else float(value)
         except ValueError:
             options[key] = value
-    prepared = engine.prepare(problem, transcription, "ipopt", iterations)
+    prepared = engine.prepared_structure(problem, transcription)
     tr = prepared.transcribed
     lbx, ubx = variable_bounds(problem, tr)
     p = tr.parameter_vector(problem)
